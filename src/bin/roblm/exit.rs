@@ -1,0 +1,31 @@
+//! Exit codes shared by every `roblm` command.
+#![allow(dead_code)] // each command uses its own subset
+
+/// Success.
+pub const SUCCESS: u8 = 0;
+/// A negative answer: an invalid plan, a task not achieved.
+pub const NEGATIVE: u8 = 1;
+/// Bad input or usage.
+pub const BAD_INPUT: u8 = 2;
+/// An unsupported feature.
+pub const UNSUPPORTED: u8 = 3;
+/// An external program failed.
+pub const EXTERNAL: u8 = 4;
+/// `solve`: proven unsolvable.
+pub const UNSOLVABLE: u8 = 10;
+/// `solve`: search ended without plan or proof.
+pub const INCOMPLETE: u8 = 11;
+/// `solve`: a budget ran out.
+pub const BUDGET: u8 = 12;
+
+/// The text appended to `roblm --help`.
+pub const HELP: &str = "\
+Exit codes:
+  0   success
+  1   a negative answer (invalid plan, task not achieved)
+  2   bad input or usage
+  3   unsupported feature
+  4   an external program failed
+  10  solve: proven unsolvable
+  11  solve: search ended without plan or proof
+  12  solve: budget exhausted";

@@ -1,0 +1,70 @@
+//! The `roblm` command line.
+
+mod alfred;
+mod check;
+mod eval;
+mod exit;
+mod graph2nl;
+mod lm;
+mod plan;
+mod solve;
+mod train;
+
+use clap::{Parser, Subcommand};
+
+/// Grounded robot task planning: PDDL tools, Graph2NL, GPT-2 subgoals and chained plans.
+#[derive(Debug, Parser)]
+#[command(name = "roblm", version, after_help = exit::HELP)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Parse and check a domain [and problem]; prints one summary line.
+    Check(check::CheckArgs),
+    /// Validate a plan: prints `valid, cost N`, or the reason it is invalid.
+    Validate(check::ValidateArgs),
+    /// Solve a PDDL task with the native search or Fast Downward.
+    Solve(solve::SolveArgs),
+    /// ALFRED dataset tools (convert, check).
+    Alfred(alfred::AlfredArgs),
+    /// Describe a scene as Graph2NL text.
+    Graph2nl(graph2nl::Graph2nlArgs),
+    /// Language-model tools (logits, generate).
+    Lm(lm::LmArgs),
+    /// Train a GPT-2 subgoal model on ALFRED.
+    Train(train::TrainArgs),
+    /// Evaluate the planner on an ALFRED split.
+    Eval(eval::EvalArgs),
+    /// Plan a household request end to end.
+    Plan(plan::PlanArgs),
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() {
+                exit::BAD_INPUT
+            } else {
+                exit::SUCCESS
+            };
+            let _ = e.print();
+            return std::process::ExitCode::from(code);
+        }
+    };
+    let code = match cli.command {
+        Command::Check(a) => check::run_check(a),
+        Command::Validate(a) => check::run_validate(a),
+        Command::Solve(a) => solve::run(a),
+        Command::Alfred(a) => alfred::run(a),
+        Command::Graph2nl(a) => graph2nl::run(a),
+        Command::Lm(a) => lm::run(a),
+        Command::Train(a) => train::run(a),
+        Command::Eval(a) => eval::run(a),
+        Command::Plan(a) => plan::run(a),
+    };
+    std::process::ExitCode::from(code)
+}

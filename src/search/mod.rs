@@ -1,0 +1,171 @@
+//! Heuristic search over ground tasks, and the values every solver returns.
+//!
+//! Owns [`SolvedPlan`], [`Outcome`], [`Stats`] and [`Budget`] (shared by the native
+//! search and the Fast Downward adapter), the search engines, open lists and heuristics.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use crate::pddl::ast::PlanStep;
+
+/// A plan found by a solver, with its cost under the task's metric (unit cost when none).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolvedPlan {
+    /// The ground actions in order.
+    pub steps: Vec<PlanStep>,
+    /// The plan's cost.
+    pub cost: u64,
+}
+
+impl SolvedPlan {
+    /// The plan as a PDDL plan AST (for the validator and the writer).
+    pub fn to_plan(&self) -> crate::pddl::Plan {
+        crate::pddl::Plan {
+            steps: self.steps.clone(),
+        }
+    }
+}
+
+/// Which budget ran out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Limit {
+    /// Wall-clock time.
+    Time,
+    /// Memory.
+    Memory,
+    /// Node expansions.
+    Expansions,
+}
+
+/// What a solver found out. "No plan" is an answer, not an error.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Outcome {
+    /// A plan was found.
+    Solved(SolvedPlan),
+    /// The task was proven to have no plan.
+    Unsolvable,
+    /// The search ended without a plan and without a proof (an incomplete search).
+    Incomplete,
+    /// A budget ran out before an answer.
+    BudgetExhausted(Limit),
+    /// The caller cancelled the search.
+    Cancelled,
+}
+
+impl Outcome {
+    /// The plan, when solved.
+    pub fn plan(&self) -> Option<&SolvedPlan> {
+        match self {
+            Outcome::Solved(p) => Some(p),
+            _ => None,
+        }
+    }
+
+    /// A short stable name: `solved`, `unsolvable`, `incomplete`, `time-limit`,
+    /// `memory-limit`, `expansion-limit`, `cancelled`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Outcome::Solved(_) => "solved",
+            Outcome::Unsolvable => "unsolvable",
+            Outcome::Incomplete => "incomplete",
+            Outcome::BudgetExhausted(Limit::Time) => "time-limit",
+            Outcome::BudgetExhausted(Limit::Memory) => "memory-limit",
+            Outcome::BudgetExhausted(Limit::Expansions) => "expansion-limit",
+            Outcome::Cancelled => "cancelled",
+        }
+    }
+}
+
+/// Search statistics and stage timings of one solve.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Stats {
+    /// Expanded states.
+    pub expanded: u64,
+    /// Generated successor states.
+    pub generated: u64,
+    /// Heuristic evaluations.
+    pub evaluated: u64,
+    /// Ground facts (state variables) of the task.
+    pub facts: u64,
+    /// Ground actions of the task.
+    pub ground_actions: u64,
+    /// Seconds spent parsing (0 when the caller parsed).
+    pub parse_s: f64,
+    /// Seconds spent normalising and grounding (for Fast Downward: translating).
+    pub ground_s: f64,
+    /// Seconds spent searching.
+    pub search_s: f64,
+    /// Total seconds of the solve.
+    pub total_s: f64,
+}
+
+/// The result of a solve: the outcome and how it was reached.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveReport {
+    /// What was found.
+    pub outcome: Outcome,
+    /// Statistics and timings.
+    pub stats: Stats,
+}
+
+/// A flag another thread sets to stop a search cooperatively.
+#[derive(Debug, Clone, Default)]
+pub struct CancelToken(Arc<AtomicBool>);
+
+impl CancelToken {
+    /// A fresh, unset token.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Asks every search holding a clone of this token to stop.
+    pub fn cancel(&self) {
+        self.0.store(true, Ordering::Relaxed)
+    }
+    /// True once [`cancel`](Self::cancel) was called.
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
+/// Limits on one solve. The default is unlimited.
+#[derive(Debug, Clone, Default)]
+pub struct Budget {
+    /// Wall-clock limit.
+    pub time: Option<Duration>,
+    /// Memory limit in bytes (for the search's own data).
+    pub memory_bytes: Option<u64>,
+    /// Maximum number of expansions.
+    pub expansions: Option<u64>,
+    /// Cooperative cancellation.
+    pub cancel: Option<CancelToken>,
+}
+
+impl Budget {
+    /// No limits.
+    pub fn unlimited() -> Self {
+        Self::default()
+    }
+    /// With a wall-clock limit.
+    pub fn with_time(mut self, limit: Duration) -> Self {
+        self.time = Some(limit);
+        self
+    }
+    /// With a memory limit in bytes.
+    pub fn with_memory_bytes(mut self, bytes: u64) -> Self {
+        self.memory_bytes = Some(bytes);
+        self
+    }
+    /// With an expansion limit.
+    pub fn with_expansions(mut self, n: u64) -> Self {
+        self.expansions = Some(n);
+        self
+    }
+    /// With a cancellation token.
+    pub fn with_cancel(mut self, token: CancelToken) -> Self {
+        self.cancel = Some(token);
+        self
+    }
+}

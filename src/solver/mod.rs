@@ -1,0 +1,38 @@
+//! The [`SymbolicSolver`] trait and its implementations: the native search and the
+//! Fast Downward adapter.
+
+use crate::pddl::{Domain, Problem};
+use crate::search::{Budget, SolveReport};
+
+/// Errors of a solver: bad input, an unsupported feature, or a broken external program.
+/// "No plan" is never an error: see [`crate::search::Outcome`].
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The task is malformed (undeclared names, wrong arity...).
+    #[error("invalid task: {0}")]
+    InvalidTask(String),
+    /// The task uses a feature this solver does not support.
+    #[error("unsupported: {0}")]
+    Unsupported(String),
+    /// An external program is missing, crashed or misbehaved.
+    #[error("external planner failed: {0}")]
+    External(String),
+}
+
+/// A planner that solves a PDDL task within a budget.
+///
+/// Object-safe and `Send + Sync`, so callers can hold `Box<dyn SymbolicSolver>` and run
+/// solves on threads.
+pub trait SymbolicSolver: Send + Sync {
+    /// A short name for reports (`native`, `fast-downward`).
+    fn name(&self) -> &str;
+
+    /// Solves `problem` in `domain` within `budget`.
+    fn solve(
+        &self,
+        domain: &Domain,
+        problem: &Problem,
+        budget: &Budget,
+    ) -> Result<SolveReport, Error>;
+}

@@ -1,0 +1,147 @@
+//! Typed subgoals, the plan-text parser, and the [`SubgoalProposer`] trait.
+//!
+//! A subgoal is one of ALFRED's eight high-level actions with lower-case type
+//! arguments, e.g. `PickupObject(apple)` or `PutObject(apple,fridge)`. Proposers
+//! (the GPT-2 in `lm`, or any rule-based or remote model) turn a goal sentence and
+//! a scene context into ranked candidate subgoal sequences.
+
+use std::fmt;
+
+/// The eight ALFRED high-level actions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum SubgoalAction {
+    /// Go to where an instance of a type is.
+    GotoLocation,
+    /// Pick up an object.
+    PickupObject,
+    /// Put the held object into or onto a receptacle.
+    PutObject,
+    /// Cool an object (in a fridge).
+    CoolObject,
+    /// Heat an object (in a microwave).
+    HeatObject,
+    /// Clean an object (in a sink).
+    CleanObject,
+    /// Slice an object (holding a knife).
+    SliceObject,
+    /// Toggle an object (e.g. turn on a lamp).
+    ToggleObject,
+}
+
+impl SubgoalAction {
+    /// All eight actions, in a fixed order.
+    pub const ALL: [SubgoalAction; 8] = [
+        SubgoalAction::GotoLocation,
+        SubgoalAction::PickupObject,
+        SubgoalAction::PutObject,
+        SubgoalAction::CoolObject,
+        SubgoalAction::HeatObject,
+        SubgoalAction::CleanObject,
+        SubgoalAction::SliceObject,
+        SubgoalAction::ToggleObject,
+    ];
+
+    /// The action's name as ALFRED writes it (`GotoLocation`).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            SubgoalAction::GotoLocation => "GotoLocation",
+            SubgoalAction::PickupObject => "PickupObject",
+            SubgoalAction::PutObject => "PutObject",
+            SubgoalAction::CoolObject => "CoolObject",
+            SubgoalAction::HeatObject => "HeatObject",
+            SubgoalAction::CleanObject => "CleanObject",
+            SubgoalAction::SliceObject => "SliceObject",
+            SubgoalAction::ToggleObject => "ToggleObject",
+        }
+    }
+
+    /// Parses an action name, case-insensitively.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL
+            .iter()
+            .copied()
+            .find(|a| a.as_str().eq_ignore_ascii_case(name))
+    }
+
+    /// How many arguments the action takes (`PutObject` two, the others one).
+    pub fn arity(&self) -> usize {
+        match self {
+            SubgoalAction::PutObject => 2,
+            _ => 1,
+        }
+    }
+}
+
+impl fmt::Display for SubgoalAction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// One subgoal: an action and its lower-case type arguments.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Subgoal {
+    /// The high-level action.
+    pub action: SubgoalAction,
+    /// Lower-case type names (`apple`, `countertop`).
+    pub args: Vec<String>,
+}
+
+impl Subgoal {
+    /// A subgoal; arguments are lower-cased.
+    pub fn new(action: SubgoalAction, args: &[&str]) -> Self {
+        Subgoal {
+            action,
+            args: args.iter().map(|a| a.to_lowercase()).collect(),
+        }
+    }
+}
+
+impl fmt::Display for Subgoal {
+    /// `PutObject(apple,fridge)`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}({})", self.action, self.args.join(","))
+    }
+}
+
+/// A ranked candidate sequence from a proposer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Proposal {
+    /// The subgoals in order.
+    pub subgoals: Vec<Subgoal>,
+    /// The proposer's score (higher is better; for a language model, the log-probability).
+    pub score: f64,
+    /// The raw text the subgoals were parsed from, if any.
+    pub text: String,
+}
+
+/// What a proposer is asked.
+#[derive(Debug, Clone, Default)]
+pub struct ProposalRequest {
+    /// The goal sentence ("put a washed apple on the table").
+    pub goal: String,
+    /// The grounding context text (Graph2NL), empty for none.
+    pub context: String,
+    /// Lower-case types present in the scene, for proposers that constrain their output.
+    pub scene_types: Vec<String>,
+    /// How many candidates to return at most.
+    pub max_candidates: usize,
+}
+
+/// Errors of a proposer.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ProposerError {
+    /// The proposer's model or program failed.
+    #[error("proposer failed: {0}")]
+    Failed(String),
+}
+
+/// Anything that proposes subgoal sequences for a goal: a language model, rules, a remote service.
+pub trait SubgoalProposer: Send {
+    /// A short name for reports.
+    fn name(&self) -> &str;
+
+    /// Ranked candidates, best first (at most `request.max_candidates`).
+    fn propose(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError>;
+}
