@@ -1,0 +1,567 @@
+//! The ALFRED `json_2.1.0` files as typed values: trajectories, their expert plans and
+//! the language samples drawn from them.
+//!
+//! A [`Trajectory`] is one `traj_data.json`; unknown fields (the official release's
+//! `images`, `plan.low_actions`...) are ignored, missing or malformed ones are an
+//! [`Error::Json`] naming the file and the field path. [`Trajectory::samples`] gives one
+//! [`Sample`] per human annotation; a step with an empty argument or an unknown action
+//! makes the trajectory's samples a [`SampleIssue`] (reported and counted, never a panic).
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::Error;
+use crate::subgoal::{Subgoal, SubgoalAction};
+
+/// The seven ALFRED task types.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TaskType {
+    /// Hold an object and stand by a toggled lamp.
+    LookAtObjInLight,
+    /// Put an object into a receptacle.
+    PickAndPlaceSimple,
+    /// Put two different objects into the same receptacle.
+    PickTwoObjAndPlace,
+    /// Put an object into a movable receptacle and that into a receptacle.
+    PickAndPlaceWithMovableRecep,
+    /// Clean an object, then put it into a receptacle.
+    PickCleanThenPlaceInRecep,
+    /// Cool an object, then put it into a receptacle.
+    PickCoolThenPlaceInRecep,
+    /// Heat an object, then put it into a receptacle.
+    PickHeatThenPlaceInRecep,
+}
+
+impl TaskType {
+    /// All seven, in a fixed order.
+    pub const ALL: [TaskType; 7] = [
+        TaskType::LookAtObjInLight,
+        TaskType::PickAndPlaceSimple,
+        TaskType::PickTwoObjAndPlace,
+        TaskType::PickAndPlaceWithMovableRecep,
+        TaskType::PickCleanThenPlaceInRecep,
+        TaskType::PickCoolThenPlaceInRecep,
+        TaskType::PickHeatThenPlaceInRecep,
+    ];
+
+    /// The name as ALFRED writes it (`pick_and_place_simple`).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            TaskType::LookAtObjInLight => "look_at_obj_in_light",
+            TaskType::PickAndPlaceSimple => "pick_and_place_simple",
+            TaskType::PickTwoObjAndPlace => "pick_two_obj_and_place",
+            TaskType::PickAndPlaceWithMovableRecep => "pick_and_place_with_movable_recep",
+            TaskType::PickCleanThenPlaceInRecep => "pick_clean_then_place_in_recep",
+            TaskType::PickCoolThenPlaceInRecep => "pick_cool_then_place_in_recep",
+            TaskType::PickHeatThenPlaceInRecep => "pick_heat_then_place_in_recep",
+        }
+    }
+}
+
+impl std::fmt::Display for TaskType {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// `pddl_params`: the task's type arguments (AI2-THOR type names; empty when unused).
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct PddlParams {
+    /// The object to move (`Apple`).
+    #[serde(default)]
+    pub object_target: String,
+    /// The receptacle to put it in (`CounterTop`).
+    #[serde(default)]
+    pub parent_target: String,
+    /// The toggleable to switch on (`DeskLamp`).
+    #[serde(default)]
+    pub toggle_target: String,
+    /// The movable receptacle (`Plate`).
+    #[serde(default)]
+    pub mrecep_target: String,
+    /// Whether the placed object must be sliced.
+    #[serde(default)]
+    pub object_sliced: bool,
+}
+
+/// A step's `discrete_action`: the high-level action with lower-case type arguments.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DiscreteAction {
+    /// `GotoLocation`, `PickupObject`, ..., `NoOp`.
+    pub action: String,
+    /// Lower-case type arguments.
+    #[serde(default)]
+    pub args: Vec<String>,
+}
+
+/// `coordinateObjectId` / `coordinateReceptacleObjectId`: a type and its position as
+/// `[x, x, z, z, y, y]` in 0.25 m units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CoordinateId(pub String, pub Vec<f64>);
+
+impl CoordinateId {
+    /// The AI2-THOR type.
+    pub fn type_name(&self) -> &str {
+        &self.0
+    }
+
+    /// The position (x, y, z) in metres, when the coordinates are complete.
+    pub fn position(&self) -> Option<[f64; 3]> {
+        let c = &self.1;
+        if c.len() < 6 {
+            return None;
+        }
+        Some([
+            (c[0] + c[1]) / 8.0,
+            (c[4] + c[5]) / 8.0,
+            (c[2] + c[3]) / 8.0,
+        ])
+    }
+}
+
+/// A step's `planner_action`: the grounded ids the expert planner used.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct PlannerAction {
+    /// The planner's action name.
+    pub action: String,
+    /// The object (for Heat, Cool and Clean: the appliance).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub object_id: Option<String>,
+    /// The receptacle of a `PutObject`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub receptacle_object_id: Option<String>,
+    /// `loc|x|z|rotation|horizon` of a `GotoLocation`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub location: Option<String>,
+    /// The object's type and position.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coordinate_object_id: Option<CoordinateId>,
+    /// The receptacle's type and position (for pickups: where the object was).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coordinate_receptacle_object_id: Option<CoordinateId>,
+    /// The object cleaned by a `CleanObject`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clean_object_id: Option<String>,
+}
+
+/// One step of `plan.high_pddl`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HighPddl {
+    /// The high-level action.
+    pub discrete_action: DiscreteAction,
+    /// The step's index.
+    #[serde(default)]
+    pub high_idx: usize,
+    /// The grounded planner action.
+    pub planner_action: PlannerAction,
+}
+
+/// `plan`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanData {
+    /// The expert high-level plan.
+    pub high_pddl: Vec<HighPddl>,
+}
+
+/// A position or rotation `{x, y, z}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Vec3 {
+    /// x
+    pub x: f64,
+    /// y (up)
+    pub y: f64,
+    /// z
+    pub z: f64,
+}
+
+/// One entry of `scene.object_poses`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ObjectPose {
+    /// `Watch_6926efef`: the type, an underscore and a hash.
+    pub object_name: String,
+    /// Position in metres.
+    pub position: Vec3,
+    /// Rotation in degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<Vec3>,
+}
+
+impl ObjectPose {
+    /// The type part of the name (`Watch`), as spelled in the file.
+    pub fn type_name(&self) -> &str {
+        self.object_name
+            .split('_')
+            .next()
+            .unwrap_or(&self.object_name)
+    }
+}
+
+/// One entry of `scene.object_toggles`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ObjectToggle {
+    /// Whether objects of the type start switched on.
+    pub is_on: bool,
+    /// The type.
+    pub object_type: String,
+}
+
+/// `scene.init_action`: where the agent starts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct InitAction {
+    /// x in metres.
+    pub x: f64,
+    /// y in metres (camera height).
+    #[serde(default)]
+    pub y: f64,
+    /// z in metres.
+    pub z: f64,
+    /// Heading in degrees.
+    pub rotation: f64,
+    /// Camera pitch in degrees.
+    pub horizon: f64,
+}
+
+/// `scene`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SceneData {
+    /// `FloorPlan205`.
+    pub floor_plan: String,
+    /// 205.
+    pub scene_num: u32,
+    /// The agent's start.
+    pub init_action: InitAction,
+    /// The movable objects (a name at several positions is several instances).
+    pub object_poses: Vec<ObjectPose>,
+    /// Initial on/off state per type.
+    #[serde(default)]
+    pub object_toggles: Vec<ObjectToggle>,
+    /// Whether receptacles start dirty and empty.
+    #[serde(default)]
+    pub dirty_and_empty: bool,
+}
+
+/// One human annotation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Annotation {
+    /// The goal sentence.
+    pub task_desc: String,
+    /// One sentence per high-level step.
+    #[serde(default)]
+    pub high_descs: Vec<String>,
+}
+
+/// `turk_annotations`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct TurkAnnotations {
+    /// The annotations.
+    #[serde(default)]
+    pub anns: Vec<Annotation>,
+}
+
+/// One `traj_data.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Trajectory {
+    /// The task id.
+    #[serde(default)]
+    pub task_id: String,
+    /// The task type.
+    pub task_type: TaskType,
+    /// The task's type arguments.
+    pub pddl_params: PddlParams,
+    /// The expert plan.
+    pub plan: PlanData,
+    /// The scene.
+    pub scene: SceneData,
+    /// The human annotations.
+    #[serde(default)]
+    pub turk_annotations: TurkAnnotations,
+}
+
+/// One (goal sentence, expert plan) pair: a trajectory seen through one annotation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// The trajectory file.
+    pub file: PathBuf,
+    /// The annotation's index in the file.
+    pub annotation: usize,
+    /// The goal sentence.
+    pub goal: String,
+    /// The human step sentences.
+    pub step_descs: Vec<String>,
+    /// The expert subgoals, without the trailing `NoOp`.
+    pub subgoals: Vec<Subgoal>,
+    /// The task type.
+    pub task_type: TaskType,
+    /// The task's type arguments.
+    pub params: PddlParams,
+}
+
+/// A trajectory whose expert plan cannot be used, with the reason.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SampleIssue {
+    /// The trajectory file.
+    pub file: PathBuf,
+    /// The step's index.
+    pub step: usize,
+    /// What is wrong (`empty argument in CoolObject('')`).
+    pub reason: String,
+}
+
+impl std::fmt::Display for SampleIssue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: step {}: {}",
+            self.file.display(),
+            self.step,
+            self.reason
+        )
+    }
+}
+
+impl Trajectory {
+    /// Parses a `traj_data.json` text; `file` names it in errors.
+    pub fn from_json(text: &str, file: &Path) -> Result<Self, Error> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let field = e.path().to_string();
+            Error::Json {
+                file: file.to_path_buf(),
+                field,
+                message: e.into_inner().to_string(),
+            }
+        })
+    }
+
+    /// Reads and parses a `traj_data.json`.
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_json(&text, path)
+    }
+
+    /// The expert plan as subgoals, without a trailing `NoOp`. `file` names the
+    /// trajectory in the issue.
+    pub fn expert_subgoals(&self, file: &Path) -> Result<Vec<Subgoal>, SampleIssue> {
+        let steps = &self.plan.high_pddl;
+        let mut out = Vec::with_capacity(steps.len());
+        for (i, step) in steps.iter().enumerate() {
+            let da = &step.discrete_action;
+            if da.action == "NoOp" {
+                if i + 1 == steps.len() {
+                    break;
+                }
+                return Err(SampleIssue {
+                    file: file.to_path_buf(),
+                    step: i,
+                    reason: "NoOp before the last step".into(),
+                });
+            }
+            let issue = |reason: String| SampleIssue {
+                file: file.to_path_buf(),
+                step: i,
+                reason,
+            };
+            let action = SubgoalAction::from_name(&da.action)
+                .ok_or_else(|| issue(format!("unknown action {:?}", da.action)))?;
+            if da.args.len() != action.arity() {
+                return Err(issue(format!(
+                    "{} takes {} argument(s), found {}",
+                    action,
+                    action.arity(),
+                    da.args.len()
+                )));
+            }
+            if da.args.iter().any(|a| a.trim().is_empty()) {
+                return Err(issue(format!(
+                    "empty argument in {}({})",
+                    action,
+                    da.args
+                        .iter()
+                        .map(|a| format!("'{a}'"))
+                        .collect::<Vec<_>>()
+                        .join(",")
+                )));
+            }
+            let args: Vec<&str> = da.args.iter().map(|a| a.trim()).collect();
+            out.push(Subgoal::new(action, &args));
+        }
+        Ok(out)
+    }
+
+    /// One sample per annotation, or the reason the expert plan is unusable.
+    pub fn samples(&self, file: &Path) -> Result<Vec<Sample>, SampleIssue> {
+        let subgoals = self.expert_subgoals(file)?;
+        Ok(self
+            .turk_annotations
+            .anns
+            .iter()
+            .enumerate()
+            .map(|(i, a)| Sample {
+                file: file.to_path_buf(),
+                annotation: i,
+                goal: a.task_desc.trim().to_string(),
+                step_descs: a.high_descs.iter().map(|s| s.trim().to_string()).collect(),
+                subgoals: subgoals.clone(),
+                task_type: self.task_type,
+                params: self.pddl_params.clone(),
+            })
+            .collect())
+    }
+}
+
+/// The `traj_data.json` files of a split folder (`<split>/<task>/<trial>/traj_data.json`),
+/// sorted by path. `scene` keeps only task folders ending in `-<scene>` (ALFRED names
+/// them so), which lets a caller read one floor plan's files without parsing the rest.
+pub fn trajectory_files(split: &Path, scene: Option<u32>) -> Result<Vec<PathBuf>, Error> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| Error::Io { path, source }
+    };
+    let mut out = Vec::new();
+    let suffix = scene.map(|s| format!("-{s}"));
+    for task in std::fs::read_dir(split).map_err(io(split))? {
+        let task = task.map_err(io(split))?.path();
+        if !task.is_dir() {
+            continue;
+        }
+        if let Some(suffix) = &suffix {
+            let name = task.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            if !name.ends_with(suffix.as_str()) {
+                continue;
+            }
+        }
+        for trial in std::fs::read_dir(&task).map_err(io(&task))? {
+            let file = trial.map_err(io(&task))?.path().join("traj_data.json");
+            if file.is_file() {
+                out.push(file);
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// A split read from disk: the trajectories that parsed and the errors of those that did not.
+#[derive(Debug, Default)]
+pub struct Split {
+    /// Parsed trajectories with their files, sorted by path.
+    pub trajectories: Vec<(PathBuf, Trajectory)>,
+    /// Files that failed to parse.
+    pub errors: Vec<Error>,
+}
+
+impl Split {
+    /// Reads every trajectory of a split folder (see [`trajectory_files`]).
+    pub fn load(split: &Path, scene: Option<u32>) -> Result<Self, Error> {
+        let mut out = Split::default();
+        for file in trajectory_files(split, scene)? {
+            match Trajectory::load(&file) {
+                Ok(t) => out.trajectories.push((file, t)),
+                Err(e) => {
+                    log::warn!("{e}");
+                    out.errors.push(e)
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// All samples of the split, with the issues of unusable trajectories.
+    pub fn samples(&self) -> (Vec<Sample>, Vec<SampleIssue>) {
+        let mut samples = Vec::new();
+        let mut issues = Vec::new();
+        for (file, t) in &self.trajectories {
+            match t.samples(file) {
+                Ok(s) => samples.extend(s),
+                Err(i) => issues.push(i),
+            }
+        }
+        (samples, issues)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINI: &str = r#"{
+      "task_id": "t1", "task_type": "pick_and_place_simple", "images": [1, 2],
+      "pddl_params": {"object_target": "Apple", "parent_target": "Fridge",
+                      "toggle_target": "", "mrecep_target": "", "object_sliced": false},
+      "plan": {"low_actions": [], "high_pddl": [
+        {"discrete_action": {"action": "GotoLocation", "args": ["countertop"]}, "high_idx": 0,
+         "planner_action": {"action": "GotoLocation", "location": "loc|1|2|3|45"}},
+        {"discrete_action": {"action": "PickupObject", "args": ["apple"]}, "high_idx": 1,
+         "planner_action": {"action": "PickupObject", "objectId": "Apple|+00.25|+00.90|+00.50",
+           "coordinateReceptacleObjectId": ["CounterTop", [1.0, 1.0, 2.0, 2.0, 3.6, 3.6]]}},
+        {"discrete_action": {"action": "NoOp", "args": []}, "high_idx": 2,
+         "planner_action": {"action": "End", "value": 1}}]},
+      "scene": {"floor_plan": "FloorPlan1", "scene_num": 1,
+        "init_action": {"action": "TeleportFull", "x": 0.5, "y": 0.9, "z": 0.25, "rotation": 90, "horizon": 30},
+        "object_poses": [{"objectName": "Apple_1a2b", "position": {"x": 0.25, "y": 0.9, "z": 0.5},
+                          "rotation": {"x": 0, "y": 0, "z": 0}}],
+        "object_toggles": [], "dirty_and_empty": false, "random_seed": 7},
+      "turk_annotations": {"anns": [{"task_desc": "Chill an apple.", "high_descs": ["a", "b"]},
+                                    {"task_desc": " Cool the apple. ", "high_descs": ["c", "d"]}]}
+    }"#;
+
+    #[test]
+    fn reads_a_trajectory_and_ignores_extra_fields() {
+        let t = Trajectory::from_json(MINI, Path::new("mini.json")).unwrap();
+        assert_eq!(t.task_type, TaskType::PickAndPlaceSimple);
+        let c = t.plan.high_pddl[1]
+            .planner_action
+            .coordinate_receptacle_object_id
+            .clone()
+            .unwrap();
+        assert_eq!(c.type_name(), "CounterTop");
+        assert_eq!(c.position(), Some([0.25, 0.9, 0.5]));
+        let samples = t.samples(Path::new("mini.json")).unwrap();
+        assert_eq!(samples.len(), 2);
+        assert_eq!(samples[1].goal, "Cool the apple.");
+        assert_eq!(samples[0].subgoals.len(), 2, "the NoOp is dropped");
+        assert_eq!(samples[0].subgoals[1].to_string(), "PickupObject(apple)");
+    }
+
+    #[test]
+    fn missing_field_names_file_and_field() {
+        let text = MINI.replace("\"scene_num\": 1,", "");
+        let e = Trajectory::from_json(&text, Path::new("x/traj_data.json")).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("x/traj_data.json"), "{msg}");
+        assert!(msg.contains("scene"), "{msg}");
+        assert!(msg.contains("scene_num"), "{msg}");
+    }
+
+    #[test]
+    fn wrong_type_names_the_path() {
+        let text = MINI.replace("\"x\": 0.5", "\"x\": \"west\"");
+        let e = Trajectory::from_json(&text, Path::new("f.json")).unwrap_err();
+        assert!(e.to_string().contains("scene.init_action.x"), "{e}");
+    }
+
+    #[test]
+    fn empty_argument_is_an_issue_not_a_panic() {
+        let text = MINI.replace("[\"apple\"]", "[\"\"]");
+        let t = Trajectory::from_json(&text, Path::new("f.json")).unwrap();
+        let issue = t.samples(Path::new("f.json")).unwrap_err();
+        assert_eq!(issue.step, 1);
+        assert!(issue.reason.contains("empty argument"), "{issue}");
+    }
+
+    #[test]
+    fn unknown_action_is_an_issue() {
+        let text = MINI.replace("\"PickupObject\", \"args\"", "\"Juggle\", \"args\"");
+        let t = Trajectory::from_json(&text, Path::new("f.json")).unwrap();
+        let issue = t.samples(Path::new("f.json")).unwrap_err();
+        assert!(issue.reason.contains("Juggle"), "{issue}");
+    }
+}

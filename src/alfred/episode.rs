@@ -1,0 +1,606 @@
+//! An episode in an ALFRED world: the current state, subgoal -> PDDL goal compilation,
+//! chaining of the plans that reach each goal, instance bindings, and robot actions.
+//!
+//! Each of the eight high-level actions, with lower-case type arguments, becomes a
+//! ground PDDL goal that the agent reaches from the current state, on the cheapest
+//! matching instance (by grid distance from the agent):
+//!
+//! | subgoal | goal |
+//! |---|---|
+//! | `GotoLocation(t)` | `(atLocation agent1 L)`, L where an instance of t (receptacle or object) is |
+//! | `PickupObject(o)` | `(holds agent1 x)` |
+//! | `PutObject(o,r)` | `(inReceptacle x R)`, or `(inReceptacleObject x R)` when r is a bowl, plate... |
+//! | `Heat/Cool/CleanObject(o)` | `(isHot x)` / `(isCool x)` / `(isClean x)` |
+//! | `SliceObject(o)` | `(isSliced x)` |
+//! | `ToggleObject(o)` | `(isToggled x)` |
+//!
+//! Rules that keep chains right:
+//! - instances are bound along the chain: after a plan picks, places, heats... an
+//!   instance of a type, later subgoals naming the type mean that instance (the one
+//!   held, else the last one acted on); receptacles are bound the same way, so the two
+//!   objects of `pick_two_obj_and_place` land in the same receptacle;
+//! - a goal counts only if the agent's actions achieve it: instances for which it
+//!   already holds are not candidates (another apple already on the counter does not
+//!   satisfy `PutObject(apple,countertop)`), and `PickupObject` does not take back an
+//!   object the agent placed while another instance is available;
+//! - `GotoLocation(t)` may name an object (`desklamp`); given the next subgoal
+//!   ([`Episode::compile_in_context`]) it prefers a location where that subgoal's
+//!   object is.
+//!
+//! Plans are applied with the validator's semantics ([`crate::validate::World`]).
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use super::facts::{Fact, State};
+use super::problem::{domain, problem, task_goal};
+use super::world::{Ref, World, AGENT};
+use super::Error;
+use crate::pddl::ast::{Condition, Domain, PlanStep, Problem};
+use crate::subgoal::{Subgoal, SubgoalAction};
+use crate::validate;
+
+/// A compiled subgoal: the PDDL goal and the instances it was grounded on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Goal {
+    /// The subgoal.
+    pub subgoal: Subgoal,
+    /// The goal condition (ground).
+    pub condition: Condition,
+    /// The instance acted on (for `GotoLocation`: the instance gone to).
+    pub target: String,
+    /// `PutObject`: the receptacle (or receptacle object).
+    pub receptacle: Option<String>,
+}
+
+/// An agent pose for a robot: metres, degrees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// x in metres.
+    pub x: f64,
+    /// z in metres.
+    pub z: f64,
+    /// Heading in degrees (0 faces +z, 90 faces +x).
+    pub rotation: f64,
+    /// Camera pitch in degrees.
+    pub horizon: f64,
+}
+
+/// One step for a robot: the ALFRED action with AI2-THOR ids and a pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotAction {
+    /// `GotoLocation`, `PickupObject`, `PutObject`, `OpenObject`, `CloseObject`,
+    /// `HeatObject`, `CoolObject`, `CleanObject`, `SliceObject`, `ToggleObject`.
+    pub action: String,
+    /// The object acted on (held for Put/Heat/Cool/Clean; sliced for Slice).
+    pub object_id: Option<String>,
+    /// The receptacle or appliance (the knife for `SliceObject`).
+    pub receptacle_id: Option<String>,
+    /// Where the agent stands for the step.
+    pub pose: Option<Pose>,
+}
+
+/// An ALFRED world in progress.
+#[derive(Debug, Clone)]
+pub struct Episode {
+    world: World,
+    domain: Domain,
+    exec: validate::World,
+    state: validate::State,
+    facts: State,
+    task_goal: Condition,
+    bindings: BTreeMap<String, String>,
+    placed: BTreeSet<String>,
+    steps: Vec<PlanStep>,
+}
+
+impl Episode {
+    /// An episode at the world's initial state.
+    pub fn new(world: World) -> Result<Self, Error> {
+        let domain = domain()?;
+        let task_goal = task_goal(&world);
+        let init = world.initial_state();
+        let p = problem(&world, &init, task_goal.clone(), "episode");
+        let exec = validate::World::new(&domain, &p).map_err(|e| Error::Domain(e.to_string()))?;
+        let state = exec.initial_state().clone();
+        Ok(Episode {
+            world,
+            domain,
+            exec,
+            state,
+            facts: init,
+            task_goal,
+            bindings: BTreeMap::new(),
+            placed: BTreeSet::new(),
+            steps: Vec::new(),
+        })
+    }
+
+    /// The world.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The household domain.
+    pub fn domain(&self) -> &Domain {
+        &self.domain
+    }
+
+    /// The current state's facts.
+    pub fn state(&self) -> &State {
+        &self.facts
+    }
+
+    /// The current state in the validator's form.
+    pub fn exec_state(&self) -> &validate::State {
+        &self.state
+    }
+
+    /// The validator's compiled world (to check conditions).
+    pub fn exec(&self) -> &validate::World {
+        &self.exec
+    }
+
+    /// Every step applied so far.
+    pub fn steps(&self) -> &[PlanStep] {
+        &self.steps
+    }
+
+    /// Current bindings: lower-case type -> instance name.
+    pub fn bindings(&self) -> &BTreeMap<String, String> {
+        &self.bindings
+    }
+
+    /// The task goal.
+    pub fn task_goal(&self) -> &Condition {
+        &self.task_goal
+    }
+
+    /// The problem of reaching the task goal from the current state.
+    pub fn task_problem(&self) -> Problem {
+        problem(&self.world, &self.facts, self.task_goal.clone(), "task")
+    }
+
+    /// Whether the task goal holds now.
+    pub fn task_goal_reached(&self) -> bool {
+        self.exec.check(&self.state, &self.task_goal).unwrap_or(false)
+    }
+
+    /// Whether a compiled goal holds now.
+    pub fn reached(&self, goal: &Goal) -> bool {
+        self.exec.check(&self.state, &goal.condition).unwrap_or(false)
+    }
+
+    /// The problem of reaching `goal` from the current state.
+    pub fn problem(&self, goal: &Goal) -> Problem {
+        let name = format!(
+            "{}_{}",
+            goal.subgoal.action.as_str().to_ascii_lowercase(),
+            self.steps.len()
+        );
+        problem(&self.world, &self.facts, goal.condition.clone(), &name)
+    }
+
+    /// Applies a plan from the current state; the state, bindings and history advance
+    /// only when every step applies. Returns whether `goal` (if given) holds afterwards.
+    pub fn advance(&mut self, steps: &[PlanStep], goal: Option<&Goal>) -> Result<bool, Error> {
+        let mut state = self.state.clone();
+        for (i, step) in steps.iter().enumerate() {
+            state = self.exec.apply(&state, step).map_err(|e| Error::Plan {
+                step: i,
+                action: step.to_string(),
+                message: e.to_string(),
+            })?;
+        }
+        self.state = state;
+        self.facts = self
+            .state
+            .facts()
+            .filter_map(|f| Fact::from_atom(&self.exec.to_atom(f)))
+            .collect();
+        for step in steps {
+            self.note(step);
+        }
+        self.steps.extend(steps.iter().cloned());
+        if let Some(goal) = goal {
+            self.bind(&goal.target);
+            if let Some(r) = &goal.receptacle {
+                self.bind(r);
+            }
+            return Ok(self.reached(goal));
+        }
+        Ok(true)
+    }
+
+    fn type_of(&self, name: &str) -> Option<String> {
+        match self.world.lookup(name)? {
+            Ref::Receptacle(i) => Some(self.world.receptacles[i].type_name.to_ascii_lowercase()),
+            Ref::Object(i) => Some(self.world.objects[i].type_name.to_ascii_lowercase()),
+            Ref::Location(_) => None,
+        }
+    }
+
+    fn bind(&mut self, name: &str) {
+        if let Some(t) = self.type_of(name) {
+            self.bindings.insert(t, name.to_ascii_lowercase());
+        }
+    }
+
+    /// Updates bindings and the placed set from one applied step.
+    fn note(&mut self, step: &PlanStep) {
+        let a: Vec<String> = step.args.iter().map(|n| n.as_str().to_string()).collect();
+        match step.action.as_str() {
+            "pickupobjectinreceptacle1" | "pickupobjectnoreceptacle" if a.len() >= 3 => {
+                self.placed.remove(&a[2]);
+                self.bind(&a[2]);
+            }
+            "putobjectinreceptacle1" | "putreceptacleobjectinreceptacle1" if a.len() >= 5 => {
+                self.placed.insert(a[3].clone());
+                self.bind(&a[3]);
+                self.bind(&a[4]);
+            }
+            "putobjectinreceptacleobject1" if a.len() >= 5 => {
+                self.placed.insert(a[3].clone());
+                self.bind(&a[3]);
+                self.bind(&a[4]);
+            }
+            "cleanobject" | "heatobject" | "coolobject" if a.len() >= 4 => {
+                self.bind(&a[2]);
+                self.bind(&a[3]);
+            }
+            "sliceobject" if a.len() >= 4 => {
+                self.bind(&a[2]);
+                self.bind(&a[3]);
+            }
+            "toggleobject" if a.len() >= 3 => self.bind(&a[2]),
+            _ => {}
+        }
+    }
+
+    // ----- queries on the current state ------------------------------------------
+
+    fn agent_location(&self) -> Option<usize> {
+        self.facts
+            .with("atLocation")
+            .find(|f| f.args.first().map(String::as_str) == Some(AGENT))
+            .and_then(|f| match self.world.lookup(f.args.get(1)?) {
+                Some(Ref::Location(l)) => Some(l),
+                _ => None,
+            })
+    }
+
+    fn held(&self) -> Vec<String> {
+        self.facts
+            .with("holds")
+            .filter_map(|f| f.args.get(1).cloned())
+            .collect()
+    }
+
+    /// The location of an instance now (`None` for a held object).
+    fn location_of(&self, name: &str) -> Option<usize> {
+        match self.world.lookup(name)? {
+            Ref::Receptacle(i) => Some(self.world.receptacles[i].location),
+            Ref::Object(_) => self
+                .facts
+                .with("objectAtLocation")
+                .find(|f| f.args.first().map(String::as_str) == Some(name))
+                .and_then(|f| match self.world.lookup(f.args.get(1)?) {
+                    Some(Ref::Location(l)) => Some(l),
+                    _ => None,
+                }),
+            Ref::Location(l) => Some(l),
+        }
+    }
+
+    /// Grid steps from the agent to an instance (0 when held).
+    fn cost_to(&self, name: &str) -> u64 {
+        if self.held().iter().any(|h| h == name) {
+            return 0;
+        }
+        match (self.agent_location(), self.location_of(name)) {
+            (Some(a), Some(b)) => self.world.distances[a][b] as u64,
+            _ => u64::MAX / 2,
+        }
+    }
+
+    fn flag(&self, predicate: &str, name: &str) -> bool {
+        self.facts.holds(predicate, &[name])
+    }
+
+    /// The canonical type for a lower-case argument, if any instance has it.
+    fn resolve(&self, subgoal: &Subgoal, arg: &str) -> Result<String, Error> {
+        let names = self.world.type_names();
+        let key = arg.to_ascii_lowercase();
+        if let Some(t) = names.get(&key) {
+            return Ok(t.clone());
+        }
+        if let Some(t) = key.strip_suffix("sliced").and_then(|b| names.get(b)) {
+            return Ok(t.clone());
+        }
+        Err(Error::TypeAbsent {
+            subgoal: subgoal.to_string(),
+            type_name: arg.to_string(),
+            what: "instance".into(),
+        })
+    }
+
+    fn objects_of(&self, type_name: &str) -> impl Iterator<Item = &str> + '_ {
+        let t = type_name.to_string();
+        self.world
+            .objects
+            .iter()
+            .filter(move |o| o.type_name.eq_ignore_ascii_case(&t))
+            .map(|o| o.name.as_str())
+    }
+
+    fn receptacles_of(&self, type_name: &str) -> impl Iterator<Item = &str> + '_ {
+        let t = type_name.to_string();
+        self.world
+            .receptacles
+            .iter()
+            .filter(move |r| r.type_name.eq_ignore_ascii_case(&t))
+            .map(|r| r.name.as_str())
+    }
+
+    /// The bound instance among `candidates`, else the cheapest (ties by name).
+    fn choose(&self, type_name: &str, candidates: &[String]) -> Option<String> {
+        if let Some(b) = self.bindings.get(&type_name.to_ascii_lowercase()) {
+            if candidates.iter().any(|c| c == b) {
+                return Some(b.clone());
+            }
+        }
+        candidates
+            .iter()
+            .min_by_key(|c| (self.cost_to(c), (*c).clone()))
+            .cloned()
+    }
+
+    /// Keeps the instances the agent did not place, unless that leaves none.
+    fn prefer_unplaced(&self, mut c: Vec<String>) -> Vec<String> {
+        if c.iter().any(|x| !self.placed.contains(x)) {
+            c.retain(|x| !self.placed.contains(x));
+        }
+        c
+    }
+
+    /// The instance of type `t` a subgoal about an object means: the held one, else the
+    /// bound one, else the cheapest not yet `done`.
+    fn subject(
+        &self,
+        subgoal: &Subgoal,
+        t: &str,
+        what: &str,
+        ok: impl Fn(&str) -> bool,
+        done: impl Fn(&str) -> bool,
+    ) -> Result<String, Error> {
+        let all: Vec<String> = self
+            .objects_of(t)
+            .filter(|o| ok(o))
+            .map(str::to_string)
+            .collect();
+        let held = self.held();
+        if let Some(h) = held.iter().find(|h| all.contains(h)) {
+            return Ok(h.clone());
+        }
+        let open: Vec<String> = all.iter().filter(|o| !done(o)).cloned().collect();
+        let candidates = if open.is_empty() { all } else { open };
+        self.choose(t, &self.prefer_unplaced(candidates))
+            .ok_or_else(|| Error::TypeAbsent {
+                subgoal: subgoal.to_string(),
+                type_name: t.to_ascii_lowercase(),
+                what: what.into(),
+            })
+    }
+
+    /// Compiles a subgoal into a goal from the current state.
+    pub fn compile(&self, subgoal: &Subgoal) -> Result<Goal, Error> {
+        self.compile_in_context(subgoal, None)
+    }
+
+    /// Compiles a subgoal, knowing the next one (lets `GotoLocation` go where the next
+    /// subgoal's object is).
+    pub fn compile_in_context(
+        &self,
+        subgoal: &Subgoal,
+        next: Option<&Subgoal>,
+    ) -> Result<Goal, Error> {
+        let action = subgoal.action;
+        if subgoal.args.len() != action.arity() {
+            return Err(Error::WrongArity {
+                action: action.to_string(),
+                expected: action.arity(),
+                found: subgoal.args.len(),
+            });
+        }
+        let t = self.resolve(subgoal, &subgoal.args[0])?;
+        let goal = |condition: Fact, target: String, receptacle: Option<String>| Goal {
+            subgoal: subgoal.clone(),
+            condition: Condition::Atom(condition.to_atom()),
+            target,
+            receptacle,
+        };
+        let movable = |o: &str| {
+            matches!(self.world.lookup(o), Some(Ref::Object(i)) if self.world.objects[i].movable)
+        };
+        match action {
+            SubgoalAction::GotoLocation => {
+                let held = self.held();
+                let mut here: Vec<(String, usize)> = self
+                    .receptacles_of(&t)
+                    .chain(self.objects_of(&t))
+                    .filter(|n| !held.iter().any(|h| h == n))
+                    .filter_map(|n| Some((n.to_string(), self.location_of(n)?)))
+                    .collect();
+                if here.is_empty() {
+                    return Err(Error::TypeAbsent {
+                        subgoal: subgoal.to_string(),
+                        type_name: subgoal.args[0].clone(),
+                        what: "reachable instance".into(),
+                    });
+                }
+                if let Some(wanted) = next.and_then(|n| self.next_objects(n)) {
+                    let spots: BTreeSet<usize> =
+                        wanted.iter().filter_map(|w| self.location_of(w)).collect();
+                    if here.iter().any(|(_, l)| spots.contains(l)) {
+                        here.retain(|(_, l)| spots.contains(l));
+                    }
+                }
+                let names: Vec<String> = here.iter().map(|(n, _)| n.clone()).collect();
+                let target = self.choose(&t, &names).unwrap_or_else(|| names[0].clone());
+                let loc = here
+                    .iter()
+                    .find(|(n, _)| *n == target)
+                    .map(|(_, l)| *l)
+                    .unwrap_or(here[0].1);
+                Ok(goal(
+                    Fact::new("atLocation", [AGENT, &self.world.location_name(loc)]),
+                    target,
+                    None,
+                ))
+            }
+            SubgoalAction::PickupObject => {
+                let x = self.subject(subgoal, &t, "movable object", movable, |_| false)?;
+                Ok(goal(Fact::new("holds", [AGENT, &x]), x, None))
+            }
+            SubgoalAction::PutObject => {
+                let rt = self.resolve(subgoal, &subgoal.args[1])?;
+                let x = self.subject(subgoal, &t, "movable object", movable, |_| false)?;
+                let recs: Vec<String> = self
+                    .receptacles_of(&rt)
+                    .filter(|r| !self.facts.holds("inReceptacle", &[&x, r]))
+                    .map(str::to_string)
+                    .collect();
+                if !recs.is_empty() {
+                    let r = self.choose(&rt, &recs).unwrap_or_else(|| recs[0].clone());
+                    return Ok(goal(Fact::new("inReceptacle", [&x, &r]), x, Some(r)));
+                }
+                let held = self.held();
+                let outers: Vec<String> = self
+                    .objects_of(&rt)
+                    .filter(|m| *m != x && !held.iter().any(|h| h == m))
+                    .filter(|m| self.flag("isReceptacleObject", m))
+                    .filter(|m| !self.facts.holds("inReceptacleObject", &[&x, m]))
+                    .map(str::to_string)
+                    .collect();
+                let m = self.choose(&rt, &outers).ok_or_else(|| Error::TypeAbsent {
+                    subgoal: subgoal.to_string(),
+                    type_name: subgoal.args[1].clone(),
+                    what: "receptacle".into(),
+                })?;
+                Ok(goal(Fact::new("inReceptacleObject", [&x, &m]), x, Some(m)))
+            }
+            SubgoalAction::HeatObject | SubgoalAction::CoolObject | SubgoalAction::CleanObject => {
+                let p = match action {
+                    SubgoalAction::HeatObject => "isHot",
+                    SubgoalAction::CoolObject => "isCool",
+                    _ => "isClean",
+                };
+                let x = self.subject(subgoal, &t, "movable object", movable, |o| {
+                    self.flag(p, o)
+                })?;
+                Ok(goal(Fact::new(p, [&x]), x, None))
+            }
+            SubgoalAction::SliceObject => {
+                let x = self.subject(
+                    subgoal,
+                    &t,
+                    "sliceable object",
+                    |o| self.flag("sliceable", o),
+                    |o| self.flag("isSliced", o),
+                )?;
+                Ok(goal(Fact::new("isSliced", [&x]), x, None))
+            }
+            SubgoalAction::ToggleObject => {
+                let x = self.subject(
+                    subgoal,
+                    &t,
+                    "toggleable object",
+                    |o| self.flag("toggleable", o),
+                    |o| self.flag("isToggled", o),
+                )?;
+                Ok(goal(Fact::new("isToggled", [&x]), x, None))
+            }
+        }
+    }
+
+    /// The instances the next subgoal would act on at the place gone to.
+    fn next_objects(&self, next: &Subgoal) -> Option<Vec<String>> {
+        let t = self.resolve(next, next.args.first()?).ok()?;
+        let list: Vec<String> = match next.action {
+            SubgoalAction::PickupObject | SubgoalAction::SliceObject | SubgoalAction::ToggleObject => {
+                let held = self.held();
+                let all: Vec<String> = self
+                    .objects_of(&t)
+                    .filter(|o| !held.iter().any(|h| h == o))
+                    .map(str::to_string)
+                    .collect();
+                let all = self.prefer_unplaced(all);
+                match self.bindings.get(&t.to_ascii_lowercase()) {
+                    Some(b) if all.contains(b) => vec![b.clone()],
+                    _ => all,
+                }
+            }
+            _ => return None,
+        };
+        (!list.is_empty()).then_some(list)
+    }
+
+    /// A ground plan as robot actions: ALFRED action names, AI2-THOR ids, poses.
+    pub fn robot_actions(&self, steps: &[PlanStep]) -> Vec<RobotAction> {
+        let id = |n: &crate::pddl::ast::Name| -> Option<String> {
+            match self.world.lookup(n.as_str())? {
+                Ref::Receptacle(i) => Some(self.world.receptacles[i].id.clone()),
+                Ref::Object(i) => Some(self.world.objects[i].id.clone()),
+                Ref::Location(_) => None,
+            }
+        };
+        let pose = |n: &crate::pddl::ast::Name| -> Option<Pose> {
+            match self.world.lookup(n.as_str())? {
+                Ref::Location(l) => {
+                    let g = self.world.locations[l];
+                    let (x, z) = g.metres();
+                    Some(Pose {
+                        x,
+                        z,
+                        rotation: g.rotation_deg(),
+                        horizon: g.horizon as f64,
+                    })
+                }
+                _ => None,
+            }
+        };
+        steps
+            .iter()
+            .map(|s| {
+                let a = &s.args;
+                let arg = |i: usize| a.get(i);
+                let (name, object, receptacle, at) = match s.action.as_str() {
+                    "gotolocation" => ("GotoLocation", None, None, arg(2)),
+                    "openobject" => ("OpenObject", None, arg(2), arg(1)),
+                    "closeobject" => ("CloseObject", None, arg(2), arg(1)),
+                    "pickupobjectinreceptacle1" => ("PickupObject", arg(2), arg(3), arg(1)),
+                    "pickupobjectnoreceptacle" => ("PickupObject", arg(2), None, arg(1)),
+                    "putobjectinreceptacle1" | "putreceptacleobjectinreceptacle1" => {
+                        ("PutObject", arg(3), arg(4), arg(1))
+                    }
+                    "putobjectinreceptacleobject1" => ("PutObject", arg(3), arg(4), arg(1)),
+                    "cleanobject" => ("CleanObject", arg(3), arg(2), arg(1)),
+                    "heatobject" => ("HeatObject", arg(3), arg(2), arg(1)),
+                    "coolobject" => ("CoolObject", arg(3), arg(2), arg(1)),
+                    "sliceobject" => ("SliceObject", arg(2), arg(3), arg(1)),
+                    "toggleobject" => ("ToggleObject", arg(2), None, arg(1)),
+                    _ => ("", None, None, None),
+                };
+                RobotAction {
+                    action: if name.is_empty() {
+                        s.action.original().to_string()
+                    } else {
+                        name.to_string()
+                    },
+                    object_id: object.and_then(id),
+                    receptacle_id: receptacle.and_then(id),
+                    pose: at.and_then(pose),
+                }
+            })
+            .collect()
+    }
+}
