@@ -16,6 +16,9 @@ pub enum Error {
     /// A solver.
     #[error(transparent)]
     Solver(#[from] crate::solver::Error),
+    /// Scenes and the knowledge table.
+    #[error(transparent)]
+    Scene(#[from] crate::scene::Error),
     /// Graph2NL.
     #[error(transparent)]
     Graph2nl(#[from] crate::graph2nl::Error),

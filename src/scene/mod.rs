@@ -2,7 +2,12 @@
 //! scene graph over them (petgraph), and the AI2-THOR knowledge table.
 //!
 //! A [`Scene`] is the plain data (it is also the documented scene JSON); the scene
-//! graph is built from it.
+//! graph is built from it. [`knowledge`] holds the AI2-THOR object types.
+
+mod csv;
+pub mod knowledge;
+
+pub use knowledge::Knowledge;
 
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
@@ -50,4 +55,38 @@ pub struct Scene {
     pub agent: Agent,
     /// The instances.
     pub nodes: Vec<SceneNode>,
+}
+
+/// Errors of this module.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A file could not be read.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A CSV table is malformed.
+    #[error("{file}:{line}:{column}: {message}")]
+    Csv {
+        /// The file (or `builtin`).
+        file: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A CSV table lacks a needed column.
+    #[error("{file}: missing column `{column}`")]
+    MissingColumn {
+        /// The file.
+        file: String,
+        /// The column's header.
+        column: String,
+    },
 }
