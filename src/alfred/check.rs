@@ -31,6 +31,8 @@ pub struct CheckOptions {
     pub budget: Budget,
     /// How many example files to keep per failure cause.
     pub examples: usize,
+    /// Only convert and measure placement; solve nothing.
+    pub skip_solve: bool,
 }
 
 /// Failures of one cause.
@@ -115,6 +117,7 @@ pub fn check_trajectory(
     trajectory: &Trajectory,
     solver: &dyn SymbolicSolver,
     budget: &Budget,
+    skip_solve: bool,
 ) -> TrajectoryCheck {
     let mut out = TrajectoryCheck::default();
     let world = match lib.world_of(file, trajectory) {
@@ -135,6 +138,20 @@ pub fn check_trajectory(
         }
     };
 
+    let subgoals = match trajectory.expert_subgoals(file) {
+        Ok(s) => {
+            out.samples = trajectory.turk_annotations.anns.len();
+            Some(s)
+        }
+        Err(issue) => {
+            out.failures
+                .push(("expert plan: unusable".into(), issue.reason.clone()));
+            None
+        }
+    };
+    if skip_solve {
+        return out;
+    }
     let problem = task_problem(episode.world(), episode.state());
     match solve(solver, &episode, &problem, budget, &mut out.solves) {
         Ok(Outcome::Solved(plan)) => {
@@ -155,16 +172,8 @@ pub fn check_trajectory(
         Err(e) => out.failures.push(("task goal: solver error".into(), e)),
     }
 
-    let subgoals = match trajectory.expert_subgoals(file) {
-        Ok(s) => {
-            out.samples = trajectory.turk_annotations.anns.len();
-            s
-        }
-        Err(issue) => {
-            out.failures
-                .push(("expert plan: unusable".into(), issue.reason.clone()));
-            return out;
-        }
+    let Some(subgoals) = subgoals else {
+        return out;
     };
     for (i, sg) in subgoals.iter().enumerate() {
         let goal = match episode.compile_in_context(sg, subgoals.get(i + 1)) {
@@ -258,7 +267,7 @@ pub fn check_split(
         ..CheckReport::default()
     };
     let examples = options.examples.max(1);
-    let mut add = |report: &mut CheckReport, cause: String, file: &Path, detail: &str| {
+    let add = |report: &mut CheckReport, cause: String, file: &Path, detail: &str| {
         let g = report.failures.entry(cause).or_default();
         g.count += 1;
         if g.examples.len() < examples {
@@ -281,7 +290,7 @@ pub fn check_split(
                 continue;
             }
         };
-        let c = check_trajectory(&mut lib, file, &t, solver, &options.budget);
+        let c = check_trajectory(&mut lib, file, &t, solver, &options.budget, options.skip_solve);
         report.converted += c.converted as usize;
         report.solvable += c.solvable as usize;
         report.expert_valid += c.expert_valid as usize;

@@ -96,6 +96,35 @@ pub struct DiscreteAction {
     pub args: Vec<String>,
 }
 
+impl DiscreteAction {
+    /// The typed subgoal: an unknown action, a wrong number of arguments or an empty
+    /// argument is an error (`NoOp` is an unknown action here).
+    pub fn to_subgoal(&self) -> Result<Subgoal, Error> {
+        let action = SubgoalAction::from_name(&self.action)
+            .ok_or_else(|| Error::UnknownAction(self.action.clone()))?;
+        if self.args.len() != action.arity() {
+            return Err(Error::WrongArity {
+                action: action.to_string(),
+                expected: action.arity(),
+                found: self.args.len(),
+            });
+        }
+        if self.args.iter().any(|a| a.trim().is_empty()) {
+            return Err(Error::Subgoal(format!(
+                "empty argument in {}({})",
+                action,
+                self.args
+                    .iter()
+                    .map(|a| format!("'{a}'"))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            )));
+        }
+        let args: Vec<&str> = self.args.iter().map(|a| a.trim()).collect();
+        Ok(Subgoal::new(action, &args))
+    }
+}
+
 /// `coordinateObjectId` / `coordinateReceptacleObjectId`: a type and its position as
 /// `[x, x, z, z, y, y]` in 0.25 m units.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -364,34 +393,15 @@ impl Trajectory {
                     reason: "NoOp before the last step".into(),
                 });
             }
-            let issue = |reason: String| SampleIssue {
+            let subgoal = da.to_subgoal().map_err(|e| SampleIssue {
                 file: file.to_path_buf(),
                 step: i,
-                reason,
-            };
-            let action = SubgoalAction::from_name(&da.action)
-                .ok_or_else(|| issue(format!("unknown action {:?}", da.action)))?;
-            if da.args.len() != action.arity() {
-                return Err(issue(format!(
-                    "{} takes {} argument(s), found {}",
-                    action,
-                    action.arity(),
-                    da.args.len()
-                )));
-            }
-            if da.args.iter().any(|a| a.trim().is_empty()) {
-                return Err(issue(format!(
-                    "empty argument in {}({})",
-                    action,
-                    da.args
-                        .iter()
-                        .map(|a| format!("'{a}'"))
-                        .collect::<Vec<_>>()
-                        .join(",")
-                )));
-            }
-            let args: Vec<&str> = da.args.iter().map(|a| a.trim()).collect();
-            out.push(Subgoal::new(action, &args));
+                reason: match e {
+                    Error::Subgoal(m) => m,
+                    other => other.to_string(),
+                },
+            })?;
+            out.push(subgoal);
         }
         Ok(out)
     }

@@ -31,13 +31,15 @@
 //! ```
 
 pub mod dataset;
-// pub mod episode;
+pub mod check;
+pub mod episode;
 pub mod facts;
 pub mod floorplan;
 pub mod ids;
 pub mod layout;
 pub mod library;
 pub mod npy;
+pub mod oracle;
 pub mod problem;
 pub mod types;
 pub mod world;
@@ -45,7 +47,7 @@ pub mod world;
 use std::path::PathBuf;
 
 pub use dataset::{Sample, SampleIssue, Split, TaskType, Trajectory};
-// pub use episode::{Episode, Goal, RobotAction};
+pub use episode::{Episode, Goal, RobotAction};
 pub use facts::{Fact, State};
 pub use floorplan::{FloorPlanIndex, FloorPlanMap};
 pub use layout::Layout;

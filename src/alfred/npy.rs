@@ -48,7 +48,10 @@ pub fn read_f64(bytes: &[u8]) -> Result<NpyArray, String> {
         .ok_or("truncated header")
         .and_then(|h| std::str::from_utf8(h).map_err(|_| "header is not text"))?;
     let descr = dict_value(header, "descr").ok_or("header has no 'descr'")?;
-    let descr = descr.trim_matches(|c| c == '\'' || c == '"');
+    let descr = descr
+        .strip_prefix(['\'', '"'])
+        .and_then(|d| d.split(['\'', '"']).next())
+        .ok_or("malformed 'descr'")?;
     let big_endian = match descr {
         "<f8" | "=f8" | "|f8" => false,
         ">f8" => true,

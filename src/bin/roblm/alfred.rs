@@ -1,13 +1,194 @@
-//! `roblm alfred`.
+//! `roblm alfred`: convert a trajectory to a PDDL problem, check a split.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use clap::Subcommand;
+
+use roblm::alfred::check::{check_split, CheckOptions};
+use roblm::alfred::problem::task_problem;
+use roblm::alfred::Library;
+use roblm::search::Budget;
 
 use crate::exit;
 
 /// ALFRED dataset tools.
 #[derive(Debug, clap::Args)]
-pub struct AlfredArgs {}
+pub struct AlfredArgs {
+    #[command(subcommand)]
+    command: AlfredCommand,
+}
+
+#[derive(Debug, Subcommand)]
+enum AlfredCommand {
+    /// Write a trajectory's initial state and task goal as a PDDL problem of the
+    /// household domain. The floor-plan map comes from `train` beside the trajectory's
+    /// split folder and from that split, never from the trajectory's own plan.
+    Convert {
+        /// A `traj_data.json` inside `<split>/<task>/<trial>/`.
+        traj_data_json: PathBuf,
+        /// The folder of `FloorPlan<N>-layout.npy`, `-openable.json`, `-objects.json`.
+        #[arg(long)]
+        layouts: PathBuf,
+        /// Write the problem here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Also write the household domain here.
+        #[arg(long)]
+        domain_out: Option<PathBuf>,
+    },
+    /// Check a split: conversion, task goals solvable by the native solver, expert
+    /// subgoal chains reaching the task goal, placement agreement; failures by cause.
+    Check {
+        /// The split folder (`json_2.1.0/valid_seen`).
+        #[arg(long)]
+        split: PathBuf,
+        /// The layouts folder.
+        #[arg(long)]
+        layouts: PathBuf,
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Check only the first N trajectories (by path).
+        #[arg(long)]
+        limit: Option<usize>,
+        /// Seconds allowed for each solve.
+        #[arg(long, default_value_t = 10.0)]
+        time_limit: f64,
+        /// Example files kept per failure cause.
+        #[arg(long, default_value_t = 3)]
+        examples: usize,
+        /// Only convert and measure placement agreement; solve nothing.
+        #[arg(long)]
+        skip_solve: bool,
+    },
+}
 
 /// Runs `alfred`.
-pub fn run(_args: AlfredArgs) -> u8 {
-    eprintln!("error: alfred is not available in this build");
-    exit::UNSUPPORTED
+pub fn run(args: AlfredArgs) -> u8 {
+    match args.command {
+        AlfredCommand::Convert {
+            traj_data_json,
+            layouts,
+            out,
+            domain_out,
+        } => convert(traj_data_json, layouts, out, domain_out),
+        AlfredCommand::Check {
+            split,
+            layouts,
+            json,
+            limit,
+            time_limit,
+            examples,
+            skip_solve,
+        } => check(split, layouts, json, limit, time_limit, examples, skip_solve),
+    }
+}
+
+fn write(path: &PathBuf, text: &str) -> Result<(), String> {
+    // Write beside, then rename: nothing half-written on failure.
+    let tmp = path.with_extension("tmp~");
+    std::fs::write(&tmp, text)
+        .and_then(|_| std::fs::rename(&tmp, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            format!("{}: {e}", path.display())
+        })
+}
+
+fn convert(
+    file: PathBuf,
+    layouts: PathBuf,
+    out: Option<PathBuf>,
+    domain_out: Option<PathBuf>,
+) -> u8 {
+    let mut lib = Library::new(&layouts);
+    let world = match lib.world(&file) {
+        Ok(w) => w,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return exit::BAD_INPUT;
+        }
+    };
+    let problem = task_problem(&world, &world.initial_state());
+    let text = roblm::pddl::write_problem(&problem);
+    if let Some(d) = domain_out {
+        if let Err(e) = write(&d, roblm::alfred::domain_text()) {
+            eprintln!("error: {e}");
+            return exit::BAD_INPUT;
+        }
+    }
+    match out {
+        Some(path) => {
+            if let Err(e) = write(&path, &text) {
+                eprintln!("error: {e}");
+                return exit::BAD_INPUT;
+            }
+            eprintln!(
+                "{}: {} locations, {} receptacles, {} objects",
+                path.display(),
+                world.locations.len(),
+                world.receptacles.len(),
+                world.objects.len()
+            );
+        }
+        None => print!("{text}"),
+    }
+    exit::SUCCESS
+}
+
+fn check(
+    split: PathBuf,
+    layouts: PathBuf,
+    json: bool,
+    limit: Option<usize>,
+    time_limit: f64,
+    examples: usize,
+    skip_solve: bool,
+) -> u8 {
+    if !split.is_dir() {
+        eprintln!("error: {}: not a split folder", split.display());
+        return exit::BAD_INPUT;
+    }
+    if !(time_limit > 0.0) {
+        eprintln!("error: --time-limit must be positive");
+        return exit::BAD_INPUT;
+    }
+    let solver = roblm::alfred::oracle::HouseholdSearch;
+    let options = CheckOptions {
+        limit,
+        budget: Budget::unlimited().with_time(Duration::from_secs_f64(time_limit)),
+        examples,
+        skip_solve,
+    };
+    let mut last = std::time::Instant::now();
+    let result = check_split(&split, &layouts, &solver, &options, |done, total| {
+        if last.elapsed().as_secs_f64() >= 2.0 || done == total {
+            eprint!("\r{done}/{total} trajectories");
+            if done == total {
+                eprintln!();
+            }
+            last = std::time::Instant::now();
+        }
+    });
+    match result {
+        Ok(report) => {
+            if json {
+                match serde_json::to_string_pretty(&report) {
+                    Ok(s) => println!("{s}"),
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return exit::BAD_INPUT;
+                    }
+                }
+            } else {
+                print!("{report}");
+            }
+            exit::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            exit::BAD_INPUT
+        }
+    }
 }
