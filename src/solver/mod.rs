@@ -1,6 +1,10 @@
 //! The [`SymbolicSolver`] trait and its implementations: the native search and the
 //! Fast Downward adapter.
 
+pub mod fast_downward;
+
+pub use fast_downward::FastDownward;
+
 use crate::pddl::{Domain, Problem};
 use crate::search::{Budget, SolveReport};
 
@@ -18,6 +22,9 @@ pub enum Error {
     /// An external program is missing, crashed or misbehaved.
     #[error("external planner failed: {0}")]
     External(String),
+    /// The Fast Downward adapter: the planner is missing, reported an error or crashed.
+    #[error(transparent)]
+    FastDownward(fast_downward::FdError),
 }
 
 /// A planner that solves a PDDL task within a budget.
