@@ -1,74 +1,71 @@
 //! PDDL front end: text to typed AST and back.
 //!
-//! Owns the lexer and parser (nom), the AST ([`ast`]), semantic checks, the writer,
-//! and the parse errors, which name the file, line and column.
+//! Owns the lexer ([`lexer`], nom), the parser (domains, problems, plans), the AST
+//! ([`ast`]), the semantic checks ([`check`]), the writer, and the errors ([`Error`]),
+//! which name the file, line and column and print the offending line.
 //!
-//! Entry points: [`parse_domain`], [`parse_problem`], [`parse_plan`] and the writer
-//! functions [`write_domain`], [`write_problem`], [`write_plan`].
+//! Entry points: [`parse_domain`], [`parse_problem`], [`parse_plan`] on text, their
+//! `*_file` twins ([`parse_domain_file`], [`parse_problem_file`], [`parse_plan_file`])
+//! that read a file and use its path in errors, and the writers [`write_domain`],
+//! [`write_problem`], [`write_plan`], for which `parse(write(x)) == x`.
+//!
+//! ```
+//! use roblm::pddl;
+//! let domain = pddl::parse_domain(
+//!     "(define (domain d) (:predicates (p ?x)) (:action a :parameters (?x) :effect (p ?x)))",
+//!     "d.pddl",
+//! )?;
+//! assert_eq!(domain.actions[0].name.as_str(), "a");
+//! assert_eq!(pddl::parse_domain(&pddl::write_domain(&domain), "again")?, domain);
+//!
+//! let err = pddl::parse_domain("(define (domain d) (:action))", "d.pddl").unwrap_err();
+//! assert!(err.to_string().starts_with("d.pddl:1:29: expected the action's name, found `)`"));
+//! # Ok::<(), pddl::Error>(())
+//! ```
 
 pub mod ast;
+pub mod check;
+mod domain;
+mod error;
+pub mod lexer;
+mod parser;
+mod plan;
+mod problem;
+mod write;
+
+use std::path::Path;
 
 pub use ast::{Domain, Name, Plan, PlanStep, Problem};
+pub use check::{check_domain, check_problem, Checked};
+pub use domain::parse_domain;
+pub use error::{Error, Location, Warning, WarningKind};
+pub use plan::parse_plan;
+pub use problem::parse_problem;
+pub use write::{write_domain, write_plan, write_problem};
 
-/// Errors of the PDDL front end.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum Error {
-    /// The text does not parse.
-    #[error("{file}:{line}:{col}: expected {expected}, found {found}")]
-    Parse {
-        /// File name as given by the caller.
-        file: String,
-        /// 1-based line.
-        line: u32,
-        /// 1-based column.
-        col: u32,
-        /// What the parser expected.
-        expected: String,
-        /// What it found.
-        found: String,
-    },
+/// Reads a file as text; errors name the path.
+pub fn read_file(path: impl AsRef<Path>) -> Result<String, Error> {
+    let path = path.as_ref();
+    std::fs::read_to_string(path).map_err(|source| Error::Io {
+        file: path.display().to_string(),
+        source,
+    })
 }
 
-/// Parses a domain. `file` names the source in error messages.
-pub fn parse_domain(text: &str, file: &str) -> Result<Domain, Error> {
-    let _ = text;
-    Err(unimplemented_error(file))
+/// Reads and parses a domain file; errors name its path.
+pub fn parse_domain_file(path: impl AsRef<Path>) -> Result<Domain, Error> {
+    let path = path.as_ref();
+    parse_domain(&read_file(path)?, &path.display().to_string())
 }
 
-/// Parses a problem. `file` names the source in error messages.
-pub fn parse_problem(text: &str, file: &str) -> Result<Problem, Error> {
-    let _ = text;
-    Err(unimplemented_error(file))
+/// Reads and parses a problem file; errors name its path.
+pub fn parse_problem_file(path: impl AsRef<Path>) -> Result<Problem, Error> {
+    let path = path.as_ref();
+    parse_problem(&read_file(path)?, &path.display().to_string())
 }
 
-/// Parses a plan in IPC format (`(action arg ...)` per line, `;` comments).
-pub fn parse_plan(text: &str, file: &str) -> Result<Plan, Error> {
-    let _ = text;
-    Err(unimplemented_error(file))
-}
-
-/// Prints a domain as PDDL.
-pub fn write_domain(domain: &Domain) -> String {
-    format!("(define (domain {}))\n", domain.name)
-}
-
-/// Prints a problem as PDDL.
-pub fn write_problem(problem: &Problem) -> String {
-    format!("(define (problem {}))\n", problem.name)
-}
-
-/// Prints a plan in IPC format, one step per line.
-pub fn write_plan(plan: &Plan) -> String {
-    plan.steps.iter().map(|s| format!("{s}\n")).collect()
-}
-
-fn unimplemented_error(file: &str) -> Error {
-    Error::Parse {
-        file: file.to_string(),
-        line: 1,
-        col: 1,
-        expected: "a parser".into(),
-        found: "none yet".into(),
-    }
+/// Reads and parses a plan file (IPC format); errors name its path.
+pub fn parse_plan_file(path: impl AsRef<Path>) -> Result<Plan, Error> {
+    let path = path.as_ref();
+    parse_plan(&read_file(path)?, &path.display().to_string())
 }

@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use roblm::pddl;
+
 use crate::exit;
 
 /// Parse and check a domain, and optionally a problem against it.
@@ -24,10 +26,47 @@ pub struct ValidateArgs {
     pub plan: PathBuf,
 }
 
-/// Runs `check`.
-pub fn run_check(_args: CheckArgs) -> u8 {
-    eprintln!("error: check is not available in this build");
-    exit::UNSUPPORTED
+/// Runs `check`: parses the domain (and problem), runs the semantic checks, prints
+/// warnings to stderr and one summary line to stdout.
+pub fn run_check(args: CheckArgs) -> u8 {
+    match check(&args) {
+        Ok(summary) => {
+            println!("{summary}");
+            exit::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            exit::BAD_INPUT
+        }
+    }
+}
+
+fn check(args: &CheckArgs) -> Result<String, pddl::Error> {
+    let domain_file = args.domain.display().to_string();
+    let domain = pddl::parse_domain_file(&args.domain)?;
+    let mut warnings = pddl::check::check_domain_in(&domain, &domain_file)?;
+    let mut summary = format!(
+        "ok: domain {}: {} types, {} predicates, {} actions",
+        domain.name,
+        domain.types.len(),
+        domain.predicates.len(),
+        domain.actions.len()
+    );
+    if let Some(problem_path) = &args.problem {
+        let problem_file = problem_path.display().to_string();
+        let problem = pddl::parse_problem_file(problem_path)?;
+        warnings = pddl::check::check_problem_in(&domain, &domain_file, &problem, &problem_file)?;
+        summary.push_str(&format!(
+            "; problem {}: {} objects, {} init facts",
+            problem.name,
+            problem.objects.len(),
+            problem.init.len()
+        ));
+    }
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(summary)
 }
 
 /// Runs `validate`.
