@@ -19,7 +19,7 @@
 //! assert_eq!(pddl::parse_domain(&pddl::write_domain(&domain), "again")?, domain);
 //!
 //! let err = pddl::parse_domain("(define (domain d) (:action))", "d.pddl").unwrap_err();
-//! assert!(err.to_string().starts_with("d.pddl:1:29: expected the action's name, found `)`"));
+//! assert!(err.to_string().starts_with("d.pddl:1:28: expected the action's name, found `)`"));
 //! # Ok::<(), pddl::Error>(())
 //! ```
 
