@@ -269,7 +269,9 @@ fn rename_cost_function(
         }
     }
     if renamed {
-        changes.push(format!("renamed the cost function ({cost_fn}) to ({TOTAL_COST})"));
+        changes.push(format!(
+            "renamed the cost function ({cost_fn}) to ({TOTAL_COST})"
+        ));
     }
     Ok(())
 }
@@ -478,7 +480,10 @@ fn dedup_objects(
     for o in problem.objects.drain(..) {
         match declared.get(&o.name) {
             Some(ty) if *ty == o.ty => {
-                changes.push(format!("dropped the repeated declaration of object {}", o.name));
+                changes.push(format!(
+                    "dropped the repeated declaration of object {}",
+                    o.name
+                ));
             }
             Some(ty) => {
                 return Err(Error::InvalidTask(format!(
@@ -540,12 +545,10 @@ mod tests {
 
     /// An ALFRED-style task: `(increase (totalCost) (distance ?from ?to))`.
     fn alfred_like() -> (Domain, Problem) {
-        let at = |l: &str| {
-            Atom {
-                predicate: Name::new("at"),
-                args: vec![var(l)],
-                span: Span::default(),
-            }
+        let at = |l: &str| Atom {
+            predicate: Name::new("at"),
+            args: vec![var(l)],
+            span: Span::default(),
         };
         let domain = Domain {
             name: Name::new("nav"),
@@ -623,18 +626,14 @@ mod tests {
         let Some(Effect::And(effects)) = &c.domain.actions[0].effect else {
             panic!("effect shape changed");
         };
-        let Effect::Assign(AssignOp::Increase, target, NumericExpr::Function(value)) =
-            &effects[2]
+        let Effect::Assign(AssignOp::Increase, target, NumericExpr::Function(value)) = &effects[2]
         else {
             panic!("cost effect lost");
         };
         assert_eq!(target.function.as_str(), TOTAL_COST);
         assert_eq!(value.function.as_str(), "distance");
         let metric = c.problem.metric.as_ref().unwrap();
-        assert_eq!(
-            metric.expr,
-            NumericExpr::Function(fterm(TOTAL_COST, &[]))
-        );
+        assert_eq!(metric.expr, NumericExpr::Function(fterm(TOTAL_COST, &[])));
         assert!(c
             .problem
             .init
@@ -680,7 +679,10 @@ mod tests {
             0.5,
         ));
         let e = to_fast_downward(&d, &p).unwrap_err();
-        assert!(matches!(&e, Error::Unsupported(m) if m.contains("0.5")), "{e}");
+        assert!(
+            matches!(&e, Error::Unsupported(m) if m.contains("0.5")),
+            "{e}"
+        );
         let (mut d, p) = alfred_like();
         if let Some(Effect::And(es)) = &mut d.actions[0].effect {
             es[2] = Effect::Assign(
@@ -722,13 +724,15 @@ mod tests {
         let (d, mut p) = alfred_like();
         p.metric = None;
         let c = to_fast_downward(&d, &p).unwrap();
-        assert!(c.domain.functions.iter().any(|f| f.name.as_str() == TOTAL_COST));
-        assert!(c.problem.metric.is_none());
-        assert!(!c
-            .problem
-            .init
+        assert!(c
+            .domain
+            .functions
             .iter()
-            .any(|e| matches!(e, InitElement::FunctionValue(f, _) if f.function.as_str() == TOTAL_COST)));
+            .any(|f| f.name.as_str() == TOTAL_COST));
+        assert!(c.problem.metric.is_none());
+        assert!(!c.problem.init.iter().any(
+            |e| matches!(e, InitElement::FunctionValue(f, _) if f.function.as_str() == TOTAL_COST)
+        ));
     }
 
     #[test]

@@ -162,7 +162,11 @@ fn candidate_venvs() -> Vec<PathBuf> {
         out.push(PathBuf::from(v));
     }
     if let Ok(cwd) = std::env::current_dir() {
-        out.extend(cwd.ancestors().map(|d| d.join(".venv")).filter(|d| d.is_dir()));
+        out.extend(
+            cwd.ancestors()
+                .map(|d| d.join(".venv"))
+                .filter(|d| d.is_dir()),
+        );
     }
     out
 }
@@ -242,7 +246,10 @@ mod tests {
         }
         let p = Planner::at(dir.path()).unwrap();
         assert_eq!(p.program, python);
-        assert_eq!(p.prefix_args, [dir.path().join(DRIVER_SCRIPT).into_os_string()]);
+        assert_eq!(
+            p.prefix_args,
+            [dir.path().join(DRIVER_SCRIPT).into_os_string()]
+        );
     }
 
     #[test]

@@ -194,15 +194,23 @@ impl ExitCode {
             TranslateOutOfTime => out(Limit::Time, Component::Translator),
             SearchOutOfMemory | SearchOutOfMemoryAndTime => out(Limit::Memory, Component::Search),
             SearchOutOfTime => out(Limit::Time, Component::Search),
-            TranslateCriticalError | TranslateInputError | SearchCriticalError
-            | SearchInputError | SearchUnsupported | DriverCriticalError | DriverInputError
+            TranslateCriticalError
+            | TranslateInputError
+            | SearchCriticalError
+            | SearchInputError
+            | SearchUnsupported
+            | DriverCriticalError
+            | DriverInputError
             | DriverUnsupported => Verdict::Error,
         }
     }
 
     /// True for the codes that say the request itself is unsupported (34, 37).
     pub fn is_unsupported(self) -> bool {
-        matches!(self, ExitCode::SearchUnsupported | ExitCode::DriverUnsupported)
+        matches!(
+            self,
+            ExitCode::SearchUnsupported | ExitCode::DriverUnsupported
+        )
     }
 
     /// A one-line description, as Fast Downward documents it.

@@ -194,6 +194,7 @@ pub struct FastDownward {
     search: SearchConfig,
     time_limit: Option<Duration>,
     memory_limit: Option<u64>,
+    temp_root: Option<PathBuf>,
 }
 
 /// Everything one run produced: the report, and how Fast Downward ended.
@@ -235,6 +236,7 @@ impl FastDownward {
             search: SearchConfig::default(),
             time_limit: None,
             memory_limit: None,
+            temp_root: None,
         }
     }
 
@@ -268,6 +270,13 @@ impl FastDownward {
         self
     }
 
+    /// Makes the per-call temporary folders inside `dir` rather than the system's
+    /// temporary folder.
+    pub fn temp_dir_in(mut self, dir: impl Into<PathBuf>) -> Self {
+        self.temp_root = Some(dir.into());
+        self
+    }
+
     /// The configured search.
     pub fn search_config(&self) -> &SearchConfig {
         &self.search
@@ -297,17 +306,23 @@ impl FastDownward {
         let memory = min_opt(budget.memory_bytes, self.memory_limit);
         let deadline = time.map(|t| start + t);
 
-        let dir = tempfile::Builder::new()
-            .prefix("roblm-fd-")
-            .tempdir()
-            .map_err(|source| FdError::Io {
-                what: "creating a temporary folder".into(),
-                source,
-            })?;
+        let mut builder = tempfile::Builder::new();
+        builder.prefix("roblm-fd-");
+        let dir = match &self.temp_root {
+            Some(root) => builder.tempdir_in(root),
+            None => builder.tempdir(),
+        }
+        .map_err(|source| FdError::Io {
+            what: "creating a temporary folder".into(),
+            source,
+        })?;
         let domain_path = dir.path().join("domain.pddl");
         let problem_path = dir.path().join("problem.pddl");
         write(&domain_path, &crate::pddl::write_domain(&converted.domain))?;
-        write(&problem_path, &crate::pddl::write_problem(&converted.problem))?;
+        write(
+            &problem_path,
+            &crate::pddl::write_problem(&converted.problem),
+        )?;
 
         let mut args: Vec<OsString> = Vec::new();
         if let Some(t) = time {
@@ -395,7 +410,9 @@ impl FastDownward {
                     match code.verdict() {
                         Verdict::Plan { then } => {
                             if let Some(limit) = then {
-                                log::info!("Fast Downward found a plan, then hit its {limit:?} limit");
+                                log::info!(
+                                    "Fast Downward found a plan, then hit its {limit:?} limit"
+                                );
                             }
                             match best {
                                 Some(p) => solved(p),
@@ -409,6 +426,18 @@ impl FastDownward {
                             fd_run.exhausted = Some(component);
                             // Anytime searches report the limit after their last plan.
                             best.map_or(Outcome::BudgetExhausted(limit), solved)
+                        }
+                        // The translator's out-of-memory handling can itself fail
+                        // under a tight limit and end as a critical error.
+                        Verdict::Error
+                            if code == ExitCode::TranslateCriticalError
+                                && memory.is_some()
+                                && (finished.stderr.contains("MemoryError")
+                                    || finished.stdout.contains("MemoryError")) =>
+                        {
+                            log::info!("Fast Downward: translator out of memory");
+                            fd_run.exhausted = Some(Component::Translator);
+                            Outcome::BudgetExhausted(Limit::Memory)
                         }
                         _ => {
                             return Err(FdError::Reported {
@@ -526,14 +555,21 @@ mod tests {
         );
         assert_eq!(fd.time_limit, Some(Duration::from_secs(3)));
         assert_eq!(fd.memory_limit, Some(1 << 30));
-        assert_eq!(FastDownward::new("x").search_config(), &SearchConfig::default());
+        assert_eq!(
+            FastDownward::new("x").search_config(),
+            &SearchConfig::default()
+        );
     }
 
     #[test]
     fn a_missing_planner_is_a_clear_error_when_solving() {
         let fd = FastDownward::new("/nowhere/fast-downward.py");
         let e = fd
-            .solve(&Domain::default(), &Problem::default(), &Budget::unlimited())
+            .solve(
+                &Domain::default(),
+                &Problem::default(),
+                &Budget::unlimited(),
+            )
             .unwrap_err();
         assert!(
             matches!(&e, Error::FastDownward(FdError::Discovery(_))),

@@ -28,7 +28,10 @@ pub fn read_stats(log: &str, stats: &mut Stats) {
     }
     // Iterated searches: the cumulative block if it was printed, else the sum of the
     // iterations that finished.
-    let search_lines = match lines.iter().rposition(|l| l.starts_with("Cumulative statistics")) {
+    let search_lines = match lines
+        .iter()
+        .rposition(|l| l.starts_with("Cumulative statistics"))
+    {
         Some(i) => &lines[i..],
         None => &lines[..],
     };
@@ -36,7 +39,7 @@ pub fn read_stats(log: &str, stats: &mut Stats) {
         let values: Vec<u64> = search_lines
             .iter()
             .filter_map(|l| l.strip_prefix(prefix))
-            .filter_map(|rest| leading_number(rest))
+            .filter_map(leading_number)
             .collect();
         (!values.is_empty()).then(|| values.iter().sum())
     };
@@ -109,7 +112,10 @@ pub fn error_message(stdout: &str, stderr: &str, max_lines: usize) -> String {
     let tail = |text: &str| -> Vec<String> {
         let kept: Vec<&str> = text.lines().filter(|l| !is_chatter(l)).collect();
         let start = kept.len().saturating_sub(max_lines);
-        kept[start..].iter().map(|l| l.trim_end().to_string()).collect()
+        kept[start..]
+            .iter()
+            .map(|l| l.trim_end().to_string())
+            .collect()
     };
     let mut lines = tail(stderr);
     for l in tail(stdout) {
@@ -156,7 +162,9 @@ translate exit code: 0
         let mut s = Stats::default();
         read_stats(log, &mut s);
         assert_eq!(s.expanded, 15);
-        let log = format!("{log}[t=3s, 1 KB] Cumulative statistics:\n[t=3s, 1 KB] Expanded 16 state(s).\n");
+        let log = format!(
+            "{log}[t=3s, 1 KB] Cumulative statistics:\n[t=3s, 1 KB] Expanded 16 state(s).\n"
+        );
         read_stats(&log, &mut s);
         assert_eq!(s.expanded, 16);
     }

@@ -83,9 +83,7 @@ impl PlanFile {
                 .and_then(|l| l.strip_suffix(')'))
                 .ok_or_else(|| err(format!("expected `(action arg ...)`, found `{line}`")))?;
             let mut words = inner.split_whitespace();
-            let action = words
-                .next()
-                .ok_or_else(|| err("empty step `()`".into()))?;
+            let action = words.next().ok_or_else(|| err("empty step `()`".into()))?;
             if inner.contains(['(', ')']) {
                 return Err(err(format!("nested parentheses in step `{line}`")));
             }
@@ -287,8 +285,11 @@ mod tests {
             span: Span::default(),
         });
         let spelling = Spelling::new(&domain, &problem);
-        let p = PlanFile::parse("(gotolocation agent1 elsewhere)\n; cost = 1 (unit cost)\n", "f")
-            .unwrap();
+        let p = PlanFile::parse(
+            "(gotolocation agent1 elsewhere)\n; cost = 1 (unit cost)\n",
+            "f",
+        )
+        .unwrap();
         let step = spelling.respell(&p.steps[0]);
         assert_eq!(step.to_string(), "(GotoLocation Agent1 elsewhere)");
     }

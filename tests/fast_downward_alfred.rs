@@ -1,0 +1,113 @@
+//! ALFRED tasks through the dialect conversion: Fast Downward refuses ALFRED's cost
+//! syntax as it is; through the adapter it solves them with the same costs.
+
+mod common;
+mod fast_downward_support;
+
+use fast_downward_support::{assert_valid, fast_downward, load, solved};
+use roblm::search::Budget;
+use roblm::solver::fast_downward::dialect;
+use roblm::SymbolicSolver;
+
+/// ALFRED's own generated problem with its `PutTask` domain.
+#[test]
+fn alfred_problem_0_0_is_solved_and_valid() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let Some(fd) = fast_downward() else {
+        return;
+    };
+    let alfred = shared.join("benchmarks/alfred");
+    let (domain, problem) = load(
+        &alfred.join("PutTask_domain.pddl"),
+        &alfred.join("problem_0_0.pddl"),
+    );
+    let run = fd.run(&domain, &problem, &Budget::unlimited()).unwrap();
+    assert!(
+        run.dialect_changes.iter().any(|c| c.contains("total-cost")),
+        "{:?}",
+        run.dialect_changes
+    );
+    let plan = solved(&run.report, "problem_0_0");
+    assert_valid(&domain, &problem, plan, "problem_0_0");
+    // Names come back in the task's spelling, not Fast Downward's lower case.
+    assert!(plan
+        .steps
+        .iter()
+        .any(|s| s.action.original() == "GotoLocation"));
+    assert!(
+        plan.cost > plan.steps.len() as u64,
+        "distances count: {}",
+        plan.cost
+    );
+}
+
+/// The same small task written ALFRED's way and in the `:action-costs` form: the
+/// optimal search finds the same optimal cost for both, and the plan for the ALFRED
+/// form is valid, with that cost, on the original task.
+#[test]
+fn alfred_distance_costs_equal_action_costs() {
+    let Some(fd) = fast_downward() else {
+        return;
+    };
+    let fd = fd.search("astar(lmcut())");
+    let (alfred_d, alfred_p) = load(
+        &common::data("fast_downward/nav_alfred_domain.pddl"),
+        &common::data("fast_downward/nav_alfred_problem.pddl"),
+    );
+    let (costs_d, costs_p) = load(
+        &common::data("fast_downward/nav_costs_domain.pddl"),
+        &common::data("fast_downward/nav_costs_problem.pddl"),
+    );
+    let alfred = fd
+        .solve(&alfred_d, &alfred_p, &Budget::unlimited())
+        .unwrap();
+    let costs = fd.solve(&costs_d, &costs_p, &Budget::unlimited()).unwrap();
+    let alfred_plan = solved(&alfred, "ALFRED form");
+    let costs_plan = solved(&costs, ":action-costs form");
+    assert_valid(&alfred_d, &alfred_p, alfred_plan, "ALFRED form");
+    assert_valid(&costs_d, &costs_p, costs_plan, ":action-costs form");
+    // Cheapest: l1 -> l2 -> l3, pick up, l3 -> l4 (2 + 2 + 1 + 2); the 3-step plan costs 8.
+    assert_eq!(alfred_plan.cost, 7);
+    assert_eq!(costs_plan.cost, 7);
+    assert_eq!(alfred_plan.steps.len(), 4);
+    let text: Vec<String> = alfred_plan.steps.iter().map(|s| s.to_string()).collect();
+    assert!(
+        text.contains(&"(PickupObject agent1 l3 Apple)".to_string()),
+        "{text:?}"
+    );
+}
+
+/// The converted task is what Fast Downward reads: written and parsed back, it keeps
+/// the `:action-costs` form.
+#[test]
+fn converted_alfred_task_is_in_action_costs_form() {
+    let (d, p) = load(
+        &common::data("fast_downward/nav_alfred_domain.pddl"),
+        &common::data("fast_downward/nav_alfred_problem.pddl"),
+    );
+    let c = dialect::to_fast_downward(&d, &p).unwrap();
+    let domain_text = roblm::pddl::write_domain(&c.domain);
+    let problem_text = roblm::pddl::write_problem(&c.problem);
+    assert!(domain_text.contains(":action-costs"), "{domain_text}");
+    assert!(
+        domain_text.contains("(increase (total-cost) (distance ?lstart ?lend))")
+            || domain_text.contains("(increase (total-cost) (distance ?lStart ?lEnd))"),
+        "{domain_text}"
+    );
+    assert!(
+        !domain_text.to_lowercase().contains("totalcost"),
+        "{domain_text}"
+    );
+    let metric_at = problem_text.find("(:metric").expect("metric written");
+    let goal_at = problem_text.find("(:goal").expect("goal written");
+    assert!(metric_at > goal_at, "metric before goal:\n{problem_text}");
+    let again = roblm::pddl::parse_problem(&problem_text, "converted").unwrap();
+    assert_eq!(again, c.problem);
+    assert_eq!(
+        c.problem.objects.len(),
+        6,
+        "the repeated l3 is declared once"
+    );
+}
