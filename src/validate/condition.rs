@@ -75,7 +75,12 @@ pub(crate) enum Cond {
 
 /// Calls `f` with the ground key `[symbol, args...]` of an atom, without allocating for
 /// the usual small arities.
-pub(crate) fn with_key<R>(symbol: u32, args: &[Arg], env: &[u32], f: impl FnOnce(&[u32]) -> R) -> R {
+pub(crate) fn with_key<R>(
+    symbol: u32,
+    args: &[Arg],
+    env: &[u32],
+    f: impl FnOnce(&[u32]) -> R,
+) -> R {
     const SMALL: usize = 8;
     if args.len() < SMALL {
         let mut buf = [0u32; SMALL];

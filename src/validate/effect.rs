@@ -93,12 +93,8 @@ impl World {
         out: &mut Changes,
     ) -> Result<(), Undefined> {
         match eff {
-            Eff::Add(p, args) => out
-                .adds
-                .push(with_key(*p, args, env, Fact::from_key)),
-            Eff::Delete(p, args) => out
-                .deletes
-                .push(with_key(*p, args, env, Fact::from_key)),
+            Eff::Add(p, args) => out.adds.push(with_key(*p, args, env, Fact::from_key)),
+            Eff::Delete(p, args) => out.deletes.push(with_key(*p, args, env, Fact::from_key)),
             Eff::And(es) => {
                 for e in es {
                     self.collect_effects(e, state, env, out)?;
@@ -106,13 +102,13 @@ impl World {
             }
             Eff::Forall { base, vars, body } => {
                 let mut failure = None;
-                find_binding(*base, vars, env, &mut |env| {
-                    match self.collect_effects(body, state, env, out) {
-                        Ok(()) => false,
-                        Err(e) => {
-                            failure = Some(e);
-                            true
-                        }
+                find_binding(*base, vars, env, &mut |env| match self
+                    .collect_effects(body, state, env, out)
+                {
+                    Ok(()) => false,
+                    Err(e) => {
+                        failure = Some(e);
+                        true
                     }
                 });
                 if let Some(e) = failure {

@@ -83,7 +83,10 @@ fn toggle_domain() -> Domain {
             &[],
             Condition::And(vec![]),
             Effect::And(vec![
-                Effect::When(cond("on", vec![]), Box::new(Effect::Delete(atom("on", vec![])))),
+                Effect::When(
+                    cond("on", vec![]),
+                    Box::new(Effect::Delete(atom("on", vec![]))),
+                ),
                 Effect::When(
                     Condition::Not(Box::new(cond("on", vec![]))),
                     Box::new(Effect::Add(atom("on", vec![]))),
@@ -110,7 +113,10 @@ fn conditional_effects_read_the_pre_state() {
         "valid, cost 1"
     );
     let report = v.validate(&plan(vec![step("toggle", &[]), step("toggle", &[])]));
-    assert_eq!(report.to_string(), "invalid: goal not reached: (not (on)) is false");
+    assert_eq!(
+        report.to_string(),
+        "invalid: goal not reached: (not (on)) is false"
+    );
 }
 
 /// `move ?from ?to` with `?from = ?to`: the add wins over the delete.
@@ -138,9 +144,14 @@ fn deletes_apply_before_adds() {
         ..Default::default()
     };
     let v = Validator::new(&domain, &problem).unwrap();
-    assert!(v.validate(&plan(vec![step("move", &["a", "a"])])).is_valid());
+    assert!(v
+        .validate(&plan(vec![step("move", &["a", "a"])]))
+        .is_valid());
     let report = v.validate(&plan(vec![step("move", &["a", "b"])]));
-    assert_eq!(report.to_string(), "invalid: goal not reached: (at a) is false");
+    assert_eq!(
+        report.to_string(),
+        "invalid: goal not reached: (at a) is false"
+    );
 }
 
 /// Reachability as a recursive derived predicate, and its negation one stratum up.
@@ -213,13 +224,18 @@ fn derived_predicates_reach_their_fixpoint_by_strata() {
     assert!(check(init, cond("reach", vec![obj("n2")])));
     assert!(check(init, cond("cut-off", vec![obj("n3")])));
     // n2 -> n4 makes n4 reachable through two derivation rounds; n3 stays cut off.
-    assert!(v.validate(&plan(vec![step("link", &["n2", "n4"])])).is_valid());
+    assert!(v
+        .validate(&plan(vec![step("link", &["n2", "n4"])]))
+        .is_valid());
     // Linking n2 -> n3 -> n4 reaches n3: the negated derived atom is false at the end.
     let report = v.validate(&plan(vec![
         step("link", &["n2", "n3"]),
         step("link", &["n3", "n4"]),
     ]));
-    assert_eq!(report.to_string(), "invalid: goal not reached: (cut-off n3) is false");
+    assert_eq!(
+        report.to_string(),
+        "invalid: goal not reached: (cut-off n3) is false"
+    );
     // A precondition on a derived atom.
     let report = v.validate(&plan(vec![
         step("link", &["n1", "n3"]),
@@ -306,7 +322,7 @@ fn travel(metric: bool) -> (Domain, Problem) {
             InitElement::FunctionValue(cost("y", "z"), 4.0),
         ],
         goal: cond("at", vec![obj("z")]),
-        metric: metric.then(|| Metric {
+        metric: metric.then_some(Metric {
             direction: MetricDirection::Minimize,
             expr: NumericExpr::Function(total),
         }),
@@ -368,7 +384,10 @@ fn forall_failures_are_ground() {
     let domain = Domain {
         name: name("boxes"),
         types: vec![param("box", ""), param("item", "")],
-        predicates: vec![pred("in", &[("i", "item"), ("b", "box")]), pred("done", &[])],
+        predicates: vec![
+            pred("in", &[("i", "item"), ("b", "box")]),
+            pred("done", &[]),
+        ],
         actions: vec![action(
             "finish",
             &[],
@@ -376,7 +395,10 @@ fn forall_failures_are_ground() {
                 vec![param("b", "box")],
                 Box::new(Condition::Forall(
                     vec![param("i", "item")],
-                    Box::new(Condition::Not(Box::new(cond("in", vec![var("i"), var("b")])))),
+                    Box::new(Condition::Not(Box::new(cond(
+                        "in",
+                        vec![var("i"), var("b")],
+                    )))),
                 )),
             ),
             Effect::Add(atom("done", vec![])),

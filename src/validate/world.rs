@@ -146,8 +146,7 @@ impl World {
         let mut actions = Vec::with_capacity(domain.actions.len());
         for a in &domain.actions {
             let schema = w.compile_action(a)?;
-            if w
-                .action_index
+            if w.action_index
                 .insert(a.name.as_str().to_string(), actions.len())
                 .is_some()
             {
@@ -168,7 +167,7 @@ impl World {
                 params.push(w.qvar(p, Part::Domain)?);
                 scope.push(p.name.clone());
             }
-            let body = w.compile_cond(&d.body, &mut scope, d.span)?;
+            let body = w.compile_cond(&d.body, &mut scope)?;
             let head = w.predicate_index[d.head.name.as_str()];
             rules.push(Rule {
                 head,
@@ -189,7 +188,7 @@ impl World {
         w.goal = w.compile_goal_part(&problem.goal, Part::Problem)?;
         if let Some(m) = &problem.metric {
             let mut scope = Scope::new(Part::Problem);
-            let expr = w.compile_expr(&m.expr, &mut scope, Span::default())?;
+            let expr = w.compile_expr(&m.expr, &mut scope)?;
             w.metric = Some((m.direction, expr));
         }
         log::debug!(
@@ -458,8 +457,7 @@ impl World {
         Ok((base, vars))
     }
 
-    /// `span` is the closest enclosing position, for nodes that carry none.
-    fn compile_cond(&self, c: &Condition, scope: &mut Scope, span: Span) -> Result<Cond, Error> {
+    fn compile_cond(&self, c: &Condition, scope: &mut Scope) -> Result<Cond, Error> {
         Ok(match c {
             Condition::Atom(a) => {
                 let pred = self.resolve_atom(a, scope.part)?;
@@ -473,24 +471,24 @@ impl World {
                 self.compile_term(a, scope, *s)?,
                 self.compile_term(b, scope, *s)?,
             ),
-            Condition::Not(c) => Cond::Not(Box::new(self.compile_cond(c, scope, span)?)),
+            Condition::Not(c) => Cond::Not(Box::new(self.compile_cond(c, scope)?)),
             Condition::And(cs) => Cond::And(
                 cs.iter()
-                    .map(|c| self.compile_cond(c, scope, span))
+                    .map(|c| self.compile_cond(c, scope))
                     .collect::<Result<_, _>>()?,
             ),
             Condition::Or(cs) => Cond::Or(
                 cs.iter()
-                    .map(|c| self.compile_cond(c, scope, span))
+                    .map(|c| self.compile_cond(c, scope))
                     .collect::<Result<_, _>>()?,
             ),
             Condition::Imply(a, b) => Cond::Imply(
-                Box::new(self.compile_cond(a, scope, span)?),
-                Box::new(self.compile_cond(b, scope, span)?),
+                Box::new(self.compile_cond(a, scope)?),
+                Box::new(self.compile_cond(b, scope)?),
             ),
             Condition::Exists(params, body) | Condition::Forall(params, body) => {
                 let (base, vars) = self.compile_quantifier(params, scope)?;
-                let body = self.compile_cond(body, scope, span);
+                let body = self.compile_cond(body, scope);
                 scope.vars.truncate(base);
                 let body = Box::new(body?);
                 if matches!(c, Condition::Exists(..)) {
@@ -528,7 +526,7 @@ impl World {
         Ok(id)
     }
 
-    fn compile_expr(&self, e: &NumericExpr, scope: &mut Scope, span: Span) -> Result<Expr, Error> {
+    fn compile_expr(&self, e: &NumericExpr, scope: &mut Scope) -> Result<Expr, Error> {
         Ok(match e {
             NumericExpr::Number(x) => Expr::Number(*x),
             NumericExpr::Function(f) => {
@@ -537,18 +535,18 @@ impl World {
             }
             NumericExpr::Binary(op, a, b) => Expr::Binary(
                 *op,
-                Box::new(self.compile_expr(a, scope, span)?),
-                Box::new(self.compile_expr(b, scope, span)?),
+                Box::new(self.compile_expr(a, scope)?),
+                Box::new(self.compile_expr(b, scope)?),
             ),
-            NumericExpr::Negate(a) => Expr::Negate(Box::new(self.compile_expr(a, scope, span)?)),
+            NumericExpr::Negate(a) => Expr::Negate(Box::new(self.compile_expr(a, scope)?)),
         })
     }
 
-    fn compile_effect(&self, e: &Effect, scope: &mut Scope, span: Span) -> Result<Eff, Error> {
+    fn compile_effect(&self, e: &Effect, scope: &mut Scope) -> Result<Eff, Error> {
         Ok(match e {
             Effect::And(es) => Eff::And(
                 es.iter()
-                    .map(|e| self.compile_effect(e, scope, span))
+                    .map(|e| self.compile_effect(e, scope))
                     .collect::<Result<_, _>>()?,
             ),
             Effect::Add(a) | Effect::Delete(a) => {
@@ -569,7 +567,7 @@ impl World {
             }
             Effect::Forall(params, body) => {
                 let (base, vars) = self.compile_quantifier(params, scope)?;
-                let body = self.compile_effect(body, scope, span);
+                let body = self.compile_effect(body, scope);
                 scope.vars.truncate(base);
                 Eff::Forall {
                     base,
@@ -578,8 +576,8 @@ impl World {
                 }
             }
             Effect::When(c, body) => Eff::When(
-                self.compile_cond(c, scope, span)?,
-                Box::new(self.compile_effect(body, scope, span)?),
+                self.compile_cond(c, scope)?,
+                Box::new(self.compile_effect(body, scope)?),
             ),
             Effect::Assign(op, f, expr) => {
                 let id = self.resolve_function(f, scope.part)?;
@@ -587,7 +585,7 @@ impl World {
                     *op,
                     id,
                     self.compile_args(&f.args, scope, f.span)?,
-                    self.compile_expr(expr, scope, f.span)?,
+                    self.compile_expr(expr, scope)?,
                 )
             }
         })
@@ -601,11 +599,11 @@ impl World {
             scope.push(p.name.clone());
         }
         let precondition = match &a.precondition {
-            Some(c) => self.compile_cond(c, &mut scope, a.span)?,
+            Some(c) => self.compile_cond(c, &mut scope)?,
             None => Cond::truth(),
         };
         let effect = match &a.effect {
-            Some(e) => self.compile_effect(e, &mut scope, a.span)?,
+            Some(e) => self.compile_effect(e, &mut scope)?,
             None => Eff::And(Vec::new()),
         };
         Ok(Schema {
@@ -619,7 +617,7 @@ impl World {
 
     fn compile_goal_part(&self, c: &Condition, part: Part) -> Result<Goal, Error> {
         let mut scope = Scope::new(part);
-        let cond = self.compile_cond(c, &mut scope, Span::default())?;
+        let cond = self.compile_cond(c, &mut scope)?;
         Ok(Goal {
             cond,
             slots: scope.max,
@@ -736,12 +734,11 @@ impl World {
 
     /// Resolves a plan step: the action by name, the objects by name, arity and types.
     pub fn ground(&self, step: &PlanStep) -> Result<GroundAction, StepFailure> {
-        let &action = self
-            .action_index
-            .get(step.action.as_str())
-            .ok_or_else(|| StepFailure::UnknownAction {
+        let &action = self.action_index.get(step.action.as_str()).ok_or_else(|| {
+            StepFailure::UnknownAction {
                 action: step.action.to_string(),
-            })?;
+            }
+        })?;
         let schema = &self.actions[action];
         if schema.params.len() != step.args.len() {
             return Err(StepFailure::WrongArity {
@@ -752,12 +749,12 @@ impl World {
         }
         let mut args = Vec::with_capacity(step.args.len());
         for (p, a) in schema.params.iter().zip(&step.args) {
-            let &o = self
-                .object_index
-                .get(a.as_str())
-                .ok_or_else(|| StepFailure::UnknownObject {
-                    object: a.to_string(),
-                })?;
+            let &o =
+                self.object_index
+                    .get(a.as_str())
+                    .ok_or_else(|| StepFailure::UnknownObject {
+                        object: a.to_string(),
+                    })?;
             if p.domain.binary_search(&o).is_err() {
                 return Err(StepFailure::WrongType {
                     parameter: p.name.to_string(),

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use roblm::pddl;
+use roblm::{pddl, validate};
 
 use crate::exit;
 
@@ -69,8 +69,46 @@ fn check(args: &CheckArgs) -> Result<String, pddl::Error> {
     Ok(summary)
 }
 
-/// Runs `validate`.
-pub fn run_validate(_args: ValidateArgs) -> u8 {
-    eprintln!("error: validate is not available in this build");
-    exit::UNSUPPORTED
+/// Runs `validate`: exit 0 and `valid, cost N` on stdout for a valid plan; exit 1 and
+/// the reason on stdout for an invalid one; exit 2 and `error: FILE:LINE:COL: message` on
+/// stderr for unreadable or inconsistent input.
+pub fn run_validate(args: ValidateArgs) -> u8 {
+    let report = match validate(&args) {
+        Ok(report) => report,
+        Err(message) => {
+            eprintln!("error: {message}");
+            return exit::BAD_INPUT;
+        }
+    };
+    println!("{report}");
+    if report.is_valid() {
+        exit::SUCCESS
+    } else {
+        exit::NEGATIVE
+    }
+}
+
+fn validate(args: &ValidateArgs) -> Result<validate::Report, String> {
+    let domain_file = args.domain.display().to_string();
+    let problem_file = args.problem.display().to_string();
+    let domain = pddl::parse_domain_file(&args.domain).map_err(|e| e.to_string())?;
+    let problem = pddl::parse_problem_file(&args.problem).map_err(|e| e.to_string())?;
+    let plan = pddl::parse_plan_file(&args.plan).map_err(|e| e.to_string())?;
+    let warnings = pddl::check::check_problem_in(&domain, &domain_file, &problem, &problem_file)
+        .map_err(|e| e.to_string())?;
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    let validator = validate::Validator::new(&domain, &problem).map_err(|e| {
+        let file = match e.part {
+            validate::Part::Domain => &domain_file,
+            _ => &problem_file,
+        };
+        if e.span.is_synthetic() {
+            format!("{file}: {}", e.kind)
+        } else {
+            format!("{file}:{}:{}: {}", e.span.line, e.span.col, e.kind)
+        }
+    })?;
+    Ok(validator.validate(&plan))
 }
