@@ -1,5 +1,5 @@
-//! Every domain and problem of `../shared/benchmarks` parses, and writing it back
-//! and parsing again gives the same AST.
+//! Every domain and problem of `../shared/benchmarks` parses and passes the semantic
+//! checks, and writing it back and parsing again gives the same AST.
 
 mod common;
 
@@ -39,6 +39,9 @@ fn every_benchmark_file_parses_and_round_trips() {
     for (d, p) in &list {
         domains.insert(d.clone());
         let problem = pddl::parse_problem_file(p).unwrap_or_else(|e| panic!("{e}"));
+        let domain = pddl::parse_domain_file(d).unwrap_or_else(|e| panic!("{e}"));
+        pddl::check::check_problem(&domain, &problem)
+            .unwrap_or_else(|e| panic!("{} with {}: {e}", p.display(), d.display()));
         let again = pddl::parse_problem(&pddl::write_problem(&problem), "written")
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         assert_eq!(again, problem, "{}", p.display());

@@ -133,6 +133,18 @@ pub enum Error {
         /// The flag, as written (without `:`).
         name: String,
     },
+    /// An object or constant of the wrong type fills a parameter.
+    #[error("{at}: `{name}` is of type {found}, expected {expected}")]
+    TypeMismatch {
+        /// Where it is used.
+        at: Location,
+        /// The object or constant, as written.
+        name: String,
+        /// The parameter's type.
+        expected: String,
+        /// The object's type.
+        found: String,
+    },
     /// The same name is declared twice where that is ambiguous.
     #[error("{at}: {what} `{name}` is declared twice")]
     Duplicate {
@@ -168,6 +180,7 @@ impl Error {
             | Error::UnboundVariable { at, .. }
             | Error::WrongArity { at, .. }
             | Error::UnknownRequirement { at, .. }
+            | Error::TypeMismatch { at, .. }
             | Error::Duplicate { at, .. } => at.clone(),
         }
     }

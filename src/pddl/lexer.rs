@@ -2,7 +2,8 @@
 //!
 //! Whitespace and `;` comments (to the end of the line) are skipped wherever they appear.
 //! A word is any run of characters other than whitespace, parentheses and `;`: names,
-//! `?variables`, `:keywords`, numbers and operators alike. The parser gives words their
+//! `?variables`, `:keywords`, numbers and operators alike. A `?` inside a word starts a
+//! new one, so `(aircraft?a)` (as in IPC's zenotravel) reads as `(aircraft ?a)`. The parser gives words their
 //! meaning; the lexer never fails.
 //!
 //! ```
@@ -13,7 +14,7 @@
 //! assert_eq!(tokens[1].text, "at");
 //! ```
 
-use nom::bytes::complete::{take_till, take_while, take_while1};
+use nom::bytes::complete::{take_till, take_while, take_while_m_n};
 use nom::character::complete::char;
 use nom::{IResult, Parser};
 
@@ -67,7 +68,11 @@ fn trivia(mut input: &str) -> &str {
 fn token(input: &str) -> IResult<&str, (TokenKind, &str)> {
     let open = char('(').map(|_| (TokenKind::Open, "("));
     let close = char(')').map(|_| (TokenKind::Close, ")"));
-    let word = take_while1(is_word_char).map(|w| (TokenKind::Word, w));
+    let word = (
+        take_while_m_n(1, 1, is_word_char),
+        take_while(|c| is_word_char(c) && c != '?'),
+    )
+        .map(|(first, rest): (&str, &str)| (TokenKind::Word, &input[..first.len() + rest.len()]));
     nom::branch::alt((open, close, word)).parse(input)
 }
 
@@ -160,6 +165,8 @@ mod tests {
     #[test]
     fn comments_and_whitespace_are_skipped() {
         let t = tokenize(" ;c\n(a;x)\n b)\t");
+        let split: Vec<_> = tokenize("p?a?b").iter().map(|t| t.text).collect();
+        assert_eq!(split, ["p", "?a", "?b"]);
         let texts: Vec<_> = t.iter().map(|t| t.text).collect();
         assert_eq!(texts, ["(", "a", "b", ")"]);
         assert_eq!(t[1].offset, 5);

@@ -170,12 +170,21 @@ impl<'a> Parser<'a> {
         }
     }
 
-    /// Consumes a requirement flag `:name`, returning it without `:`.
+    /// Consumes a requirement flag `:name`, returning it without `:`; an unknown flag is an
+    /// [`Error::UnknownRequirement`].
     pub(crate) fn requirement(&mut self) -> PResult<Name> {
         match self.peek() {
             Some(t) if t.kind == TokenKind::Word && t.text.len() > 1 && t.text.starts_with(':') => {
+                let flag = &t.text[1..];
+                if !crate::pddl::check::is_known_requirement(flag) {
+                    let span = self.span();
+                    return Err(Error::UnknownRequirement {
+                        at: crate::pddl::error::Location::new(self.file, span),
+                        name: flag.to_string(),
+                    });
+                }
                 self.bump();
-                Ok(Name::new(&t.text[1..]))
+                Ok(Name::new(flag))
             }
             _ => Err(self.error("a requirement `:name` or `)`")),
         }

@@ -1,0 +1,6 @@
+(define (domain broken)
+  (:predicates (p ?x))
+  (:action a
+    :parameters (?x)
+    :precondition (and (p ?x)
+    :effect (p ?x)))
