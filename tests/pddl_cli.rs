@@ -70,7 +70,10 @@ fn semantic_errors_exit_2_with_file_line_col() {
     let o = check(&[&good, &d]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).starts_with(&format!("error: {}:1:2: expected `problem`", d.display())),
+        stderr(&o).starts_with(&format!(
+            "error: {}:1:10: expected `problem`, found `domain`",
+            d.display()
+        )),
         "{}",
         stderr(&o)
     );
