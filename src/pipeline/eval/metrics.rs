@@ -1,0 +1,212 @@
+//! The paper's metrics as pure functions: language-model accuracy against the expert
+//! plan, and success rates.
+//!
+//! - *Action accuracy*: the predicted plan has the expert's number of steps and the same
+//!   action at each step.
+//! - *Argument accuracy*: the predicted plan's arguments, in order, are the expert's
+//!   (same count, same names).
+//! - *Full-plan accuracy*: both, i.e. the plans are identical.
+//! - *Per-action accuracy* (the paper's Table 3): for each action type, the share of the
+//!   expert's steps of that type that the prediction has at the same position with the
+//!   same arguments.
+//!
+//! ```
+//! use roblm::pipeline::eval::metrics::compare_plans;
+//! use roblm::subgoal::{Subgoal, SubgoalAction::*};
+//! let expert = [Subgoal::new(GotoLocation, &["sink"]), Subgoal::new(PickupObject, &["soapbar"])];
+//! let guess = [Subgoal::new(GotoLocation, &["sink"]), Subgoal::new(PickupObject, &["cloth"])];
+//! let m = compare_plans(&guess, &expert);
+//! assert!(m.actions && !m.arguments && !m.full());
+//! ```
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::subgoal::{Subgoal, SubgoalAction};
+
+/// How a predicted plan compares with the expert's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PlanMatch {
+    /// Same number of steps, same action at each.
+    pub actions: bool,
+    /// Same arguments in the same order.
+    pub arguments: bool,
+}
+
+impl PlanMatch {
+    /// Actions and arguments both right.
+    pub fn full(&self) -> bool {
+        self.actions && self.arguments
+    }
+}
+
+/// Compares a predicted plan with the expert's.
+pub fn compare_plans(predicted: &[Subgoal], expert: &[Subgoal]) -> PlanMatch {
+    let actions = predicted.len() == expert.len()
+        && predicted
+            .iter()
+            .zip(expert)
+            .all(|(p, e)| p.action == e.action);
+    let arguments = predicted
+        .iter()
+        .flat_map(|s| &s.args)
+        .eq(expert.iter().flat_map(|s| &s.args));
+    PlanMatch { actions, arguments }
+}
+
+/// A count of successes out of trials.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Rate {
+    /// Successes.
+    pub hits: usize,
+    /// Trials.
+    pub total: usize,
+}
+
+impl Rate {
+    /// Adds one trial.
+    pub fn add(&mut self, hit: bool) {
+        self.total += 1;
+        self.hits += usize::from(hit);
+    }
+
+    /// `hits / total`, 0 when there were no trials.
+    pub fn value(&self) -> f64 {
+        if self.total == 0 {
+            0.0
+        } else {
+            self.hits as f64 / self.total as f64
+        }
+    }
+}
+
+/// Accuracy counts over many (prediction, expert) pairs.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Accuracy {
+    /// Action accuracy.
+    pub actions: Rate,
+    /// Argument accuracy.
+    pub arguments: Rate,
+    /// Full-plan accuracy.
+    pub full: Rate,
+    /// Per-action accuracy, over the expert's steps of each action.
+    pub per_action: BTreeMap<SubgoalAction, Rate>,
+}
+
+impl Accuracy {
+    /// Adds one sample.
+    pub fn add(&mut self, predicted: &[Subgoal], expert: &[Subgoal]) {
+        let m = compare_plans(predicted, expert);
+        self.actions.add(m.actions);
+        self.arguments.add(m.arguments);
+        self.full.add(m.full());
+        for (i, e) in expert.iter().enumerate() {
+            self.per_action
+                .entry(e.action)
+                .or_default()
+                .add(predicted.get(i) == Some(e));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::subgoal::SubgoalAction::*;
+
+    fn sg(a: SubgoalAction, args: &[&str]) -> Subgoal {
+        Subgoal::new(a, args)
+    }
+
+    fn expert() -> Vec<Subgoal> {
+        vec![
+            sg(GotoLocation, &["countertop"]),
+            sg(PickupObject, &["apple"]),
+            sg(GotoLocation, &["sinkbasin"]),
+            sg(CleanObject, &["apple"]),
+        ]
+    }
+
+    #[test]
+    fn identical_plans_match_fully() {
+        let m = compare_plans(&expert(), &expert());
+        assert!(m.actions && m.arguments && m.full());
+    }
+
+    #[test]
+    fn a_wrong_argument_keeps_action_accuracy() {
+        let mut p = expert();
+        p[1].args[0] = "tomato".into();
+        let m = compare_plans(&p, &expert());
+        assert!(m.actions);
+        assert!(!m.arguments);
+    }
+
+    #[test]
+    fn a_wrong_action_keeps_argument_accuracy() {
+        let mut p = expert();
+        p[3].action = HeatObject;
+        let m = compare_plans(&p, &expert());
+        assert!(!m.actions);
+        assert!(m.arguments);
+    }
+
+    #[test]
+    fn a_missing_step_breaks_both_counts() {
+        let p = &expert()[..3];
+        let m = compare_plans(p, &expert());
+        assert!(!m.actions && !m.arguments);
+        let longer = [expert(), vec![sg(ToggleObject, &["desklamp"])]].concat();
+        let m = compare_plans(&longer, &expert());
+        assert!(!m.actions && !m.arguments);
+    }
+
+    #[test]
+    fn arguments_are_compared_in_order_across_steps() {
+        // Same multiset of arguments, different order.
+        let p = vec![
+            sg(GotoLocation, &["sinkbasin"]),
+            sg(PickupObject, &["apple"]),
+            sg(GotoLocation, &["countertop"]),
+            sg(CleanObject, &["apple"]),
+        ];
+        assert!(!compare_plans(&p, &expert()).arguments);
+        // A two-argument step: the count matters.
+        let a = [sg(PutObject, &["apple", "fridge"])];
+        let b = [sg(PutObject, &["apple"])];
+        assert!(!compare_plans(&b, &a).arguments);
+    }
+
+    #[test]
+    fn empty_prediction_against_empty_expert_is_right() {
+        assert!(compare_plans(&[], &[]).full());
+        assert!(!compare_plans(&[], &expert()).actions);
+    }
+
+    #[test]
+    fn accuracy_counts_samples_and_per_action_positions() {
+        let mut acc = Accuracy::default();
+        acc.add(&expert(), &expert());
+        let mut wrong = expert();
+        wrong[0].args[0] = "diningtable".into();
+        acc.add(&wrong, &expert());
+        acc.add(&[], &expert());
+        assert_eq!(acc.actions, Rate { hits: 2, total: 3 });
+        assert_eq!(acc.arguments, Rate { hits: 1, total: 3 });
+        assert_eq!(acc.full, Rate { hits: 1, total: 3 });
+        // GotoLocation: 2 expert steps per sample; right 2 + 1 + 0 of 6.
+        assert_eq!(acc.per_action[&GotoLocation], Rate { hits: 3, total: 6 });
+        assert_eq!(acc.per_action[&CleanObject], Rate { hits: 2, total: 3 });
+        assert!(!acc.per_action.contains_key(&PutObject));
+    }
+
+    #[test]
+    fn a_rate_without_trials_is_zero() {
+        assert_eq!(Rate::default().value(), 0.0);
+        let mut r = Rate::default();
+        r.add(true);
+        r.add(false);
+        assert_eq!(r.value(), 0.5);
+    }
+}

@@ -1,0 +1,461 @@
+//! Per-sample outcomes and the evaluation report built from them: overall, per task
+//! type (the paper's Table 3 and Figure 5), per subgoal type (Table 2) and per baseline.
+//! Renders as a markdown table or one JSON object.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use serde::{Deserialize, Serialize};
+
+use super::metrics::{Accuracy, Rate};
+use crate::pipeline::trace::{AttemptFailure, PlanReport};
+use crate::subgoal::{Subgoal, SubgoalAction};
+
+/// A whole-task baseline's result on one sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaselineRun {
+    /// The solver's name.
+    pub solver: String,
+    /// Whether it returned a plan the validator accepted.
+    pub solved: bool,
+    /// Seconds it took.
+    pub seconds: f64,
+}
+
+/// Everything the report needs about one evaluated sample.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SampleOutcome {
+    /// The ALFRED task type.
+    pub task_type: String,
+    /// The expert's subgoals.
+    pub expert: Vec<Subgoal>,
+    /// The proposer's best candidate.
+    pub predicted: Vec<Subgoal>,
+    /// Whether the chained plan reached the task goal.
+    pub achieved: bool,
+    /// Whether a proposal reached it without falling back.
+    pub achieved_without_fallback: bool,
+    /// The best candidate's subgoals as far as they were attempted, each with whether it was reached.
+    pub subgoals: Vec<(SubgoalAction, bool)>,
+    /// Seconds the planner took (context, proposals, solves, validation).
+    pub seconds: f64,
+    /// The baselines on the same sample.
+    pub baselines: Vec<BaselineRun>,
+}
+
+impl SampleOutcome {
+    /// The outcome of a planner run.
+    pub fn from_plan(task_type: &str, expert: Vec<Subgoal>, report: &PlanReport) -> Self {
+        let best = report.attempts.iter().find(|a| a.index == 0);
+        let predicted = report
+            .proposals
+            .first()
+            .map(|p| p.subgoals.clone())
+            .unwrap_or_default();
+        let mut subgoals = Vec::new();
+        if let Some(a) = best {
+            let subs = &a.proposal.subgoals;
+            subgoals.extend(subs.iter().take(a.reached).map(|s| (s.action, true)));
+            let failed_at = match &a.failure {
+                Some(AttemptFailure::Refused { at, .. })
+                | Some(AttemptFailure::NotSolved { at, .. })
+                | Some(AttemptFailure::InvalidSubPlan { at, .. }) => Some(*at),
+                _ => None,
+            };
+            if let Some(s) = failed_at.and_then(|at| subs.get(at)) {
+                subgoals.push((s.action, false));
+            }
+        }
+        SampleOutcome {
+            task_type: task_type.to_string(),
+            expert,
+            predicted,
+            achieved: report.achieved(),
+            achieved_without_fallback: report.achieved_without_fallback(),
+            subgoals,
+            seconds: report.timings.total_s,
+            baselines: Vec::new(),
+        }
+    }
+}
+
+/// The numbers of one group of samples (all, or one task type).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct GroupReport {
+    /// Samples in the group.
+    pub samples: usize,
+    /// Action accuracy of the best proposal.
+    pub action_accuracy: f64,
+    /// Argument accuracy of the best proposal.
+    pub argument_accuracy: f64,
+    /// Full-plan accuracy of the best proposal.
+    pub full_plan_accuracy: f64,
+    /// Share of samples whose chained plan reached the task goal.
+    pub task_success: f64,
+    /// The same, counting only plans reached without fallback.
+    pub task_success_no_fallback: f64,
+}
+
+/// One subgoal type's success (the paper's Table 2).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SubgoalReport {
+    /// Subgoals of this type the planner attempted in best proposals.
+    pub attempted: usize,
+    /// Share of them reached.
+    pub success: f64,
+}
+
+/// One baseline's numbers.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct BaselineReport {
+    /// Samples it ran on.
+    pub samples: usize,
+    /// Share of samples it solved (validated plans).
+    pub success: f64,
+    /// Samples per second of its solving time.
+    pub plans_per_s: f64,
+    /// Its total seconds.
+    pub seconds: f64,
+}
+
+/// The evaluation report.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct EvalReport {
+    /// The proposer (model folder or name).
+    pub model: String,
+    /// The context mode.
+    pub context: String,
+    /// The planner's solver.
+    pub solver: String,
+    /// Where the context's target came from: `extracted` (goal text) or `oracle` (`pddl_params`).
+    pub target: String,
+    /// The split folder.
+    pub split: String,
+    /// Samples evaluated.
+    pub samples: usize,
+    /// Samples skipped (bad data, conversion failures), not in `samples`.
+    pub skipped: usize,
+    /// Action accuracy.
+    pub action_accuracy: f64,
+    /// Argument accuracy.
+    pub argument_accuracy: f64,
+    /// Full-plan accuracy.
+    pub full_plan_accuracy: f64,
+    /// Per-action accuracy (the paper's Table 3).
+    pub per_action_accuracy: BTreeMap<String, f64>,
+    /// Task success.
+    pub task_success: f64,
+    /// Task success without fallback.
+    pub task_success_no_fallback: f64,
+    /// Samples per second of the planner (everything but the baselines).
+    pub plans_per_s: f64,
+    /// The planner's total seconds.
+    pub seconds: f64,
+    /// The numbers per task type.
+    pub by_task_type: BTreeMap<String, GroupReport>,
+    /// Success per subgoal type.
+    pub by_subgoal: BTreeMap<String, SubgoalReport>,
+    /// Whole-task baselines per solver.
+    pub baselines: BTreeMap<String, BaselineReport>,
+}
+
+#[derive(Default)]
+struct Group {
+    accuracy: Accuracy,
+    success: Rate,
+    no_fallback: Rate,
+}
+
+impl Group {
+    fn add(&mut self, s: &SampleOutcome) {
+        self.accuracy.add(&s.predicted, &s.expert);
+        self.success.add(s.achieved);
+        self.no_fallback.add(s.achieved_without_fallback);
+    }
+
+    fn report(&self) -> GroupReport {
+        GroupReport {
+            samples: self.success.total,
+            action_accuracy: self.accuracy.actions.value(),
+            argument_accuracy: self.accuracy.arguments.value(),
+            full_plan_accuracy: self.accuracy.full.value(),
+            task_success: self.success.value(),
+            task_success_no_fallback: self.no_fallback.value(),
+        }
+    }
+}
+
+/// Per-second throughput, 0 when no time was measured.
+fn per_second(samples: usize, seconds: f64) -> f64 {
+    if seconds > 0.0 {
+        samples as f64 / seconds
+    } else {
+        0.0
+    }
+}
+
+impl EvalReport {
+    /// The report over `outcomes`; the descriptive fields (`model`, `context`...) are left
+    /// for the caller to fill.
+    pub fn from_outcomes(outcomes: &[SampleOutcome], skipped: usize) -> Self {
+        let mut all = Group::default();
+        let mut by_type: BTreeMap<String, Group> = BTreeMap::new();
+        let mut by_subgoal: BTreeMap<SubgoalAction, Rate> = BTreeMap::new();
+        let mut baselines: BTreeMap<String, (Rate, f64)> = BTreeMap::new();
+        let mut seconds = 0.0;
+        for s in outcomes {
+            all.add(s);
+            by_type.entry(s.task_type.clone()).or_default().add(s);
+            for (action, hit) in &s.subgoals {
+                by_subgoal.entry(*action).or_default().add(*hit);
+            }
+            for b in &s.baselines {
+                let e = baselines.entry(b.solver.clone()).or_default();
+                e.0.add(b.solved);
+                e.1 += b.seconds;
+            }
+            seconds += s.seconds;
+        }
+        let g = all.report();
+        EvalReport {
+            samples: g.samples,
+            skipped,
+            action_accuracy: g.action_accuracy,
+            argument_accuracy: g.argument_accuracy,
+            full_plan_accuracy: g.full_plan_accuracy,
+            per_action_accuracy: all
+                .accuracy
+                .per_action
+                .iter()
+                .map(|(a, r)| (a.as_str().to_string(), r.value()))
+                .collect(),
+            task_success: g.task_success,
+            task_success_no_fallback: g.task_success_no_fallback,
+            plans_per_s: per_second(g.samples, seconds),
+            seconds,
+            by_task_type: by_type
+                .iter()
+                .map(|(t, g)| (t.clone(), g.report()))
+                .collect(),
+            by_subgoal: by_subgoal
+                .iter()
+                .map(|(a, r)| {
+                    let report = SubgoalReport {
+                        attempted: r.total,
+                        success: r.value(),
+                    };
+                    (a.as_str().to_string(), report)
+                })
+                .collect(),
+            baselines: baselines
+                .into_iter()
+                .map(|(name, (rate, secs))| {
+                    let report = BaselineReport {
+                        samples: rate.total,
+                        success: rate.value(),
+                        plans_per_s: per_second(rate.total, secs),
+                        seconds: secs,
+                    };
+                    (name, report)
+                })
+                .collect(),
+            ..Default::default()
+        }
+    }
+
+    /// The report as one JSON object.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::to_value(self).unwrap_or_default()
+    }
+
+    /// The report as markdown tables.
+    pub fn to_markdown(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "Model `{}`, context `{}`, target {}, solver `{}`, split `{}`: {} samples ({} skipped).\n",
+            self.model, self.context, self.target, self.solver, self.split, self.samples, self.skipped
+        );
+        out.push_str("| task type | samples | action acc. | argument acc. | full-plan acc. | success | success w/o fallback |\n");
+        out.push_str("|---|---:|---:|---:|---:|---:|---:|\n");
+        let row = |out: &mut String, name: &str, g: &GroupReport| {
+            let _ = writeln!(
+                out,
+                "| {name} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |",
+                g.samples,
+                g.action_accuracy,
+                g.argument_accuracy,
+                g.full_plan_accuracy,
+                g.task_success,
+                g.task_success_no_fallback
+            );
+        };
+        for (t, g) in &self.by_task_type {
+            row(&mut out, t, g);
+        }
+        let overall = GroupReport {
+            samples: self.samples,
+            action_accuracy: self.action_accuracy,
+            argument_accuracy: self.argument_accuracy,
+            full_plan_accuracy: self.full_plan_accuracy,
+            task_success: self.task_success,
+            task_success_no_fallback: self.task_success_no_fallback,
+        };
+        row(&mut out, "**all**", &overall);
+
+        out.push_str(
+            "\n| subgoal | attempted | success | per-action acc. |\n|---|---:|---:|---:|\n",
+        );
+        for action in SubgoalAction::ALL {
+            let name = action.as_str();
+            let sub = self.by_subgoal.get(name);
+            let acc = self.per_action_accuracy.get(name);
+            if sub.is_none() && acc.is_none() {
+                continue;
+            }
+            let _ = writeln!(
+                out,
+                "| {name} | {} | {} | {} |",
+                sub.map_or(0, |s| s.attempted),
+                sub.map_or("-".to_string(), |s| format!("{:.3}", s.success)),
+                acc.map_or("-".to_string(), |a| format!("{a:.3}")),
+            );
+        }
+
+        out.push_str("\n| planner | success | plans/s | seconds |\n|---|---:|---:|---:|\n");
+        let _ = writeln!(
+            out,
+            "| roblm pipeline ({}) | {:.3} | {:.2} | {:.1} |",
+            self.solver, self.task_success, self.plans_per_s, self.seconds
+        );
+        for (name, b) in &self.baselines {
+            let _ = writeln!(
+                out,
+                "| {name} on the whole task | {:.3} | {:.2} | {:.1} |",
+                b.success, b.plans_per_s, b.seconds
+            );
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::subgoal::SubgoalAction::*;
+
+    fn sample(task: &str, right: bool, achieved: bool, fallback: bool) -> SampleOutcome {
+        let expert = vec![
+            Subgoal::new(GotoLocation, &["fridge"]),
+            Subgoal::new(PickupObject, &["apple"]),
+        ];
+        let mut predicted = expert.clone();
+        if !right {
+            predicted[1].args[0] = "tomato".into();
+        }
+        SampleOutcome {
+            task_type: task.into(),
+            expert,
+            predicted,
+            achieved,
+            achieved_without_fallback: achieved && !fallback,
+            subgoals: vec![(GotoLocation, true), (PickupObject, right)],
+            seconds: 0.5,
+            baselines: vec![
+                BaselineRun {
+                    solver: "fast-downward".into(),
+                    solved: true,
+                    seconds: 1.0,
+                },
+                BaselineRun {
+                    solver: "native".into(),
+                    solved: achieved,
+                    seconds: 0.1,
+                },
+            ],
+        }
+    }
+
+    fn report() -> EvalReport {
+        EvalReport::from_outcomes(
+            &[
+                sample("pick_and_place_simple", true, true, false),
+                sample("pick_and_place_simple", false, true, true),
+                sample("look_at_obj_in_light", false, false, false),
+                sample("look_at_obj_in_light", true, true, false),
+            ],
+            1,
+        )
+    }
+
+    #[test]
+    fn overall_and_per_type_numbers() {
+        let r = report();
+        assert_eq!(r.samples, 4);
+        assert_eq!(r.skipped, 1);
+        assert_eq!(r.action_accuracy, 1.0);
+        assert_eq!(r.argument_accuracy, 0.5);
+        assert_eq!(r.full_plan_accuracy, 0.5);
+        assert_eq!(r.task_success, 0.75);
+        assert_eq!(r.task_success_no_fallback, 0.5);
+        assert_eq!(r.plans_per_s, 2.0);
+        let simple = &r.by_task_type["pick_and_place_simple"];
+        assert_eq!(simple.samples, 2);
+        assert_eq!(simple.task_success, 1.0);
+        assert_eq!(simple.task_success_no_fallback, 0.5);
+        assert_eq!(r.by_subgoal["PickupObject"].success, 0.5);
+        assert_eq!(r.by_subgoal["GotoLocation"].attempted, 4);
+        assert_eq!(r.per_action_accuracy["PickupObject"], 0.5);
+    }
+
+    #[test]
+    fn baselines_have_success_and_throughput() {
+        let r = report();
+        let fd = &r.baselines["fast-downward"];
+        assert_eq!(fd.success, 1.0);
+        assert_eq!(fd.plans_per_s, 1.0);
+        assert_eq!(r.baselines["native"].success, 0.75);
+    }
+
+    #[test]
+    fn json_has_the_documented_keys() {
+        let j = report().to_json();
+        for key in [
+            "samples",
+            "action_accuracy",
+            "argument_accuracy",
+            "full_plan_accuracy",
+            "task_success",
+            "task_success_no_fallback",
+            "plans_per_s",
+            "by_task_type",
+            "by_subgoal",
+            "baselines",
+        ] {
+            assert!(j.get(key).is_some(), "missing {key}");
+        }
+        assert!(j["baselines"]["fast-downward"]["success"].is_number());
+        assert!(j["baselines"]["native"]["plans_per_s"].is_number());
+        let back: EvalReport = serde_json::from_value(j).unwrap();
+        assert_eq!(back, report());
+    }
+
+    #[test]
+    fn markdown_lists_every_group() {
+        let md = report().to_markdown();
+        assert!(
+            md.contains("| pick_and_place_simple | 2 | 1.000 | 0.500 | 0.500 | 1.000 | 0.500 |")
+        );
+        assert!(md.contains("| **all** | 4 |"));
+        assert!(md.contains("| PickupObject | 4 | 0.500 | 0.500 |"));
+        assert!(md.contains("| fast-downward on the whole task | 1.000 | 1.00 | 4.0 |"));
+    }
+
+    #[test]
+    fn an_empty_run_reports_zeros() {
+        let r = EvalReport::from_outcomes(&[], 0);
+        assert_eq!(r.samples, 0);
+        assert_eq!(r.task_success, 0.0);
+        assert_eq!(r.plans_per_s, 0.0);
+    }
+}

@@ -1,0 +1,249 @@
+//! A tiny world and solver for the planner's own tests: items to collect.
+//!
+//! The state is the set of items held; `PickupObject(x)` means "hold x"; the task goal
+//! is to hold every item of a list. The solver plans `(get x)` for each missing item it
+//! can reach, so tests can make subgoals unsolvable by leaving items out of reach.
+
+use std::collections::BTreeSet;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use crate::pddl::ast::{Atom, Condition, InitElement, Name, PlanStep, Span, Term};
+use crate::pddl::{Domain, Problem};
+use crate::search::{Budget, Outcome, SolveReport, SolvedPlan, Stats};
+use crate::solver::{Error as SolverError, SymbolicSolver};
+use crate::subgoal::{
+    Proposal, ProposalRequest, ProposerError, Subgoal, SubgoalAction, SubgoalProposer,
+};
+
+use super::world::{ContextMode, GroundingContext, Refusal, World};
+
+fn have(item: &str) -> Atom {
+    Atom {
+        predicate: Name::new("have"),
+        args: vec![Term::Const(Name::new(item))],
+        span: Span::default(),
+    }
+}
+
+fn goal_items(c: &Condition) -> Vec<String> {
+    match c {
+        Condition::Atom(a) => a
+            .args
+            .iter()
+            .map(|t| t.name().as_str().to_string())
+            .collect(),
+        Condition::And(cs) => cs.iter().flat_map(goal_items).collect(),
+        _ => Vec::new(),
+    }
+}
+
+fn init_items(p: &Problem) -> BTreeSet<String> {
+    p.init
+        .iter()
+        .filter_map(|e| match e {
+            InitElement::Atom(a) => a.args.first().map(|t| t.name().as_str().to_string()),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Items in a world; the task is to hold `task` (when given).
+pub(crate) struct ToyWorld {
+    pub domain: Domain,
+    pub items: Vec<String>,
+    pub task: Option<Vec<String>>,
+}
+
+impl ToyWorld {
+    pub fn new(items: &[&str], task: Option<&[&str]>) -> Self {
+        ToyWorld {
+            domain: Domain {
+                name: Name::new("toy"),
+                ..Default::default()
+            },
+            items: items.iter().map(|s| s.to_string()).collect(),
+            task: task.map(|t| t.iter().map(|s| s.to_string()).collect()),
+        }
+    }
+
+    fn problem(&self, state: &BTreeSet<String>, goal: &[String]) -> Problem {
+        Problem {
+            name: Name::new("p"),
+            domain: Name::new("toy"),
+            init: state.iter().map(|i| InitElement::Atom(have(i))).collect(),
+            goal: Condition::And(goal.iter().map(|g| Condition::Atom(have(g))).collect()),
+            ..Default::default()
+        }
+    }
+}
+
+fn run(state: &BTreeSet<String>, plan: &[PlanStep]) -> Result<BTreeSet<String>, Refusal> {
+    let mut s = state.clone();
+    for step in plan {
+        if step.action.as_str() != "get" || step.args.len() != 1 {
+            return Err(Refusal::new(format!("unknown action {step}")));
+        }
+        s.insert(step.args[0].as_str().to_string());
+    }
+    Ok(s)
+}
+
+impl World for ToyWorld {
+    type State = BTreeSet<String>;
+
+    fn domain(&self) -> &Domain {
+        &self.domain
+    }
+
+    fn initial_state(&self) -> Self::State {
+        BTreeSet::new()
+    }
+
+    fn context(&self, goal: &str, mode: ContextMode) -> Result<GroundingContext, Refusal> {
+        if mode == ContextMode::None {
+            return Ok(GroundingContext::default());
+        }
+        let target = goal
+            .split_whitespace()
+            .last()
+            .unwrap_or_default()
+            .to_string();
+        if !self.items.contains(&target) {
+            return Err(Refusal::new(format!("no {target} in this scene")));
+        }
+        Ok(GroundingContext {
+            text: format!("near {target}"),
+            target: Some(target),
+            scene_types: self.items.clone(),
+        })
+    }
+
+    fn subgoal_problem(&self, state: &Self::State, subgoal: &Subgoal) -> Result<Problem, Refusal> {
+        let item = subgoal.args.first().cloned().unwrap_or_default();
+        if subgoal.action != SubgoalAction::PickupObject || !self.items.contains(&item) {
+            return Err(Refusal::new(format!("no {item} in this scene")));
+        }
+        Ok(self.problem(state, &[item]))
+    }
+
+    fn has_task_goal(&self) -> bool {
+        self.task.is_some()
+    }
+
+    fn task_problem(&self, state: &Self::State) -> Problem {
+        self.problem(state, self.task.as_deref().unwrap_or_default())
+    }
+
+    fn advance(
+        &self,
+        state: &Self::State,
+        _: Option<&Subgoal>,
+        plan: &[PlanStep],
+    ) -> Result<Self::State, Refusal> {
+        run(state, plan)
+    }
+
+    fn check_plan(&self, problem: &Problem, plan: &[PlanStep]) -> Result<u64, Refusal> {
+        let end = run(&init_items(problem), plan)?;
+        match goal_items(&problem.goal)
+            .into_iter()
+            .find(|g| !end.contains(g))
+        {
+            Some(g) => Err(Refusal::new(format!("(have {g}) does not hold"))),
+            None => Ok(plan.len() as u64),
+        }
+    }
+}
+
+/// Plans `(get x)` for each missing goal item within reach; counts its calls.
+pub(crate) struct ToySolver {
+    pub reachable: Vec<String>,
+    pub calls: AtomicUsize,
+    /// Returns a wrong plan (for validation tests).
+    pub lies: bool,
+}
+
+impl ToySolver {
+    pub fn new(reachable: &[&str]) -> Self {
+        ToySolver {
+            reachable: reachable.iter().map(|s| s.to_string()).collect(),
+            calls: AtomicUsize::new(0),
+            lies: false,
+        }
+    }
+}
+
+impl SymbolicSolver for ToySolver {
+    fn name(&self) -> &str {
+        "toy"
+    }
+
+    fn solve(
+        &self,
+        _: &Domain,
+        problem: &Problem,
+        budget: &Budget,
+    ) -> Result<SolveReport, SolverError> {
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        if budget.cancel.as_ref().is_some_and(|c| c.is_cancelled()) {
+            return Ok(SolveReport {
+                outcome: Outcome::Cancelled,
+                stats: Stats::default(),
+            });
+        }
+        let held = init_items(problem);
+        let missing: Vec<String> = goal_items(&problem.goal)
+            .into_iter()
+            .filter(|g| !held.contains(g))
+            .collect();
+        let outcome = if self.lies {
+            Outcome::Solved(SolvedPlan {
+                steps: Vec::new(),
+                cost: 0,
+            })
+        } else if missing.iter().all(|m| self.reachable.contains(m)) {
+            let steps: Vec<PlanStep> = missing
+                .iter()
+                .map(|m| PlanStep {
+                    action: Name::new("get"),
+                    args: vec![Name::new(m.as_str())],
+                    span: Span::default(),
+                })
+                .collect();
+            let cost = steps.len() as u64;
+            Outcome::Solved(SolvedPlan { steps, cost })
+        } else {
+            Outcome::Unsolvable
+        };
+        Ok(SolveReport {
+            outcome,
+            stats: Stats::default(),
+        })
+    }
+}
+
+/// Returns fixed candidates, parsed from `PickupObject(x) ...` lists.
+pub(crate) struct FixedProposer(pub Vec<Vec<&'static str>>);
+
+impl SubgoalProposer for FixedProposer {
+    fn name(&self) -> &str {
+        "fixed"
+    }
+
+    fn propose(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError> {
+        Ok(self
+            .0
+            .iter()
+            .take(request.max_candidates)
+            .enumerate()
+            .map(|(k, items)| Proposal {
+                subgoals: items
+                    .iter()
+                    .map(|i| Subgoal::new(SubgoalAction::PickupObject, &[i]))
+                    .collect(),
+                score: -(k as f64),
+                text: items.join(" "),
+            })
+            .collect())
+    }
+}

@@ -1,0 +1,144 @@
+//! The [`World`] trait: what the planner plans in.
+//!
+//! A world owns a PDDL domain and one task's initial state; it compiles subgoals into
+//! problems from a chain state, advances the chain by a plan, and validates plans. The
+//! planner knows nothing else about it, so the same chaining and fallback logic serves
+//! the ALFRED household world and any other domain.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::pddl::ast::PlanStep;
+use crate::pddl::{Domain, Problem};
+use crate::subgoal::Subgoal;
+
+/// Which scene text the proposer reads beside the goal (the paper's contexts).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum ContextMode {
+    /// The goal sentence alone.
+    #[default]
+    None,
+    /// The object types present in the scene.
+    Scene,
+    /// Graph2NL paths from the agent to the instances of the target type.
+    Graph,
+    /// One agent->node relation per node.
+    Full,
+}
+
+impl ContextMode {
+    /// All modes, in a fixed order.
+    pub const ALL: [ContextMode; 4] = [
+        ContextMode::None,
+        ContextMode::Scene,
+        ContextMode::Graph,
+        ContextMode::Full,
+    ];
+
+    /// `none`, `scene`, `graph` or `full`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            ContextMode::None => "none",
+            ContextMode::Scene => "scene",
+            ContextMode::Graph => "graph",
+            ContextMode::Full => "full",
+        }
+    }
+}
+
+impl fmt::Display for ContextMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for ContextMode {
+    type Err = super::Error;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        ContextMode::ALL
+            .into_iter()
+            .find(|m| m.as_str().eq_ignore_ascii_case(s))
+            .ok_or_else(|| super::Error::UnknownContext(s.to_string()))
+    }
+}
+
+/// The context a world builds for a goal sentence.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct GroundingContext {
+    /// The text the proposer reads after `<SEP>` (empty for [`ContextMode::None`]).
+    pub text: String,
+    /// The target type the text is about, when one was determined (lower-case).
+    pub target: Option<String>,
+    /// Lower-case object types present in the scene, for proposers that constrain output.
+    pub scene_types: Vec<String>,
+}
+
+/// Why a world refused a subgoal, a context or a plan. An answer, not an error: the
+/// planner records it and tries the next candidate.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Refusal {
+    /// A sentence for people ("no sofa in this scene").
+    pub reason: String,
+}
+
+impl Refusal {
+    /// A refusal with this reason.
+    pub fn new(reason: impl Into<String>) -> Self {
+        Refusal {
+            reason: reason.into(),
+        }
+    }
+}
+
+impl fmt::Display for Refusal {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.reason)
+    }
+}
+
+/// What the planner plans in: a domain, one task's initial state, subgoal compilation,
+/// chaining and plan validation.
+///
+/// `State` is the state of a chain: the PDDL state plus whatever the world tracks along
+/// it (in ALFRED, which instance each type name is bound to).
+pub trait World {
+    /// The state of a chain.
+    type State: Clone;
+
+    /// The PDDL domain every problem of this world uses.
+    fn domain(&self) -> &Domain;
+
+    /// The task's initial chain state.
+    fn initial_state(&self) -> Self::State;
+
+    /// The proposer's context for `goal` in this scene; a refusal when the goal names
+    /// nothing the scene holds and the mode needs a target.
+    fn context(&self, goal: &str, mode: ContextMode) -> Result<GroundingContext, Refusal>;
+
+    /// The problem that reaches `subgoal` from `state`; a refusal when the subgoal means
+    /// nothing here (unknown types, wrong arity, nothing to pick up...).
+    fn subgoal_problem(&self, state: &Self::State, subgoal: &Subgoal) -> Result<Problem, Refusal>;
+
+    /// True when the world knows the task goal (the ALFRED task, or a problem's goal).
+    fn has_task_goal(&self) -> bool;
+
+    /// The problem from `state` to the task goal (`(and)` when the goal is unknown).
+    fn task_problem(&self, state: &Self::State) -> Problem;
+
+    /// The chain state after `plan` runs from `state`; `subgoal` is the subgoal the plan
+    /// reached (`None` for a fallback plan), so the world can bind the instances it used.
+    fn advance(
+        &self,
+        state: &Self::State,
+        subgoal: Option<&Subgoal>,
+        plan: &[PlanStep],
+    ) -> Result<Self::State, Refusal>;
+
+    /// Checks that `plan` is applicable in `problem`'s initial state and reaches its
+    /// goal; returns its cost under the problem's metric (its length when none).
+    fn check_plan(&self, problem: &Problem, plan: &[PlanStep]) -> Result<u64, Refusal>;
+}
