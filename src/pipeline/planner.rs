@@ -312,10 +312,10 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                     break;
                 };
                 let t = Instant::now();
-                let problem = world.subgoal_problem(state, subgoal);
+                let compiled = world.compile(state, subgoal, proposal.subgoals.get(i + 1));
                 timings.compile_s += t.elapsed().as_secs_f64();
-                let problem = match problem {
-                    Ok(p) => p,
+                let (goal, problem) = match compiled {
+                    Ok(c) => c,
                     Err(refusal) => {
                         attempt.failure = Some(AttemptFailure::Refused {
                             at: i,
@@ -335,7 +335,7 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                 )? {
                     SolveEnd::Solved(sub_plan) => {
                         let t = Instant::now();
-                        let next = world.advance(state, Some(subgoal), &sub_plan.steps);
+                        let next = world.advance(state, Some(&goal), &sub_plan.steps);
                         timings.compile_s += t.elapsed().as_secs_f64();
                         match next {
                             Ok(next) => {

@@ -90,6 +90,7 @@ fn run(state: &BTreeSet<String>, plan: &[PlanStep]) -> Result<BTreeSet<String>, 
 
 impl World for ToyWorld {
     type State = BTreeSet<String>;
+    type Goal = String;
 
     fn domain(&self) -> &Domain {
         &self.domain
@@ -118,12 +119,18 @@ impl World for ToyWorld {
         })
     }
 
-    fn subgoal_problem(&self, state: &Self::State, subgoal: &Subgoal) -> Result<Problem, Refusal> {
+    fn compile(
+        &self,
+        state: &Self::State,
+        subgoal: &Subgoal,
+        _: Option<&Subgoal>,
+    ) -> Result<(String, Problem), Refusal> {
         let item = subgoal.args.first().cloned().unwrap_or_default();
         if subgoal.action != SubgoalAction::PickupObject || !self.items.contains(&item) {
             return Err(Refusal::new(format!("no {item} in this scene")));
         }
-        Ok(self.problem(state, &[item]))
+        let problem = self.problem(state, std::slice::from_ref(&item));
+        Ok((item, problem))
     }
 
     fn has_task_goal(&self) -> bool {

@@ -109,6 +109,9 @@ pub trait World {
     /// The state of a chain.
     type State: Clone;
 
+    /// A compiled subgoal (the goal and the instances it was grounded on).
+    type Goal;
+
     /// The PDDL domain every problem of this world uses.
     fn domain(&self) -> &Domain;
 
@@ -119,9 +122,16 @@ pub trait World {
     /// nothing the scene holds and the mode needs a target.
     fn context(&self, goal: &str, mode: ContextMode) -> Result<GroundingContext, Refusal>;
 
-    /// The problem that reaches `subgoal` from `state`; a refusal when the subgoal means
-    /// nothing here (unknown types, wrong arity, nothing to pick up...).
-    fn subgoal_problem(&self, state: &Self::State, subgoal: &Subgoal) -> Result<Problem, Refusal>;
+    /// Compiles `subgoal` from `state` into the world's goal and the problem that
+    /// reaches it; `next` is the subgoal after it, when there is one (a `GotoLocation`
+    /// can then go where the next subgoal acts). A refusal when the subgoal means nothing
+    /// here (unknown types, wrong arity, nothing to pick up...).
+    fn compile(
+        &self,
+        state: &Self::State,
+        subgoal: &Subgoal,
+        next: Option<&Subgoal>,
+    ) -> Result<(Self::Goal, Problem), Refusal>;
 
     /// True when the world knows the task goal (the ALFRED task, or a problem's goal).
     fn has_task_goal(&self) -> bool;
@@ -129,12 +139,13 @@ pub trait World {
     /// The problem from `state` to the task goal (`(and)` when the goal is unknown).
     fn task_problem(&self, state: &Self::State) -> Problem;
 
-    /// The chain state after `plan` runs from `state`; `subgoal` is the subgoal the plan
-    /// reached (`None` for a fallback plan), so the world can bind the instances it used.
+    /// The chain state after `plan` runs from `state`; `goal` is the compiled subgoal
+    /// the plan reaches (`None` for a fallback plan), so the world can bind the instances
+    /// it used. A refusal when the plan does not apply or misses the goal.
     fn advance(
         &self,
         state: &Self::State,
-        subgoal: Option<&Subgoal>,
+        goal: Option<&Self::Goal>,
         plan: &[PlanStep],
     ) -> Result<Self::State, Refusal>;
 
