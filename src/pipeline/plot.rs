@@ -112,6 +112,9 @@ fn short(task_type: &str) -> String {
         .join(" ")
 }
 
+/// Reads one accuracy of a group.
+type Metric = fn(&super::eval::GroupReport) -> f64;
+
 /// The accuracies of one or more reports (one per context) per task type: action,
 /// argument and full-plan accuracy of each report as bars.
 pub fn plot_reports(path: &Path, reports: &[EvalReport]) -> Result<(), Error> {
@@ -123,7 +126,7 @@ pub fn plot_reports(path: &Path, reports: &[EvalReport]) -> Result<(), Error> {
     groups.dedup();
     let mut series = Vec::new();
     for r in reports {
-        let metrics: [(&str, fn(&super::eval::GroupReport) -> f64); 3] = [
+        let metrics: [(&str, Metric); 3] = [
             ("action", |g| g.action_accuracy),
             ("argument", |g| g.argument_accuracy),
             ("full plan", |g| g.full_plan_accuracy),

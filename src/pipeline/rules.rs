@@ -241,8 +241,7 @@ impl RuleProposer {
         let destination = mentioned
             .iter()
             .map(String::as_str)
-            .filter(|t| *t != object && !lamp(t) && !knife(t))
-            .last()
+            .rfind(|t| *t != object && !lamp(t) && !knife(t))
             .filter(|t| {
                 !(appliance(t)
                     && (has(CLEAN) || has(HEAT) || has(COOL))

@@ -144,10 +144,14 @@ impl World for ToyWorld {
     fn advance(
         &self,
         state: &Self::State,
-        _: Option<&Subgoal>,
+        goal: Option<&String>,
         plan: &[PlanStep],
     ) -> Result<Self::State, Refusal> {
-        run(state, plan)
+        let next = run(state, plan)?;
+        match goal {
+            Some(g) if !next.contains(g) => Err(Refusal::new(format!("(have {g}) does not hold"))),
+            _ => Ok(next),
+        }
     }
 
     fn check_plan(&self, problem: &Problem, plan: &[PlanStep]) -> Result<u64, Refusal> {
