@@ -8,7 +8,7 @@ mod fast_downward_support;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use fast_downward_support::{fast_downward, load, load_text};
+use fast_downward_support::{assert_valid, fast_downward, load, load_text};
 use roblm::search::{Budget, CancelToken, Limit, Outcome};
 use roblm::solver::fast_downward::{ExitCode, FdError};
 use roblm::solver::{Error, FastDownward};
@@ -371,6 +371,7 @@ fn plan_then_limit_keeps_the_best_plan() {
     let plan = run.report.outcome.plan().expect("solved");
     assert_eq!(plan.cost, 1);
     assert_eq!(plan.steps[0].to_string(), "(go A C)");
+    assert_valid(&d, &p, plan, "best anytime plan");
     assert_eq!(run.plans_found, 2);
     assert_eq!(run.exit_code, Some(ExitCode::SearchOutOfTime));
 }

@@ -45,29 +45,15 @@ pub fn solved<'a>(report: &'a SolveReport, what: &str) -> &'a SolvedPlan {
     }
 }
 
-/// Checks a plan against the original task: every step names an action of the domain
-/// with the right number of arguments, each an object or constant of the task.
+/// Checks a plan with our validator on the original task: it must be valid, and its cost
+/// under the task's metric must be the cost Fast Downward reported.
 pub fn assert_valid(domain: &Domain, problem: &Problem, plan: &SolvedPlan, what: &str) {
-    for step in &plan.steps {
-        let action = domain
-            .actions
-            .iter()
-            .find(|a| a.name == step.action)
-            .unwrap_or_else(|| panic!("{what}: unknown action in {step}"));
-        assert_eq!(
-            action.params.len(),
-            step.args.len(),
-            "{what}: arity of {step}"
-        );
-        for arg in &step.args {
-            assert!(
-                problem
-                    .objects
-                    .iter()
-                    .chain(&domain.constants)
-                    .any(|o| &o.name == arg),
-                "{what}: unknown object {arg} in {step}"
-            );
-        }
-    }
+    let report = roblm::validate::validate(domain, problem, &plan.to_plan())
+        .unwrap_or_else(|e| panic!("{what}: validator rejected the task: {e}"));
+    assert!(report.is_valid(), "{what}: {report}");
+    assert_eq!(
+        report.cost(),
+        Some(plan.cost as f64),
+        "{what}: validator cost differs from Fast Downward's"
+    );
 }
