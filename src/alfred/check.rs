@@ -123,7 +123,8 @@ pub fn check_trajectory(
     let world = match lib.world_of(file, trajectory) {
         Ok(w) => w,
         Err(e) => {
-            out.failures.push(("convert: ".to_string() + cause_of(&e), e.to_string()));
+            out.failures
+                .push(("convert: ".to_string() + cause_of(&e), e.to_string()));
             return out;
         }
     };
@@ -150,6 +151,17 @@ pub fn check_trajectory(
         }
     };
     if skip_solve {
+        // Without solving, still report subgoal types the scene lacks.
+        let names = episode.world().type_names();
+        for sg in subgoals.iter().flatten() {
+            if let Some(a) = sg.args.iter().find(|a| !names.contains_key(a.as_str())) {
+                out.failures.push((
+                    format!("expert chain: type absent ({})", sg.action),
+                    format!("{sg}: no `{a}`"),
+                ));
+                break;
+            }
+        }
         return out;
     }
     let problem = task_problem(episode.world(), episode.state());
@@ -224,10 +236,8 @@ pub fn check_trajectory(
     if episode.task_goal_reached() {
         out.expert_valid = true;
     } else {
-        out.failures.push((
-            "expert chain: task goal not reached".into(),
-            String::new(),
-        ));
+        out.failures
+            .push(("expert chain: task goal not reached".into(), String::new()));
     }
     out
 }
@@ -285,12 +295,24 @@ pub fn check_split(
         let t = match Trajectory::load(file) {
             Ok(t) => t,
             Err(e) => {
-                add(&mut report, format!("convert: {}", cause_of(&e)), file, &e.to_string());
+                add(
+                    &mut report,
+                    format!("convert: {}", cause_of(&e)),
+                    file,
+                    &e.to_string(),
+                );
                 progress(k + 1, total);
                 continue;
             }
         };
-        let c = check_trajectory(&mut lib, file, &t, solver, &options.budget, options.skip_solve);
+        let c = check_trajectory(
+            &mut lib,
+            file,
+            &t,
+            solver,
+            &options.budget,
+            options.skip_solve,
+        );
         report.converted += c.converted as usize;
         report.solvable += c.solvable as usize;
         report.expert_valid += c.expert_valid as usize;
@@ -325,9 +347,24 @@ impl std::fmt::Display for CheckReport {
         };
         writeln!(f, "split          {}", self.split)?;
         writeln!(f, "trajectories   {}", self.trajectories)?;
-        writeln!(f, "converted      {} ({:.1}%)", self.converted, pct(self.converted))?;
-        writeln!(f, "solvable       {} ({:.1}%)", self.solvable, pct(self.solvable))?;
-        writeln!(f, "expert_valid   {} ({:.1}%)", self.expert_valid, pct(self.expert_valid))?;
+        writeln!(
+            f,
+            "converted      {} ({:.1}%)",
+            self.converted,
+            pct(self.converted)
+        )?;
+        writeln!(
+            f,
+            "solvable       {} ({:.1}%)",
+            self.solvable,
+            pct(self.solvable)
+        )?;
+        writeln!(
+            f,
+            "expert_valid   {} ({:.1}%)",
+            self.expert_valid,
+            pct(self.expert_valid)
+        )?;
         writeln!(
             f,
             "placement      {:.1}% of {} pickups agree",

@@ -162,12 +162,16 @@ impl Episode {
 
     /// Whether the task goal holds now.
     pub fn task_goal_reached(&self) -> bool {
-        self.exec.check(&self.state, &self.task_goal).unwrap_or(false)
+        self.exec
+            .check(&self.state, &self.task_goal)
+            .unwrap_or(false)
     }
 
     /// Whether a compiled goal holds now.
     pub fn reached(&self, goal: &Goal) -> bool {
-        self.exec.check(&self.state, &goal.condition).unwrap_or(false)
+        self.exec
+            .check(&self.state, &goal.condition)
+            .unwrap_or(false)
     }
 
     /// The problem of reaching `goal` from the current state.
@@ -418,9 +422,7 @@ impl Episode {
             target,
             receptacle,
         };
-        let movable = |o: &str| {
-            matches!(self.world.lookup(o), Some(Ref::Object(i)) if self.world.objects[i].movable)
-        };
+        let movable = |o: &str| matches!(self.world.lookup(o), Some(Ref::Object(i)) if self.world.objects[i].movable);
         match action {
             SubgoalAction::GotoLocation => {
                 let held = self.held();
@@ -494,9 +496,8 @@ impl Episode {
                     SubgoalAction::CoolObject => "isCool",
                     _ => "isClean",
                 };
-                let x = self.subject(subgoal, &t, "movable object", movable, |o| {
-                    self.flag(p, o)
-                })?;
+                let x =
+                    self.subject(subgoal, &t, "movable object", movable, |o| self.flag(p, o))?;
                 Ok(goal(Fact::new(p, [&x]), x, None))
             }
             SubgoalAction::SliceObject => {
@@ -526,7 +527,9 @@ impl Episode {
     fn next_objects(&self, next: &Subgoal) -> Option<Vec<String>> {
         let t = self.resolve(next, next.args.first()?).ok()?;
         let list: Vec<String> = match next.action {
-            SubgoalAction::PickupObject | SubgoalAction::SliceObject | SubgoalAction::ToggleObject => {
+            SubgoalAction::PickupObject
+            | SubgoalAction::SliceObject
+            | SubgoalAction::ToggleObject => {
                 let held = self.held();
                 let all: Vec<String> = self
                     .objects_of(&t)

@@ -133,7 +133,8 @@ impl State {
 
     /// Whether `predicate(args...)` holds (predicate spelled as the domain does).
     pub fn holds(&self, predicate: &str, args: &[&str]) -> bool {
-        self.facts.contains(&Fact::new(predicate, args.iter().copied()))
+        self.facts
+            .contains(&Fact::new(predicate, args.iter().copied()))
     }
 
     /// The facts of one predicate (domain spelling).

@@ -133,7 +133,13 @@ impl FloorPlanIndex {
                 continue;
             }
             let type_name = types.canonical(&parsed.type_name);
-            receptacles.push(Builder::new(id.clone(), type_name, parsed.position, true, *pose));
+            receptacles.push(Builder::new(
+                id.clone(),
+                type_name,
+                parsed.position,
+                true,
+                *pose,
+            ));
         }
         let mut statics: Vec<Builder> = Vec::new();
         let mut supports = Vec::new();

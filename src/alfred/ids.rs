@@ -218,10 +218,10 @@ mod tests {
         assert_eq!(l.alfred(), "loc|-3|7|3|60");
         assert_eq!(GridPose::from_metres(-0.75, 1.75, 270.0, 60.0), l);
         assert!(GridPose::parse("loc|1|2|3").is_none());
+        assert_eq!(alfred_name(&pddl_name("loc|-3|7|3|60")), "loc|-3|7|3|60");
         assert_eq!(
-            alfred_name(&pddl_name("loc|-3|7|3|60")),
-            "loc|-3|7|3|60"
+            pddl_name("loc|-3|7|3|60"),
+            "loc_bar__minus_3_bar_7_bar_3_bar_60"
         );
-        assert_eq!(pddl_name("loc|-3|7|3|60"), "loc_bar__minus_3_bar_7_bar_3_bar_60");
     }
 }

@@ -214,8 +214,10 @@ mod tests {
         assert_eq!(d[0][1], 4);
         assert_eq!(d[1][0], 4);
         assert_eq!(d[0][0], 0);
-        // (1,0) is off the grid: snapped to its nearest reachable cell.
-        assert_eq!(d[0][2], 1);
+        // (1,0) is off the grid: snapped to its nearest reachable cell, ties to the
+        // smallest coordinates, (0,0).
+        assert_eq!(d[0][2], 0);
+        assert_eq!(d[1][2], 4);
     }
 
     #[test]

@@ -30,8 +30,8 @@
 //! # let _ = subproblem; Ok(()) }
 //! ```
 
-pub mod dataset;
 pub mod check;
+pub mod dataset;
 pub mod episode;
 pub mod facts;
 pub mod floorplan;

@@ -70,7 +70,10 @@ pub fn read_f64(bytes: &[u8]) -> Result<NpyArray, String> {
         .split(',')
         .map(str::trim)
         .filter(|s| !s.is_empty())
-        .map(|s| s.parse::<usize>().map_err(|_| format!("bad dimension {s:?}")))
+        .map(|s| {
+            s.parse::<usize>()
+                .map_err(|_| format!("bad dimension {s:?}"))
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let count: usize = shape.iter().product();
     let body = &bytes[end.min(bytes.len())..];
@@ -136,7 +139,10 @@ mod tests {
 
     #[test]
     fn rejects_other_dtypes_and_short_data() {
-        let b = file("{'descr': '<i4', 'fortran_order': False, 'shape': (2,), }", &[]);
+        let b = file(
+            "{'descr': '<i4', 'fortran_order': False, 'shape': (2,), }",
+            &[],
+        );
         assert!(read_f64(&b).unwrap_err().contains("not float64"));
         let b = file(
             "{'descr': '<f8', 'fortran_order': False, 'shape': (3,), }",

@@ -27,7 +27,10 @@ fn step(action: &str, args: &[&str]) -> PlanStep {
 fn successors(facts: &Facts, locations: &[String]) -> Vec<PlanStep> {
     let mut out = Vec::new();
     let agent = "agent1";
-    let Some(at) = facts.with("atLocation").find_map(|f| f.args.get(1).cloned()) else {
+    let Some(at) = facts
+        .with("atLocation")
+        .find_map(|f| f.args.get(1).cloned())
+    else {
         return out;
     };
     for l in locations {
@@ -107,8 +110,8 @@ impl SymbolicSolver for HouseholdSearch {
         budget: &Budget,
     ) -> Result<SolveReport, Error> {
         let start = Instant::now();
-        let exec = validate::World::new(domain, problem)
-            .map_err(|e| Error::InvalidTask(e.to_string()))?;
+        let exec =
+            validate::World::new(domain, problem).map_err(|e| Error::InvalidTask(e.to_string()))?;
         let goal = exec
             .compile_goal(&problem.goal)
             .map_err(|e| Error::InvalidTask(e.to_string()))?;
@@ -140,7 +143,11 @@ impl SymbolicSolver for HouseholdSearch {
                 return Ok(report(Outcome::BudgetExhausted(Limit::Time), stats, start));
             }
             if budget.expansions.is_some_and(|n| stats.expanded >= n) {
-                return Ok(report(Outcome::BudgetExhausted(Limit::Expansions), stats, start));
+                return Ok(report(
+                    Outcome::BudgetExhausted(Limit::Expansions),
+                    stats,
+                    start,
+                ));
             }
             let state = nodes[id].0.clone();
             let facts = to_facts(&state);

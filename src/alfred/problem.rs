@@ -98,7 +98,11 @@ pub fn problem(world: &World, state: &State, goal: Condition, name: &str) -> Pro
         objects.push(typed(&o.name, "object"));
     }
     let (mut otypes, mut rtypes) = world.type_sets();
-    for t in [&world.params.object_target, &world.params.toggle_target, &world.params.mrecep_target] {
+    for t in [
+        &world.params.object_target,
+        &world.params.toggle_target,
+        &world.params.mrecep_target,
+    ] {
         if !t.is_empty() {
             otypes.insert(t.clone());
         }
@@ -106,8 +110,11 @@ pub fn problem(world: &World, state: &State, goal: Condition, name: &str) -> Pro
     if !world.params.parent_target.is_empty() {
         rtypes.insert(world.params.parent_target.clone());
     }
-    let is_constant =
-        |t: &str| DOMAIN_CONSTANTS.iter().any(|c| c.eq_ignore_ascii_case(&type_object_name(t)));
+    let is_constant = |t: &str| {
+        DOMAIN_CONSTANTS
+            .iter()
+            .any(|c| c.eq_ignore_ascii_case(&type_object_name(t)))
+    };
     let mut declared = std::collections::HashSet::new();
     for t in otypes.iter().filter(|t| !is_constant(t)) {
         if declared.insert(t.to_ascii_lowercase()) {
@@ -183,7 +190,10 @@ pub fn problem_name(world: &World) -> String {
 }
 
 /// Object and receptacle instances of a type: `(pddl name, is object)`.
-fn instances<'a>(world: &'a World, type_name: &'a str) -> impl Iterator<Item = (&'a str, bool)> + 'a {
+fn instances<'a>(
+    world: &'a World,
+    type_name: &'a str,
+) -> impl Iterator<Item = (&'a str, bool)> + 'a {
     world
         .receptacles
         .iter()

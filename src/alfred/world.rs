@@ -334,7 +334,11 @@ impl World {
                 .coordinate_object_id
                 .as_ref()
                 .and_then(|c| c.position())
-                .or_else(|| pa.object_id.as_deref().and_then(|id| ObjectId::parse(id).map(|o| o.position)));
+                .or_else(|| {
+                    pa.object_id
+                        .as_deref()
+                        .and_then(|id| ObjectId::parse(id).map(|o| o.position))
+                });
             let Some(pos) = pos else { continue };
             let Some(obj) = self
                 .objects
@@ -342,7 +346,8 @@ impl World {
                 .enumerate()
                 .filter(|(_, o)| o.movable)
                 .min_by(|x, y| {
-                    weighted_distance(x.1.position, pos).total_cmp(&weighted_distance(y.1.position, pos))
+                    weighted_distance(x.1.position, pos)
+                        .total_cmp(&weighted_distance(y.1.position, pos))
                 })
                 .filter(|(_, o)| close(o.position, pos, 0.02))
                 .map(|(i, _)| i)
@@ -359,7 +364,9 @@ impl World {
             a.checked += 1;
             if let Some(r) = self.placements[obj].receptacle {
                 let r = &self.receptacles[r];
-                if r.type_name.eq_ignore_ascii_case(rec.type_name()) && close(r.position, rpos, 0.03) {
+                if r.type_name.eq_ignore_ascii_case(rec.type_name())
+                    && close(r.position, rpos, 0.03)
+                {
                     a.agreed += 1;
                 }
             }
@@ -379,7 +386,11 @@ impl World {
     /// The otypes (object types) and rtypes (receptacle types) present, sorted.
     pub fn type_sets(&self) -> (BTreeSet<String>, BTreeSet<String>) {
         let o = self.objects.iter().map(|i| i.type_name.clone()).collect();
-        let r = self.receptacles.iter().map(|i| i.type_name.clone()).collect();
+        let r = self
+            .receptacles
+            .iter()
+            .map(|i| i.type_name.clone())
+            .collect();
         (o, r)
     }
 
@@ -387,14 +398,23 @@ impl World {
     pub fn static_facts(&self) -> Vec<Fact> {
         let mut out = Vec::new();
         for r in &self.receptacles {
-            out.push(Fact::new("receptacleType", [&r.name, &type_object_name(&r.type_name)]));
-            out.push(Fact::new("receptacleAtLocation", [&r.name, &self.location_name(r.location)]));
+            out.push(Fact::new(
+                "receptacleType",
+                [&r.name, &type_object_name(&r.type_name)],
+            ));
+            out.push(Fact::new(
+                "receptacleAtLocation",
+                [&r.name, &self.location_name(r.location)],
+            ));
             if r.openable {
                 out.push(Fact::new("openable", [&r.name]));
             }
         }
         for o in &self.objects {
-            out.push(Fact::new("objectType", [&o.name, &type_object_name(&o.type_name)]));
+            out.push(Fact::new(
+                "objectType",
+                [&o.name, &type_object_name(&o.type_name)],
+            ));
             if o.movable {
                 for p in ["cleanable", "heatable", "coolable"] {
                     out.push(Fact::new(p, [&o.name]));
@@ -417,15 +437,27 @@ impl World {
     /// switches.
     pub fn initial_state(&self) -> State {
         let mut s = State::default();
-        s.insert(Fact::new("atLocation", [AGENT, &self.location_name(self.start)]));
+        s.insert(Fact::new(
+            "atLocation",
+            [AGENT, &self.location_name(self.start)],
+        ));
         for (i, o) in self.objects.iter().enumerate() {
-            s.insert(Fact::new("objectAtLocation", [&o.name, &self.location_name(o.location)]));
+            s.insert(Fact::new(
+                "objectAtLocation",
+                [&o.name, &self.location_name(o.location)],
+            ));
             let pl = self.placements[i];
             if let Some(r) = pl.receptacle {
-                s.insert(Fact::new("inReceptacle", [&o.name, &self.receptacles[r].name]));
+                s.insert(Fact::new(
+                    "inReceptacle",
+                    [&o.name, &self.receptacles[r].name],
+                ));
             }
             if let Some(m) = pl.inside {
-                s.insert(Fact::new("inReceptacleObject", [&o.name, &self.objects[m].name]));
+                s.insert(Fact::new(
+                    "inReceptacleObject",
+                    [&o.name, &self.objects[m].name],
+                ));
             }
             if o.is_on {
                 s.insert(Fact::new("isOn", [&o.name]));
@@ -540,14 +572,11 @@ fn place(
             .iter()
             .enumerate()
             .filter(|(j, m)| {
-                *j != i
-                    && m.receptacle_object
-                    && types.fits(&o.type_name, &m.type_name)
-                    && {
-                        let (dx, dz) = (o.position[0] - m.position[0], o.position[2] - m.position[2]);
-                        let dy = o.position[1] - m.position[1];
-                        (dx * dx + dz * dz).sqrt() < 0.12 && (-0.02..0.3).contains(&dy)
-                    }
+                *j != i && m.receptacle_object && types.fits(&o.type_name, &m.type_name) && {
+                    let (dx, dz) = (o.position[0] - m.position[0], o.position[2] - m.position[2]);
+                    let dy = o.position[1] - m.position[1];
+                    (dx * dx + dz * dz).sqrt() < 0.12 && (-0.02..0.3).contains(&dy)
+                }
             })
             .min_by(|a, b| {
                 weighted_distance(o.position, a.1.position)

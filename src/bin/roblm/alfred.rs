@@ -81,7 +81,9 @@ pub fn run(args: AlfredArgs) -> u8 {
             time_limit,
             examples,
             skip_solve,
-        } => check(split, layouts, json, limit, time_limit, examples, skip_solve),
+        } => check(
+            split, layouts, json, limit, time_limit, examples, skip_solve,
+        ),
     }
 }
 
@@ -150,7 +152,7 @@ fn check(
         eprintln!("error: {}: not a split folder", split.display());
         return exit::BAD_INPUT;
     }
-    if !(time_limit > 0.0) {
+    if !time_limit.is_finite() || time_limit <= 0.0 {
         eprintln!("error: --time-limit must be positive");
         return exit::BAD_INPUT;
     }
