@@ -81,7 +81,9 @@ fn hand_plan(e: &Episode, goal: &roblm::alfred::Goal) -> Vec<PlanStep> {
 
 #[test]
 fn every_task_type_converts_and_round_trips_through_pddl() {
-    let Some((data, layouts)) = paths() else { return };
+    let Some((data, layouts)) = paths() else {
+        return;
+    };
     let mut lib = Library::new(&layouts);
     let domain = roblm::alfred::domain().expect("household domain parses");
     for rel in [LOOK_AT, SIMPLE, MOVABLE, CLEAN, COOL, HEAT, TWO] {
@@ -90,7 +92,11 @@ fn every_task_type_converts_and_round_trips_through_pddl() {
         assert!(!world.receptacles.is_empty(), "{rel}");
         assert!(world.objects.iter().any(|o| o.movable), "{rel}");
         for o in &world.objects {
-            assert!(o.location < world.locations.len(), "{rel}: {} unplaced", o.name);
+            assert!(
+                o.location < world.locations.len(),
+                "{rel}: {} unplaced",
+                o.name
+            );
         }
         assert_eq!(world.distances.len(), world.locations.len());
         assert!(world.distances.iter().enumerate().all(|(i, r)| r[i] == 0));
@@ -103,13 +109,18 @@ fn every_task_type_converts_and_round_trips_through_pddl() {
         roblm::validate::World::new(&domain, &back).unwrap_or_else(|e| panic!("{rel}: {e}"));
 
         let episode = Episode::new(world).unwrap();
-        assert!(!episode.task_goal_reached(), "{rel}: task goal true before acting");
+        assert!(
+            !episode.task_goal_reached(),
+            "{rel}: task goal true before acting"
+        );
     }
 }
 
 #[test]
 fn a_trajectorys_own_plan_never_enters_its_map() {
-    let Some((data, layouts)) = paths() else { return };
+    let Some((data, layouts)) = paths() else {
+        return;
+    };
     let file = data.join(LOOK_AT);
     let t = Trajectory::load(&file).unwrap();
     let layout = Layout::load(&layouts, &t.scene.floor_plan).unwrap();
@@ -127,7 +138,9 @@ fn a_trajectorys_own_plan_never_enters_its_map() {
 
 #[test]
 fn the_scene_has_room_agent_and_positions() {
-    let Some((data, layouts)) = paths() else { return };
+    let Some((data, layouts)) = paths() else {
+        return;
+    };
     let file = data.join(LOOK_AT);
     let t = Trajectory::load(&file).unwrap();
     let world = Library::new(&layouts).world_of(&file, &t).unwrap();
@@ -154,28 +167,49 @@ fn an_empty_argument_is_reported_with_file_and_reason() {
     let t = Trajectory::load(&file).expect("the file itself is well formed");
     let issue = t.samples(&file).unwrap_err();
     let text = issue.to_string();
-    assert!(text.contains("pick_clean_then_place_in_recep-Cloth"), "{text}");
+    assert!(
+        text.contains("pick_clean_then_place_in_recep-Cloth"),
+        "{text}"
+    );
     assert!(issue.reason.contains("empty argument"), "{text}");
 }
 
 #[test]
 fn bad_subgoals_are_typed_errors() {
-    let Some((data, layouts)) = paths() else { return };
+    let Some((data, layouts)) = paths() else {
+        return;
+    };
     let world = Library::new(&layouts).world(&data.join(SIMPLE)).unwrap();
     let e = Episode::new(world).unwrap();
     let absent = e.compile(&Subgoal::new(SubgoalAction::PickupObject, &["spaceship"]));
-    assert!(matches!(absent, Err(Error::TypeAbsent { .. })), "{absent:?}");
+    assert!(
+        matches!(absent, Err(Error::TypeAbsent { .. })),
+        "{absent:?}"
+    );
     let arity = e.compile(&Subgoal {
         action: SubgoalAction::PutObject,
         args: vec!["book".into()],
     });
-    assert!(matches!(arity, Err(Error::WrongArity { expected: 2, found: 1, .. })), "{arity:?}");
+    assert!(
+        matches!(
+            arity,
+            Err(Error::WrongArity {
+                expected: 2,
+                found: 1,
+                ..
+            })
+        ),
+        "{arity:?}"
+    );
     let unknown = DiscreteAction {
         action: "Juggle".into(),
         args: vec!["apple".into()],
     }
     .to_subgoal();
-    assert!(matches!(unknown, Err(Error::UnknownAction(_))), "{unknown:?}");
+    assert!(
+        matches!(unknown, Err(Error::UnknownAction(_))),
+        "{unknown:?}"
+    );
     // A receptacle type cannot be picked up.
     let fixed = e.compile(&Subgoal::new(SubgoalAction::PickupObject, &["sidetable"]));
     assert!(matches!(fixed, Err(Error::TypeAbsent { .. })), "{fixed:?}");
@@ -183,7 +217,9 @@ fn bad_subgoals_are_typed_errors() {
 
 #[test]
 fn two_objects_chain_binds_instances_and_never_takes_back_the_first() {
-    let Some((data, layouts)) = paths() else { return };
+    let Some((data, layouts)) = paths() else {
+        return;
+    };
     let world = Library::new(&layouts).world(&data.join(TWO)).unwrap();
     let mut e = Episode::new(world).unwrap();
     let pick = Subgoal::new(SubgoalAction::PickupObject, &["alarmclock"]);
@@ -218,24 +254,41 @@ fn two_objects_chain_binds_instances_and_never_takes_back_the_first() {
     assert!(actions.iter().all(|a| a.pose.is_some()));
     let puts: Vec<_> = actions.iter().filter(|a| a.action == "PutObject").collect();
     assert_eq!(puts.len(), 2);
-    assert!(puts.iter().all(|a| a.receptacle_id.as_deref().is_some_and(|r| r.starts_with("Dresser|"))));
-    assert!(puts[0].object_id.as_deref().is_some_and(|o| o.starts_with("AlarmClock|")));
+    assert!(puts.iter().all(|a| a
+        .receptacle_id
+        .as_deref()
+        .is_some_and(|r| r.starts_with("Dresser|"))));
+    assert!(puts[0]
+        .object_id
+        .as_deref()
+        .is_some_and(|o| o.starts_with("AlarmClock|")));
 }
 
 #[test]
 fn a_subgoal_already_true_is_not_a_candidate_and_bad_plans_are_refused() {
-    let Some((data, layouts)) = paths() else { return };
+    let Some((data, layouts)) = paths() else {
+        return;
+    };
     let world = Library::new(&layouts).world(&data.join(SIMPLE)).unwrap();
     let mut e = Episode::new(world).unwrap();
     // Every book the goal may name is not already on that side table.
     let g = e
-        .compile(&Subgoal::new(SubgoalAction::PutObject, &["book", "sidetable"]))
+        .compile(&Subgoal::new(
+            SubgoalAction::PutObject,
+            &["book", "sidetable"],
+        ))
         .unwrap();
     assert!(!e.reached(&g));
     // A step that does not apply leaves the episode unchanged.
     let before = e.state().clone();
-    let bad = vec![step("PickupObjectNoReceptacle", &["agent1", "nowhere", "book"])];
-    assert!(matches!(e.advance(&bad, None), Err(Error::Plan { step: 0, .. })));
+    let bad = vec![step(
+        "PickupObjectNoReceptacle",
+        &["agent1", "nowhere", "book"],
+    )];
+    assert!(matches!(
+        e.advance(&bad, None),
+        Err(Error::Plan { step: 0, .. })
+    ));
     assert_eq!(e.state(), &before);
     assert!(e.steps().is_empty());
 }

@@ -17,14 +17,14 @@ use serde::Serialize;
 use super::dataset::{trajectory_files, Trajectory};
 use super::episode::Episode;
 use super::library::Library;
-use super::problem::task_problem;
 use super::Error;
-use crate::search::{Budget, Outcome};
-use crate::solver::SymbolicSolver;
+use crate::search::{Budget, Outcome, SearchConfig};
 
 /// How to check.
 #[derive(Debug, Clone, Default)]
 pub struct CheckOptions {
+    /// The native search to run (on goal views over one grounding per trajectory).
+    pub search: SearchConfig,
     /// Check at most this many trajectories (the first, by path).
     pub limit: Option<usize>,
     /// The budget of each solve.
@@ -97,14 +97,14 @@ pub struct TrajectoryCheck {
 }
 
 fn solve(
-    solver: &dyn SymbolicSolver,
     episode: &Episode,
-    problem: &crate::pddl::Problem,
+    goal: &crate::pddl::ast::Condition,
+    search: &SearchConfig,
     budget: &Budget,
     counter: &mut (usize, f64),
 ) -> Result<Outcome, String> {
     let t = Instant::now();
-    let r = solver.solve(episode.domain(), problem, budget);
+    let r = episode.solve(goal, search, budget);
     counter.0 += 1;
     counter.1 += t.elapsed().as_secs_f64();
     r.map(|r| r.outcome).map_err(|e| e.to_string())
@@ -115,10 +115,9 @@ pub fn check_trajectory(
     lib: &mut Library,
     file: &Path,
     trajectory: &Trajectory,
-    solver: &dyn SymbolicSolver,
-    budget: &Budget,
-    skip_solve: bool,
+    options: &CheckOptions,
 ) -> TrajectoryCheck {
+    let (search, budget) = (&options.search, &options.budget);
     let mut out = TrajectoryCheck::default();
     let world = match lib.world_of(file, trajectory) {
         Ok(w) => w,
@@ -150,7 +149,7 @@ pub fn check_trajectory(
             None
         }
     };
-    if skip_solve {
+    if options.skip_solve {
         // Without solving, still report subgoal types the scene lacks.
         let names = episode.world().type_names();
         for sg in subgoals.iter().flatten() {
@@ -164,8 +163,8 @@ pub fn check_trajectory(
         }
         return out;
     }
-    let problem = task_problem(episode.world(), episode.state());
-    match solve(solver, &episode, &problem, budget, &mut out.solves) {
+    let task_goal = episode.task_goal().clone();
+    match solve(&episode, &task_goal, search, budget, &mut out.solves) {
         Ok(Outcome::Solved(plan)) => {
             let mut probe = episode.clone();
             match probe.advance(&plan.steps, None) {
@@ -198,8 +197,7 @@ pub fn check_trajectory(
                 return out;
             }
         };
-        let problem = episode.problem(&goal);
-        match solve(solver, &episode, &problem, budget, &mut out.solves) {
+        match solve(&episode, &goal.condition, search, budget, &mut out.solves) {
             Ok(Outcome::Solved(plan)) => match episode.advance(&plan.steps, Some(&goal)) {
                 Ok(true) => {}
                 Ok(false) => {
@@ -244,6 +242,7 @@ pub fn check_trajectory(
 
 /// A short, stable name for an error's cause.
 fn cause_of(e: &Error) -> &'static str {
+    #[allow(unreachable_patterns)]
     match e {
         Error::Io { .. } => "missing file",
         Error::Json { .. } => "malformed json",
@@ -255,6 +254,9 @@ fn cause_of(e: &Error) -> &'static str {
         Error::Subgoal(_) => "bad subgoal",
         Error::Plan { .. } => "plan does not apply",
         Error::Domain(_) => "domain",
+        Error::Task(_) => "grounding",
+        Error::Solver(_) => "search",
+        _ => "other",
     }
 }
 
@@ -262,7 +264,6 @@ fn cause_of(e: &Error) -> &'static str {
 pub fn check_split(
     split: &Path,
     layouts: &Path,
-    solver: &dyn SymbolicSolver,
     options: &CheckOptions,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<CheckReport, Error> {

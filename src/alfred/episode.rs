@@ -30,12 +30,14 @@
 //! Plans are applied with the validator's semantics ([`crate::validate::World`]).
 
 use std::collections::{BTreeMap, BTreeSet};
+use std::sync::{Arc, OnceLock};
 
 use super::facts::{Fact, State};
 use super::problem::{domain, problem, task_goal};
 use super::world::{Ref, World, AGENT};
 use super::Error;
-use crate::pddl::ast::{Condition, Domain, PlanStep, Problem};
+use crate::pddl::ast::{Atom, Condition, Domain, PlanStep, Problem};
+use crate::search::{Budget, SearchConfig, SolveReport};
 use crate::subgoal::{Subgoal, SubgoalAction};
 use crate::validate;
 
@@ -91,7 +93,22 @@ pub struct Episode {
     bindings: BTreeMap<String, String>,
     placed: BTreeSet<String>,
     steps: Vec<PlanStep>,
+    ground: Arc<OnceLock<Arc<crate::task::Task>>>,
 }
+
+/// Predicates no action changes: left out of the atoms handed to a grounding.
+const STATIC_PREDICATES: [&str; 10] = [
+    "receptacleAtLocation",
+    "openable",
+    "isReceptacleObject",
+    "receptacleType",
+    "objectType",
+    "cleanable",
+    "heatable",
+    "coolable",
+    "toggleable",
+    "sliceable",
+];
 
 impl Episode {
     /// An episode at the world's initial state.
@@ -112,7 +129,45 @@ impl Episode {
             bindings: BTreeMap::new(),
             placed: BTreeSet::new(),
             steps: Vec::new(),
+            ground: Arc::new(OnceLock::new()),
         })
+    }
+
+    /// The task grounded once, from the initial state (every later state is reached by
+    /// actions, so the grounding covers it); shared by clones of the episode.
+    pub fn grounded(&self) -> Result<Arc<crate::task::Task>, Error> {
+        if let Some(t) = self.ground.get() {
+            return Ok(t.clone());
+        }
+        let init = self.world.initial_state();
+        let p = problem(&self.world, &init, self.task_goal.clone(), "episode");
+        let task = Arc::new(crate::task::Task::ground(&self.domain, &p)?);
+        Ok(self.ground.get_or_init(|| task).clone())
+    }
+
+    /// Solves `goal` from the current state with the native search, as a goal view over
+    /// the grounding (nothing is grounded again). The plan is not applied: pass it to
+    /// [`advance`](Self::advance), which checks it with the validator.
+    pub fn solve(
+        &self,
+        goal: &Condition,
+        config: &SearchConfig,
+        budget: &Budget,
+    ) -> Result<SolveReport, Error> {
+        let start = std::time::Instant::now();
+        let task = self.grounded()?;
+        let atoms: Vec<Atom> = self
+            .facts
+            .iter()
+            .filter(|f| !STATIC_PREDICATES.contains(&f.predicate.as_str()))
+            .map(Fact::to_atom)
+            .collect();
+        let view = task.with_initial_atoms(atoms.iter())?.with_goal(goal)?;
+        let ground_s = start.elapsed().as_secs_f64();
+        let mut report = crate::search::solve(&view, config, budget)?;
+        report.stats.ground_s = ground_s;
+        report.stats.total_s = start.elapsed().as_secs_f64();
+        Ok(report)
     }
 
     /// The world.

@@ -39,7 +39,6 @@ pub mod ids;
 pub mod layout;
 pub mod library;
 pub mod npy;
-pub mod oracle;
 pub mod problem;
 pub mod types;
 pub mod world;
@@ -129,6 +128,12 @@ pub enum Error {
         /// Why it does not apply.
         message: String,
     },
+    /// Grounding the world's task, or a goal view over it, failed.
+    #[error(transparent)]
+    Task(#[from] crate::task::Error),
+    /// The search failed (bad configuration, unsupported feature).
+    #[error(transparent)]
+    Solver(#[from] crate::solver::Error),
     /// The household domain failed to load (a bug: it ships with the crate).
     #[error("household domain: {0}")]
     Domain(String),

@@ -8,7 +8,7 @@ use clap::Subcommand;
 use roblm::alfred::check::{check_split, CheckOptions};
 use roblm::alfred::problem::task_problem;
 use roblm::alfred::Library;
-use roblm::search::Budget;
+use roblm::search::{Budget, SearchConfig};
 
 use crate::exit;
 
@@ -52,6 +52,9 @@ enum AlfredCommand {
         /// Check only the first N trajectories (by path).
         #[arg(long)]
         limit: Option<usize>,
+        /// The native search for each goal (`roblm solve --help` lists the syntax).
+        #[arg(long, default_value = "lazy_greedy([ff()], preferred=[ff()])")]
+        search: String,
         /// Seconds allowed for each solve.
         #[arg(long, default_value_t = 10.0)]
         time_limit: f64,
@@ -139,32 +142,43 @@ fn convert(
     exit::SUCCESS
 }
 
-fn check(
+struct CheckArgs {
     split: PathBuf,
     layouts: PathBuf,
     json: bool,
     limit: Option<usize>,
+    search: String,
     time_limit: f64,
     examples: usize,
     skip_solve: bool,
-) -> u8 {
-    if !split.is_dir() {
-        eprintln!("error: {}: not a split folder", split.display());
+}
+
+fn check(a: CheckArgs) -> u8 {
+    if !a.split.is_dir() {
+        eprintln!("error: {}: not a split folder", a.split.display());
         return exit::BAD_INPUT;
     }
-    if !time_limit.is_finite() || time_limit <= 0.0 {
+    if !a.time_limit.is_finite() || a.time_limit <= 0.0 {
         eprintln!("error: --time-limit must be positive");
         return exit::BAD_INPUT;
     }
-    let solver = roblm::alfred::oracle::HouseholdSearch;
-    let options = CheckOptions {
-        limit,
-        budget: Budget::unlimited().with_time(Duration::from_secs_f64(time_limit)),
-        examples,
-        skip_solve,
+    let search = match SearchConfig::parse(&a.search) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: --search: {e}");
+            return exit::BAD_INPUT;
+        }
     };
+    let options = CheckOptions {
+        search,
+        limit: a.limit,
+        budget: Budget::unlimited().with_time(Duration::from_secs_f64(a.time_limit)),
+        examples: a.examples,
+        skip_solve: a.skip_solve,
+    };
+    let (split, layouts, json) = (a.split, a.layouts, a.json);
     let mut last = std::time::Instant::now();
-    let result = check_split(&split, &layouts, &solver, &options, |done, total| {
+    let result = check_split(&split, &layouts, &options, |done, total| {
         if last.elapsed().as_secs_f64() >= 2.0 || done == total {
             eprint!("\r{done}/{total} trajectories");
             if done == total {
