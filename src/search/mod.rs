@@ -2,6 +2,29 @@
 //!
 //! Owns [`SolvedPlan`], [`Outcome`], [`Stats`] and [`Budget`] (shared by the native
 //! search and the Fast Downward adapter), the search engines, open lists and heuristics.
+//!
+//! The entry point is [`solve`]: a ground [`Task`](crate::task::Task) (or a goal view of
+//! one), a [`SearchConfig`] and a [`Budget`] give a [`SolveReport`].
+//!
+//! ```no_run
+//! use roblm::search::{solve, Budget, SearchConfig};
+//! # fn demo(task: &roblm::task::Task) -> Result<(), roblm::solver::Error> {
+//! let config = SearchConfig::parse("lazy_greedy([ff()], preferred=[ff()])").unwrap();
+//! let report = solve(task, &config, &Budget::unlimited().with_time(std::time::Duration::from_secs(10)))?;
+//! if let Some(plan) = report.outcome.plan() {
+//!     println!("cost {}", plan.cost);
+//! }
+//! # Ok(()) }
+//! ```
+
+pub mod engine;
+pub mod heuristics;
+pub mod open_list;
+pub mod registry;
+pub mod spec;
+
+pub use engine::{ConfigError, EngineKind, SearchConfig};
+pub use heuristics::{CostType, Heuristic, HeuristicKind, HeuristicSpec};
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -168,4 +191,19 @@ impl Budget {
         self.cancel = Some(token);
         self
     }
+}
+
+/// Searches `task` (any view: goal and initial state as set on it) with `config` within
+/// `budget`. The report's stats carry the task size and the search time; parse and
+/// ground times are left for the caller to fill.
+pub fn solve(
+    task: &crate::task::Task,
+    config: &SearchConfig,
+    budget: &Budget,
+) -> Result<SolveReport, crate::solver::Error> {
+    let (outcome, mut stats) = engine::run(task, config, budget)?;
+    stats.facts = task.num_facts() as u64;
+    stats.ground_actions = task.operators().len() as u64;
+    stats.total_s = stats.search_s;
+    Ok(SolveReport { outcome, stats })
 }

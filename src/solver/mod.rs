@@ -1,8 +1,11 @@
 //! The [`SymbolicSolver`] trait and its implementations: the native search and the
 //! Fast Downward adapter.
 
+pub mod native;
+
 use crate::pddl::{Domain, Problem};
 use crate::search::{Budget, SolveReport};
+use crate::task::Task;
 
 /// Errors of a solver: bad input, an unsupported feature, or a broken external program.
 /// "No plan" is never an error: see [`crate::search::Outcome`].
@@ -35,4 +38,17 @@ pub trait SymbolicSolver: Send + Sync {
         problem: &Problem,
         budget: &Budget,
     ) -> Result<SolveReport, Error>;
+
+    /// Solves an already ground task (or a goal view of one: see
+    /// [`Task::with_goal`] and [`Task::with_initial_atoms`]) without grounding again.
+    ///
+    /// Solvers that need the PDDL text (an external planner) return
+    /// [`Error::Unsupported`], the default.
+    fn solve_task(&self, task: &Task, budget: &Budget) -> Result<SolveReport, Error> {
+        let _ = (task, budget);
+        Err(Error::Unsupported(format!(
+            "the {} solver cannot solve an already ground task",
+            self.name()
+        )))
+    }
 }

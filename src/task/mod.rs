@@ -1,10 +1,77 @@
 //! From the PDDL AST to a compact ground task: normalisation, grounding, axioms, goal views.
+//!
+//! The stages are functions from one typed value to the next:
+//! [`normalize`](self::normalize) (types, constants, negation normal form, flattened
+//! effects), [`instantiate`](self::instantiate) (relaxed reachability and ground
+//! operators), [`axioms`](self::axioms) (stratified derived predicates) and
+//! [`goal`](self::goal) (goal views). The result is a [`Task`]: interned [`FactId`]s and
+//! [`OpId`]s, bitset [`State`]s, operators with conditional effects, axioms in layers.
+//!
+//! Ground once, then re-target cheaply:
+//!
+//! ```no_run
+//! use roblm::pddl::{parse_domain, parse_problem};
+//! use roblm::task::Task;
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let domain = parse_domain(&std::fs::read_to_string("domain.pddl")?, "domain.pddl")?;
+//! let problem = parse_problem(&std::fs::read_to_string("p01.pddl")?, "p01.pddl")?;
+//! let task = Task::ground(&domain, &problem)?;          // once
+//! let goal = problem.goal.clone();                      // any condition, `exists` included
+//! let view = task.with_goal(&goal)?;                    // a goal view: no re-grounding
+//! println!("{} facts, {} operators", view.num_facts(), view.operators().len());
+//! # Ok(()) }
+//! ```
 
-/// Errors of this module.
+pub mod axioms;
+mod condition;
+pub mod goal;
+mod ground;
+mod hash;
+mod ids;
+pub mod instantiate;
+pub mod normalize;
+mod state;
+
+pub use ground::{Axiom, CondEffect, Fact, FactKind, Operator, Task};
+pub use hash::{hash_words, FxHashMap, FxHashSet, FxHasher};
+pub use ids::{AxiomId, FactId, Literal, OpId};
+pub use state::State;
+
+use crate::pddl::{Domain, Problem};
+
+/// Errors of normalisation and grounding.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// Not available in this build.
-    #[error("not available: {0}")]
-    Unavailable(String),
+    /// The task is malformed: an undeclared name, a wrong arity, an effect on a derived
+    /// predicate.
+    #[error("invalid task: {0}")]
+    InvalidTask(String),
+    /// The task uses a feature the grounding does not support.
+    #[error("unsupported: {0}")]
+    Unsupported(String),
+    /// A state names a fluent atom that no state reachable in the grounding contains.
+    #[error("atom {0} is not reachable in this grounding; ground from a problem whose initial state contains it")]
+    UnreachableAtom(String),
+    /// A state contradicts a static atom of the problem.
+    #[error("state contradicts the problem's static facts: {0}")]
+    StaticMismatch(String),
+}
+
+impl Task {
+    /// Normalises and grounds `problem` in `domain`, with the problem's goal.
+    pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, Error> {
+        let start = std::time::Instant::now();
+        let norm = normalize::normalize(domain, problem)?;
+        let core = instantiate::instantiate(norm)?;
+        let task = Task::from_core(core).with_goal(&problem.goal)?;
+        log::info!(
+            "grounded {} facts, {} operators, {} axioms in {:.3} s",
+            task.num_facts(),
+            task.operators().len(),
+            task.num_axioms(),
+            start.elapsed().as_secs_f64()
+        );
+        Ok(task)
+    }
 }

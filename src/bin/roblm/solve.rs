@@ -1,13 +1,182 @@
-//! `roblm solve`.
+//! `roblm solve`: parse, ground and search a PDDL task; print the plan in IPC format
+//! (then `; cost = N`) or one JSON object; exit 0 solved, 10 proven unsolvable,
+//! 11 incomplete search, 12 budget exhausted, 2 bad input, 3 unsupported, 4 external
+//! failure.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use roblm::pddl::{parse_domain, parse_problem};
+use roblm::search::{Budget, Outcome, SearchConfig, SolveReport};
+use roblm::solver::native::NativeSolver;
+use roblm::SymbolicSolver;
 
 use crate::exit;
 
+/// Which solver `solve` runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SolverChoice {
+    /// The native grounding and heuristic search.
+    Native,
+    /// The external Fast Downward planner.
+    FastDownward,
+}
+
 /// Solve a PDDL task.
 #[derive(Debug, clap::Args)]
-pub struct SolveArgs {}
+pub struct SolveArgs {
+    /// The domain file.
+    pub domain: PathBuf,
+    /// The problem file.
+    pub problem: PathBuf,
+    /// Which solver runs.
+    #[arg(long, value_enum, default_value = "native")]
+    pub solver: SolverChoice,
+    /// The search, as an FD-style string, e.g. `lazy_greedy([ff()], preferred=[ff()])`,
+    /// `astar(lmcut())`, `lazy_wastar([ff()], w=5)`. Default: lazy greedy search with
+    /// h^FF and preferred operators.
+    #[arg(long)]
+    pub search: Option<String>,
+    /// Wall-clock limit in seconds (parse, ground and search).
+    #[arg(long, value_name = "SECS")]
+    pub time_limit: Option<f64>,
+    /// Memory limit for the search in MB.
+    #[arg(long, value_name = "MB")]
+    pub memory_limit: Option<u64>,
+    /// Also write the plan (IPC format) to this file.
+    #[arg(long, value_name = "F")]
+    pub plan_file: Option<PathBuf>,
+    /// Print one JSON object instead of the plan.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The Fast Downward solver for `solve --solver fast-downward`.
+fn fast_downward_solver(args: &SolveArgs) -> Result<Box<dyn SymbolicSolver>, (u8, String)> {
+    let _ = args;
+    Err((
+        exit::UNSUPPORTED,
+        "the fast-downward solver is not available in this build".into(),
+    ))
+}
+
+fn read(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Writes `text` to `path` through a temporary file, so a failure leaves nothing half-written.
+fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+    let tmp = path.with_extension("tmp-roblm");
+    std::fs::write(&tmp, text)?;
+    std::fs::rename(&tmp, path)
+}
+
+fn exit_code(outcome: &Outcome) -> u8 {
+    match outcome {
+        Outcome::Solved(_) => exit::SUCCESS,
+        Outcome::Unsolvable => exit::UNSOLVABLE,
+        Outcome::Incomplete => exit::INCOMPLETE,
+        _ => exit::BUDGET,
+    }
+}
+
+fn plan_text(report: &SolveReport) -> String {
+    let mut s = String::new();
+    if let Some(p) = report.outcome.plan() {
+        for step in &p.steps {
+            s.push_str(&step.to_string());
+            s.push('\n');
+        }
+        s.push_str(&format!("; cost = {}\n", p.cost));
+    }
+    s
+}
+
+fn json(report: &SolveReport) -> serde_json::Value {
+    let plan = report.outcome.plan();
+    let st = &report.stats;
+    serde_json::json!({
+        "solved": plan.is_some(),
+        "outcome": report.outcome.name(),
+        "plan": plan.map(|p| p.steps.iter().map(|s| s.to_string()).collect::<Vec<_>>()).unwrap_or_default(),
+        "cost": plan.map(|p| p.cost),
+        "expanded": st.expanded,
+        "generated": st.generated,
+        "facts": st.facts,
+        "ground_actions": st.ground_actions,
+        "time_s": {
+            "parse": st.parse_s,
+            "ground": st.ground_s,
+            "search": st.search_s,
+            "total": st.total_s,
+        },
+    })
+}
 
 /// Runs `solve`.
-pub fn run(_args: SolveArgs) -> u8 {
-    eprintln!("error: solve is not available in this build");
-    exit::UNSUPPORTED
+pub fn run(args: SolveArgs) -> u8 {
+    match run_inner(&args) {
+        Ok(code) => code,
+        Err((code, message)) => {
+            eprintln!("error: {message}");
+            code
+        }
+    }
+}
+
+fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
+    let start = Instant::now();
+    let bad = |m: String| (exit::BAD_INPUT, m);
+    let solver: Box<dyn SymbolicSolver> = match args.solver {
+        SolverChoice::Native => {
+            let config = match &args.search {
+                Some(s) => SearchConfig::parse(s).map_err(|e| bad(format!("--search: {e}")))?,
+                None => SearchConfig::default(),
+            };
+            Box::new(NativeSolver::new(config))
+        }
+        SolverChoice::FastDownward => fast_downward_solver(args)?,
+    };
+    let mut budget = Budget::unlimited();
+    if let Some(t) = args.time_limit {
+        if !(t > 0.0 && t.is_finite()) {
+            return Err(bad("--time-limit must be a positive number of seconds".into()));
+        }
+        budget = budget.with_time(Duration::from_secs_f64(t));
+    }
+    if let Some(mb) = args.memory_limit {
+        budget = budget.with_memory_bytes(mb.saturating_mul(1 << 20));
+    }
+    let domain_file = args.domain.display().to_string();
+    let problem_file = args.problem.display().to_string();
+    let domain = parse_domain(&read(&args.domain).map_err(bad)?, &domain_file).map_err(|e| bad(e.to_string()))?;
+    let problem = parse_problem(&read(&args.problem).map_err(bad)?, &problem_file).map_err(|e| bad(e.to_string()))?;
+    let parse_s = start.elapsed().as_secs_f64();
+    if let Some(t) = budget.time {
+        budget.time = Some(t.saturating_sub(start.elapsed()));
+    }
+    let mut report = solver.solve(&domain, &problem, &budget).map_err(|e| {
+        let code = match e {
+            roblm::solver::Error::Unsupported(_) => exit::UNSUPPORTED,
+            roblm::solver::Error::External(_) => exit::EXTERNAL,
+            _ => exit::BAD_INPUT,
+        };
+        (code, e.to_string())
+    })?;
+    report.stats.parse_s = parse_s;
+    report.stats.total_s = start.elapsed().as_secs_f64();
+    let text = plan_text(&report);
+    if let Some(f) = &args.plan_file {
+        if report.outcome.plan().is_some() {
+            write_atomically(f, &text).map_err(|e| (exit::BAD_INPUT, format!("{}: {e}", f.display())))?;
+        }
+    }
+    if args.json {
+        println!("{}", json(&report));
+    } else if report.outcome.plan().is_some() {
+        print!("{text}");
+    } else {
+        eprintln!("no plan: {}", report.outcome.name());
+    }
+    Ok(exit_code(&report.outcome))
 }

@@ -1,0 +1,79 @@
+//! Named search setups: thin constructors over the two engines.
+
+use super::{EngineKind, SearchConfig};
+use crate::search::heuristics::{CostType, HeuristicKind, HeuristicSpec};
+
+impl SearchConfig {
+    /// A* with `h`: eager, `f = g + h`, ties on h, re-opening closed states. Optimal with
+    /// an admissible heuristic.
+    pub fn astar(h: HeuristicSpec) -> Self {
+        SearchConfig {
+            engine: EngineKind::Eager,
+            evaluators: vec![h],
+            preferred: Vec::new(),
+            g_weight: 1,
+            h_weight: 1,
+            reopen_closed: true,
+            boost: 0,
+            cost_type: CostType::Normal,
+        }
+    }
+
+    /// Eager weighted A* with weight `w` (`f = g + w * h`).
+    pub fn eager_wastar(h: HeuristicSpec, w: u64) -> Self {
+        SearchConfig {
+            h_weight: w,
+            ..Self::astar(h)
+        }
+    }
+
+    /// Lazy weighted A* with weight `w`, preferred operators of `h` when it has them.
+    pub fn lazy_wastar(h: HeuristicSpec, w: u64) -> Self {
+        SearchConfig {
+            engine: EngineKind::Lazy,
+            h_weight: w,
+            reopen_closed: true,
+            boost: 1000,
+            ..Self::astar(h)
+        }
+    }
+
+    /// Eager greedy best-first search on `h`.
+    pub fn eager_greedy(h: HeuristicSpec) -> Self {
+        SearchConfig {
+            engine: EngineKind::Eager,
+            evaluators: vec![h],
+            preferred: Vec::new(),
+            g_weight: 0,
+            h_weight: 1,
+            reopen_closed: false,
+            boost: 0,
+            cost_type: CostType::Normal,
+        }
+    }
+
+    /// Lazy greedy best-first search on `h`.
+    pub fn lazy_greedy(h: HeuristicSpec) -> Self {
+        SearchConfig {
+            engine: EngineKind::Lazy,
+            boost: 1000,
+            ..Self::eager_greedy(h)
+        }
+    }
+
+    /// Uses the preferred operators of `h` (boosted queues).
+    pub fn with_preferred(mut self, h: HeuristicSpec) -> Self {
+        self.preferred.push(h);
+        if self.boost == 0 {
+            self.boost = 1000;
+        }
+        self
+    }
+
+    /// Lazy greedy search with h^FF under unit costs and its preferred operators: the
+    /// first iteration of LAMA, without landmarks. The default.
+    pub fn lama_like() -> Self {
+        let ff = HeuristicSpec::new(HeuristicKind::Ff).cost_type(CostType::One);
+        Self::lazy_greedy(ff).with_preferred(ff)
+    }
+}

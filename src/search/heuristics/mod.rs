@@ -1,0 +1,127 @@
+//! Heuristics: one trait, one file per heuristic.
+//!
+//! | heuristic | file | admissible | safe | preferred operators |
+//! |---|---|---|---|---|
+//! | blind | [`blind`] | yes | yes | no |
+//! | goal count | [`goal_count`] | no | yes | no |
+//! | h^max | [`hmax`] | yes | yes | no |
+//! | h^add | [`hadd`] | no | yes | yes (of its relaxed plan) |
+//! | h^FF | [`ff`] | no | yes | yes (helpful actions) |
+//! | LM-cut | [`lmcut`] | yes | yes | no |
+//!
+//! "Safe" means an infinite value (a dead end) is only reported for states from which
+//! the goal is truly unreachable, so searches stay complete. The relaxed exploration
+//! shared by h^max, h^add and h^FF lives once in [`relaxed`].
+
+pub mod blind;
+pub mod ff;
+pub mod goal_count;
+pub mod hadd;
+pub mod hmax;
+pub mod lmcut;
+pub mod relaxed;
+
+use crate::task::{OpId, Task};
+
+/// Which operator costs a heuristic (or a search) works with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum CostType {
+    /// The task's costs.
+    #[default]
+    Normal,
+    /// Every operator costs 1 (distance in steps).
+    One,
+    /// The task's cost plus 1 (so zero-cost operators still count).
+    PlusOne,
+}
+
+impl CostType {
+    /// The cost of an operator of task cost `c` under this cost type.
+    #[inline]
+    pub fn adjust(self, c: u64) -> u64 {
+        match self {
+            CostType::Normal => c,
+            CostType::One => 1,
+            CostType::PlusOne => c + 1,
+        }
+    }
+}
+
+/// A state evaluator for a fixed task.
+pub trait Heuristic: Send {
+    /// A short name (`ff`, `lmcut`...).
+    fn name(&self) -> &'static str;
+
+    /// The estimate for a state (packed words), `None` for a recognised dead end. When
+    /// `preferred` is given, appends the preferred operators of the state to it.
+    fn evaluate(&mut self, state: &[u64], preferred: Option<&mut Vec<OpId>>) -> Option<u64>;
+
+    /// True when the heuristic computes preferred operators.
+    fn has_preferred(&self) -> bool {
+        false
+    }
+}
+
+/// The heuristics, by name: what the typed options and the FD-style strings choose from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum HeuristicKind {
+    /// [`blind::Blind`].
+    Blind,
+    /// [`goal_count::GoalCount`].
+    GoalCount,
+    /// [`hmax::HMax`].
+    HMax,
+    /// [`hadd::HAdd`].
+    HAdd,
+    /// [`ff::Ff`].
+    Ff,
+    /// [`lmcut::LmCut`].
+    LmCut,
+}
+
+/// A heuristic with its cost type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct HeuristicSpec {
+    /// Which heuristic.
+    pub kind: HeuristicKind,
+    /// The costs it sees.
+    pub cost_type: CostType,
+}
+
+impl HeuristicSpec {
+    /// `kind` with the task's costs.
+    pub fn new(kind: HeuristicKind) -> Self {
+        HeuristicSpec {
+            kind,
+            cost_type: CostType::Normal,
+        }
+    }
+
+    /// With another cost type.
+    pub fn cost_type(mut self, cost_type: CostType) -> Self {
+        self.cost_type = cost_type;
+        self
+    }
+
+    /// True for heuristics that never overestimate (with normal costs).
+    pub fn is_admissible(&self) -> bool {
+        matches!(
+            self.kind,
+            HeuristicKind::Blind | HeuristicKind::HMax | HeuristicKind::LmCut
+        ) && self.cost_type == CostType::Normal
+    }
+
+    /// Builds the heuristic for `task`.
+    pub fn build<'t>(&self, task: &'t Task) -> Result<Box<dyn Heuristic + 't>, crate::solver::Error> {
+        Ok(match self.kind {
+            HeuristicKind::Blind => Box::new(blind::Blind::new(task, self.cost_type)),
+            HeuristicKind::GoalCount => Box::new(goal_count::GoalCount::new(task)),
+            HeuristicKind::HMax => Box::new(hmax::HMax::new(task, self.cost_type)),
+            HeuristicKind::HAdd => Box::new(hadd::HAdd::new(task, self.cost_type)),
+            HeuristicKind::Ff => Box::new(ff::Ff::new(task, self.cost_type)),
+            HeuristicKind::LmCut => Box::new(lmcut::LmCut::new(task, self.cost_type)?),
+        })
+    }
+}

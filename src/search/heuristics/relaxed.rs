@@ -1,0 +1,321 @@
+//! The delete relaxation shared by h^max, h^add and h^FF.
+//!
+//! Propositions are literals: `2f` for "fact f holds" and `2f + 1` for "fact f does not
+//! hold" (so negative preconditions keep their information: a delete effect achieves the
+//! negative literal). Negative literals of derived facts are dropped (treated as true),
+//! which keeps the relaxation safe. Each conditional effect becomes its own relaxed
+//! operator (precondition plus condition), each axiom a zero-cost one. The exploration
+//! is a generalised Dijkstra over costs combined by sum (h^add) or max (h^max).
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::CostType;
+use crate::task::{FactId, Literal, State, Task};
+
+/// Marks a relaxed operator that stands for an axiom.
+pub const AXIOM: u32 = u32::MAX;
+
+/// How precondition costs combine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Combine {
+    /// h^add: the sum.
+    Sum,
+    /// h^max: the maximum.
+    Max,
+}
+
+/// One relaxed operator.
+#[derive(Debug, Clone)]
+pub struct RelaxedOp {
+    /// Start of its preconditions in the pool.
+    pub pre_start: u32,
+    /// Number of preconditions.
+    pub pre_len: u32,
+    /// Start of its effects in the pool.
+    pub eff_start: u32,
+    /// Number of effects.
+    pub eff_len: u32,
+    /// Its cost under the chosen cost type.
+    pub cost: u64,
+    /// The ground operator, or [`AXIOM`].
+    pub op: u32,
+}
+
+/// The relaxed task plus the buffers of one exploration.
+pub struct Relaxed<'t> {
+    /// The task.
+    pub task: &'t Task,
+    /// Relaxed operators.
+    pub ops: Vec<RelaxedOp>,
+    /// Precondition pool (proposition ids).
+    pub pre: Vec<u32>,
+    /// Effect pool (proposition ids).
+    pub eff: Vec<u32>,
+    /// For each proposition, the relaxed operators it is a precondition of (CSR).
+    pub pre_of_start: Vec<u32>,
+    /// CSR payload of `pre_of_start`.
+    pub pre_of: Vec<u32>,
+    /// Goal propositions.
+    pub goal: Vec<u32>,
+    /// Relaxed operators without preconditions.
+    pub free: Vec<u32>,
+    /// Which negative propositions are used (only those are tracked).
+    pub neg_used: Vec<bool>,
+    /// Cost of each proposition after [`explore`](Self::explore) (`u64::MAX`: unreached).
+    pub cost: Vec<u64>,
+    /// Cheapest achiever of each proposition (`u32::MAX`: none / initially true).
+    pub supporter: Vec<u32>,
+    unsat: Vec<u32>,
+    acc: Vec<u64>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    done: Vec<bool>,
+}
+
+/// The proposition of a literal (`None` for a dropped negative derived literal).
+#[inline]
+fn prop(task: &Task, l: Literal) -> Option<u32> {
+    if !l.is_positive() && task.fact(l.fact()).derived {
+        None
+    } else {
+        Some(l.index() as u32)
+    }
+}
+
+impl<'t> Relaxed<'t> {
+    /// Compiles `task` under `cost_type`.
+    pub fn new(task: &'t Task, cost_type: CostType) -> Self {
+        let nprops = task.num_facts() * 2;
+        let mut neg_used = vec![false; task.num_facts()];
+        let mut mark = |l: &Literal| {
+            if !l.is_positive() {
+                neg_used[l.fact().index()] = true;
+            }
+        };
+        for o in task.operators() {
+            o.pre.iter().for_each(&mut mark);
+            for c in &o.cond {
+                c.cond.iter().for_each(&mut mark);
+            }
+        }
+        for a in task.axioms() {
+            a.body.iter().for_each(&mut mark);
+        }
+        task.goal().iter().for_each(&mut mark);
+
+        let mut r = Relaxed {
+            task,
+            ops: Vec::new(),
+            pre: Vec::new(),
+            eff: Vec::new(),
+            pre_of_start: Vec::new(),
+            pre_of: Vec::new(),
+            goal: Vec::new(),
+            free: Vec::new(),
+            neg_used,
+            cost: vec![u64::MAX; nprops],
+            supporter: vec![u32::MAX; nprops],
+            unsat: Vec::new(),
+            acc: Vec::new(),
+            heap: BinaryHeap::new(),
+            done: Vec::new(),
+        };
+        let mut effs: Vec<u32> = Vec::new();
+        for (i, o) in task.operators().iter().enumerate() {
+            effs.clear();
+            effs.extend(o.add.iter().map(|f| 2 * f.0));
+            effs.extend(o.del.iter().filter(|f| r.neg_used[f.index()]).map(|f| 2 * f.0 + 1));
+            let pre: Vec<u32> = o.pre.iter().filter_map(|&l| prop(task, l)).collect();
+            let cost = cost_type.adjust(o.cost);
+            if !effs.is_empty() {
+                let e = effs.clone();
+                r.push_op(&pre, &e, cost, i as u32);
+            }
+            for c in &o.cond {
+                let eff = if c.add {
+                    2 * c.fact.0
+                } else if r.neg_used[c.fact.index()] {
+                    2 * c.fact.0 + 1
+                } else {
+                    continue;
+                };
+                let mut p = pre.clone();
+                p.extend(c.cond.iter().filter_map(|&l| prop(task, l)));
+                p.sort_unstable();
+                p.dedup();
+                r.push_op(&p, &[eff], cost, i as u32);
+            }
+        }
+        for a in task.axioms() {
+            let pre: Vec<u32> = a.body.iter().filter_map(|&l| prop(task, l)).collect();
+            r.push_op(&pre, &[2 * a.head.0], 0, AXIOM);
+        }
+        r.goal = task.goal().iter().filter_map(|&l| prop(task, l)).collect();
+        // CSR of "precondition of".
+        let mut counts = vec![0u32; nprops + 1];
+        for &p in &r.pre {
+            counts[p as usize + 1] += 1;
+        }
+        for i in 0..nprops {
+            counts[i + 1] += counts[i];
+        }
+        let mut fill = counts.clone();
+        let mut pre_of = vec![0u32; r.pre.len()];
+        for (oi, o) in r.ops.iter().enumerate() {
+            for &p in &r.pre[o.pre_start as usize..(o.pre_start + o.pre_len) as usize] {
+                pre_of[fill[p as usize] as usize] = oi as u32;
+                fill[p as usize] += 1;
+            }
+        }
+        r.pre_of_start = counts;
+        r.pre_of = pre_of;
+        r.unsat = vec![0; r.ops.len()];
+        r.acc = vec![0; r.ops.len()];
+        r
+    }
+
+    fn push_op(&mut self, pre: &[u32], eff: &[u32], cost: u64, op: u32) {
+        let id = self.ops.len() as u32;
+        if pre.is_empty() {
+            self.free.push(id);
+        }
+        self.ops.push(RelaxedOp {
+            pre_start: self.pre.len() as u32,
+            pre_len: pre.len() as u32,
+            eff_start: self.eff.len() as u32,
+            eff_len: eff.len() as u32,
+            cost,
+            op,
+        });
+        self.pre.extend_from_slice(pre);
+        self.eff.extend_from_slice(eff);
+    }
+
+    /// Preconditions of relaxed operator `i`.
+    #[inline]
+    pub fn pre_of_op(&self, i: u32) -> &[u32] {
+        let o = &self.ops[i as usize];
+        &self.pre[o.pre_start as usize..(o.pre_start + o.pre_len) as usize]
+    }
+
+    /// Effects of relaxed operator `i`.
+    #[inline]
+    pub fn eff_of_op(&self, i: u32) -> &[u32] {
+        let o = &self.ops[i as usize];
+        &self.eff[o.eff_start as usize..(o.eff_start + o.eff_len) as usize]
+    }
+
+    #[inline]
+    fn reach(&mut self, p: u32, c: u64, sup: u32) {
+        if c < self.cost[p as usize] {
+            self.cost[p as usize] = c;
+            self.supporter[p as usize] = sup;
+            self.heap.push(Reverse((c, p)));
+        }
+    }
+
+    /// Explores from `state`; returns the combined goal cost (`None`: unreachable).
+    pub fn explore(&mut self, state: &[u64], combine: Combine) -> Option<u64> {
+        self.cost.fill(u64::MAX);
+        self.supporter.fill(u32::MAX);
+        self.heap.clear();
+        for (i, o) in self.ops.iter().enumerate() {
+            self.unsat[i] = o.pre_len;
+            self.acc[i] = 0;
+        }
+        let n = self.task.num_facts();
+        for f in 0..n {
+            let fact = FactId(f as u32);
+            if State::contains_in(state, fact) {
+                self.reach(2 * f as u32, 0, u32::MAX);
+            } else if self.neg_used[f] {
+                self.reach(2 * f as u32 + 1, 0, u32::MAX);
+            }
+        }
+        for k in 0..self.free.len() {
+            let oi = self.free[k];
+            let c = self.ops[oi as usize].cost;
+            for e in self.ops[oi as usize].eff_start..self.ops[oi as usize].eff_start + self.ops[oi as usize].eff_len {
+                let p = self.eff[e as usize];
+                self.reach(p, c, oi);
+            }
+        }
+        let mut goals_left = self.goal.len();
+        let is_goal = |p: u32, goal: &[u32]| goal.contains(&p);
+        // A goal proposition's cost is final once popped; stop when all are.
+        let small_goal = self.goal.len() <= 8;
+        while let Some(Reverse((c, p))) = self.heap.pop() {
+            if c > self.cost[p as usize] {
+                continue;
+            }
+            if small_goal && is_goal(p, &self.goal) {
+                goals_left = goals_left.saturating_sub(self.goal.iter().filter(|&&g| g == p).count());
+                if goals_left == 0 {
+                    break;
+                }
+            }
+            let (s, e) = (self.pre_of_start[p as usize], self.pre_of_start[p as usize + 1]);
+            for k in s..e {
+                let oi = self.pre_of[k as usize] as usize;
+                self.acc[oi] = match combine {
+                    Combine::Sum => self.acc[oi].saturating_add(c),
+                    Combine::Max => self.acc[oi].max(c),
+                };
+                self.unsat[oi] -= 1;
+                if self.unsat[oi] == 0 {
+                    let total = self.acc[oi].saturating_add(self.ops[oi].cost);
+                    let (es, ee) = (self.ops[oi].eff_start, self.ops[oi].eff_start + self.ops[oi].eff_len);
+                    for j in es..ee {
+                        let q = self.eff[j as usize];
+                        self.reach(q, total, oi as u32);
+                    }
+                }
+            }
+        }
+        let mut total = 0u64;
+        for &g in &self.goal {
+            let c = self.cost[g as usize];
+            if c == u64::MAX {
+                return None;
+            }
+            total = match combine {
+                Combine::Sum => total.saturating_add(c),
+                Combine::Max => total.max(c),
+            };
+        }
+        Some(total)
+    }
+
+    /// After an exploration: marks the relaxed plan of best supporters from the goal.
+    /// Fills `in_plan` (indexed by ground operator) and returns the plan's ground
+    /// operators (each once) and its cost.
+    pub fn relaxed_plan(&mut self, in_plan: &mut Vec<bool>, plan: &mut Vec<u32>) -> u64 {
+        in_plan.clear();
+        in_plan.resize(self.task.operators().len(), false);
+        plan.clear();
+        let mut done = std::mem::take(&mut self.done);
+        done.clear();
+        done.resize(self.cost.len(), false);
+        let mut stack: Vec<u32> = self.goal.clone();
+        let mut cost = 0u64;
+        while let Some(p) = stack.pop() {
+            if done[p as usize] {
+                continue;
+            }
+            done[p as usize] = true;
+            let sup = self.supporter[p as usize];
+            if sup == u32::MAX {
+                continue;
+            }
+            let o = &self.ops[sup as usize];
+            if o.op != AXIOM && !in_plan[o.op as usize] {
+                in_plan[o.op as usize] = true;
+                plan.push(o.op);
+                cost = cost.saturating_add(o.cost);
+            }
+            stack.extend_from_slice(self.pre_of_op(sup));
+        }
+        self.done = done;
+        cost
+    }
+}

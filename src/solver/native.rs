@@ -1,0 +1,86 @@
+//! [`NativeSolver`]: grounding plus heuristic search in process, behind
+//! [`SymbolicSolver`].
+//!
+//! ```no_run
+//! use roblm::solver::native::NativeSolver;
+//! use roblm::search::{Budget, SearchConfig};
+//! use roblm::SymbolicSolver;
+//! # fn demo(domain: &roblm::pddl::Domain, problem: &roblm::pddl::Problem) -> Result<(), roblm::solver::Error> {
+//! let solver = NativeSolver::new(SearchConfig::parse("astar(lmcut())").unwrap());
+//! let report = solver.solve(domain, problem, &Budget::unlimited())?;
+//! println!("{}", report.outcome.name());
+//! # Ok(()) }
+//! ```
+
+use std::time::Instant;
+
+use super::{Error, SymbolicSolver};
+use crate::pddl::{Domain, Problem};
+use crate::search::{self, Budget, Limit, Outcome, SearchConfig, SolveReport, Stats};
+use crate::task::Task;
+
+/// The native solver: [`Task::ground`] then [`search::solve`] with a [`SearchConfig`]
+/// (default: lazy greedy search with h^FF and preferred operators).
+#[derive(Debug, Clone, Default)]
+pub struct NativeSolver {
+    config: SearchConfig,
+}
+
+impl NativeSolver {
+    /// A solver running `config`.
+    pub fn new(config: SearchConfig) -> Self {
+        NativeSolver { config }
+    }
+
+    /// The search configuration.
+    pub fn config(&self) -> &SearchConfig {
+        &self.config
+    }
+}
+
+impl From<crate::task::Error> for Error {
+    fn from(e: crate::task::Error) -> Self {
+        match e {
+            crate::task::Error::Unsupported(m) => Error::Unsupported(m),
+            other => Error::InvalidTask(other.to_string()),
+        }
+    }
+}
+
+impl SymbolicSolver for NativeSolver {
+    fn name(&self) -> &str {
+        "native"
+    }
+
+    fn solve(&self, domain: &Domain, problem: &Problem, budget: &Budget) -> Result<SolveReport, Error> {
+        let start = Instant::now();
+        let task = Task::ground(domain, problem)?;
+        let ground_s = start.elapsed().as_secs_f64();
+        let mut rest = budget.clone();
+        if let Some(t) = budget.time {
+            match t.checked_sub(start.elapsed()) {
+                Some(left) => rest.time = Some(left),
+                None => {
+                    return Ok(SolveReport {
+                        outcome: Outcome::BudgetExhausted(Limit::Time),
+                        stats: Stats {
+                            facts: task.num_facts() as u64,
+                            ground_actions: task.operators().len() as u64,
+                            ground_s,
+                            total_s: ground_s,
+                            ..Stats::default()
+                        },
+                    })
+                }
+            }
+        }
+        let mut report = self.solve_task(&task, &rest)?;
+        report.stats.ground_s = ground_s;
+        report.stats.total_s = start.elapsed().as_secs_f64();
+        Ok(report)
+    }
+
+    fn solve_task(&self, task: &Task, budget: &Budget) -> Result<SolveReport, Error> {
+        search::solve(task, &self.config, budget)
+    }
+}

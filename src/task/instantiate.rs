@@ -1,0 +1,737 @@
+//! Grounding by relaxed reachability.
+//!
+//! Starting from the initial atoms, a fixpoint fires every action and derived-predicate
+//! rule whose relaxed precondition (positive atoms reachable, negative fluent literals
+//! assumed) can hold, and collects the atoms their effects make reachable. Bindings are
+//! found by joins over indexed atoms, triggered by each new atom, so only instances that
+//! can matter are ever built: an ALFRED problem with hundreds of objects grounds in
+//! milliseconds. The reachable instances then become ground operators and axioms over
+//! dense fact ids, with static atoms compiled away.
+
+use std::collections::VecDeque;
+
+use super::axioms;
+use super::condition::{atom_key, Evaluator, Lowering, Oracle, Status, UNBOUND};
+use super::ground::{Axiom, CondEffect, Core, Fact, FactKind, Operator};
+use super::hash::{FxHashMap, FxHashSet};
+use super::ids::{FactId, OpId};
+use super::normalize::{lifted_dnf, Arg, LFormula, LNum, Normalized, PredKind, VarTable};
+use super::state::State;
+use super::Error;
+
+/// Every atom known to hold in some reachable state (static atoms included).
+#[derive(Default)]
+struct AtomStore {
+    atoms: Vec<Box<[u32]>>,
+    index: FxHashMap<Box<[u32]>, u32>,
+    by_pred: Vec<Vec<u32>>,
+    by_arg: FxHashMap<(u32, u32, u32), Vec<u32>>,
+    kinds: Vec<PredKind>,
+}
+
+impl AtomStore {
+    fn insert(&mut self, key: &[u32]) -> Option<u32> {
+        if self.index.contains_key(key) {
+            return None;
+        }
+        let id = self.atoms.len() as u32;
+        let boxed: Box<[u32]> = key.into();
+        self.index.insert(boxed.clone(), id);
+        self.by_pred[key[0] as usize].push(id);
+        for (pos, &o) in key[1..].iter().enumerate() {
+            self.by_arg
+                .entry((key[0], pos as u32, o))
+                .or_default()
+                .push(id);
+        }
+        self.atoms.push(boxed);
+        Some(id)
+    }
+}
+
+impl Oracle for AtomStore {
+    fn status(&self, key: &[u32]) -> Status {
+        let known = self.index.get(key);
+        match (self.kinds[key[0] as usize], known) {
+            (PredKind::Static, Some(_)) => Status::StaticTrue,
+            (PredKind::Static, None) => Status::StaticFalse,
+            (_, Some(&i)) => Status::Reached(i),
+            (_, None) => Status::Unreached,
+        }
+    }
+}
+
+/// The store with atoms renumbered as facts (after the fixpoint).
+struct FactOracle<'a> {
+    store: &'a AtomStore,
+    fact_of_atom: &'a [u32],
+}
+
+impl Oracle for FactOracle<'_> {
+    fn status(&self, key: &[u32]) -> Status {
+        match self.store.status(key) {
+            Status::Reached(i) => Status::Reached(self.fact_of_atom[i as usize]),
+            s => s,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+enum RuleKind {
+    Action(usize),
+    Axiom(usize),
+}
+
+/// One disjunct of an action precondition or axiom body, joined over its atoms.
+struct Rule {
+    kind: RuleKind,
+    /// Variables bound by an instance: declared parameters, then the disjunct's own.
+    params: Vec<u32>,
+    atoms: Vec<(u32, Vec<Arg>)>,
+    rest: LFormula,
+    /// For each atom position that triggers the rule, the order to join the others.
+    orders: Vec<Vec<usize>>,
+}
+
+struct Grounder<'n> {
+    norm: &'n Normalized,
+    store: AtomStore,
+    rules: Vec<Rule>,
+    triggers: Vec<Vec<(usize, usize)>>,
+    seen: FxHashSet<Box<[u32]>>,
+    queue: VecDeque<u32>,
+    /// Fired action instances: rule and the values of its params.
+    actions: Vec<(usize, Box<[u32]>)>,
+    /// Fired axiom instances.
+    axiom_instances: Vec<(usize, Box<[u32]>)>,
+    pending_rules: Vec<(usize, Box<[u32]>)>,
+    /// (action instance, effect index, forall values) whose condition is not yet reachable.
+    pending_effects: Vec<(usize, usize, Box<[u32]>)>,
+}
+
+fn vars_table<'a>(norm: &'a Normalized, kind: RuleKind) -> &'a VarTable {
+    match kind {
+        RuleKind::Action(a) => &norm.actions[a].vars,
+        RuleKind::Axiom(a) => &norm.axioms[a].vars,
+    }
+}
+
+fn join_order(atoms: &[(u32, Vec<Arg>)], first: Option<usize>, kinds: &[PredKind]) -> Vec<usize> {
+    let mut bound: FxHashSet<u32> = FxHashSet::default();
+    let mut order = Vec::with_capacity(atoms.len());
+    let mut left: Vec<usize> = (0..atoms.len()).collect();
+    if let Some(f) = first {
+        left.retain(|&i| i != f);
+        for a in &atoms[f].1 {
+            if let Arg::Var(v) = a {
+                bound.insert(*v);
+            }
+        }
+    }
+    while !left.is_empty() {
+        let score = |i: usize| {
+            let (p, args) = &atoms[i];
+            let b = args
+                .iter()
+                .filter(|a| match a {
+                    Arg::Var(v) => bound.contains(v),
+                    Arg::Obj(_) => true,
+                })
+                .count();
+            let stat = kinds[*p as usize] == PredKind::Static;
+            (b > 0, stat, b, usize::MAX - args.len())
+        };
+        let best = left
+            .iter()
+            .copied()
+            .max_by_key(|&i| score(i))
+            .unwrap_or(left[0]);
+        left.retain(|&i| i != best);
+        for a in &atoms[best].1 {
+            if let Arg::Var(v) = a {
+                bound.insert(*v);
+            }
+        }
+        order.push(best);
+    }
+    order
+}
+
+impl<'n> Grounder<'n> {
+    fn new(norm: &'n Normalized) -> Self {
+        let kinds: Vec<PredKind> = norm.symbols.predicates.iter().map(|p| p.kind).collect();
+        let npred = kinds.len();
+        let mut rules = Vec::new();
+        let mut add_rules = |kind: RuleKind, declared: &[u32], f: &LFormula| {
+            for d in lifted_dnf(f) {
+                let mut params = declared.to_vec();
+                params.extend(d.vars.iter().copied());
+                let atoms: Vec<(u32, Vec<Arg>)> = d
+                    .conjuncts
+                    .iter()
+                    .filter_map(|c| match c {
+                        LFormula::Atom {
+                            pred,
+                            args,
+                            positive: true,
+                        } => Some((*pred, args.clone())),
+                        _ => None,
+                    })
+                    .collect();
+                let mut orders = Vec::with_capacity(atoms.len());
+                for i in 0..atoms.len() {
+                    orders.push(join_order(&atoms, Some(i), &kinds));
+                }
+                rules.push(Rule {
+                    kind,
+                    params,
+                    atoms,
+                    rest: LFormula::And(d.conjuncts),
+                    orders,
+                });
+            }
+        };
+        for (i, a) in norm.actions.iter().enumerate() {
+            add_rules(RuleKind::Action(i), &a.params, &a.pre);
+        }
+        for (i, a) in norm.axioms.iter().enumerate() {
+            add_rules(RuleKind::Axiom(i), &a.params, &a.body);
+        }
+        let mut triggers = vec![Vec::new(); npred];
+        for (ri, r) in rules.iter().enumerate() {
+            for (pos, (p, _)) in r.atoms.iter().enumerate() {
+                triggers[*p as usize].push((ri, pos));
+            }
+        }
+        let store = AtomStore {
+            by_pred: vec![Vec::new(); npred],
+            kinds,
+            ..Default::default()
+        };
+        Grounder {
+            norm,
+            store,
+            rules,
+            triggers,
+            seen: FxHashSet::default(),
+            queue: VecDeque::new(),
+            actions: Vec::new(),
+            axiom_instances: Vec::new(),
+            pending_rules: Vec::new(),
+            pending_effects: Vec::new(),
+        }
+    }
+
+    fn add_atom(&mut self, key: &[u32]) {
+        if let Some(id) = self.store.insert(key) {
+            self.queue.push_back(id);
+        }
+    }
+
+    fn run(&mut self) {
+        for a in &self.norm.init {
+            self.add_atom(a);
+        }
+        for ri in 0..self.rules.len() {
+            if self.rules[ri].atoms.is_empty() {
+                let mut binding = vec![UNBOUND; vars_table(self.norm, self.rules[ri].kind).domains.len()];
+                let mut found = Vec::new();
+                self.complete(ri, &mut binding, &mut found);
+                for b in found {
+                    self.try_fire(ri, b);
+                }
+            }
+        }
+        loop {
+            while let Some(atom) = self.queue.pop_front() {
+                let pred = self.store.atoms[atom as usize][0] as usize;
+                for t in 0..self.triggers[pred].len() {
+                    let (ri, pos) = self.triggers[pred][t];
+                    let nvars = vars_table(self.norm, self.rules[ri].kind).domains.len();
+                    let mut binding = vec![UNBOUND; nvars];
+                    let key = self.store.atoms[atom as usize].clone();
+                    if !unify(&self.rules[ri].atoms[pos].1, &key[1..], &mut binding) {
+                        continue;
+                    }
+                    let mut found = Vec::new();
+                    let order = self.rules[ri].orders[pos].clone();
+                    self.join(ri, &order, 0, &mut binding, &mut found);
+                    for b in found {
+                        self.try_fire(ri, b);
+                    }
+                }
+            }
+            if !self.recheck_pending() {
+                break;
+            }
+        }
+    }
+
+    /// Rechecks deferred rules and conditional effects; true when one fired.
+    fn recheck_pending(&mut self) -> bool {
+        let mut progress = false;
+        let pending = std::mem::take(&mut self.pending_rules);
+        for (ri, b) in pending {
+            let vars = vars_table(self.norm, self.rules[ri].kind);
+            let mut binding = self.binding_of(ri, &b);
+            if Evaluator::new(&self.store, vars).relaxed(&self.rules[ri].rest, &mut binding) {
+                self.fire(ri, b);
+                progress = true;
+            } else {
+                self.pending_rules.push((ri, b));
+            }
+        }
+        let pending = std::mem::take(&mut self.pending_effects);
+        for (inst, ei, vals) in pending {
+            if self.try_effect(inst, ei, &vals) {
+                progress = true;
+            } else {
+                self.pending_effects.push((inst, ei, vals));
+            }
+        }
+        progress || !self.queue.is_empty()
+    }
+
+    fn binding_of(&self, ri: usize, values: &[u32]) -> Vec<u32> {
+        let r = &self.rules[ri];
+        let mut binding = vec![UNBOUND; vars_table(self.norm, r.kind).domains.len()];
+        for (&v, &o) in r.params.iter().zip(values) {
+            binding[v as usize] = o;
+        }
+        binding
+    }
+
+    fn join(&self, ri: usize, order: &[usize], depth: usize, binding: &mut Vec<u32>, out: &mut Vec<Box<[u32]>>) {
+        let r = &self.rules[ri];
+        let Some(&ai) = order.get(depth) else {
+            self.complete(ri, binding, out);
+            return;
+        };
+        let (pred, args) = &r.atoms[ai];
+        // Candidates: through the first bound argument's index, else all atoms of pred.
+        let mut cands: &[u32] = &self.store.by_pred[*pred as usize];
+        for (pos, a) in args.iter().enumerate() {
+            let o = match a {
+                Arg::Obj(o) => *o,
+                Arg::Var(v) if binding[*v as usize] != UNBOUND => binding[*v as usize],
+                _ => continue,
+            };
+            match self.store.by_arg.get(&(*pred, pos as u32, o)) {
+                Some(l) => cands = l,
+                None => return,
+            }
+            break;
+        }
+        let mut newly: Vec<u32> = Vec::with_capacity(args.len());
+        for &c in cands {
+            let key = &self.store.atoms[c as usize];
+            newly.clear();
+            let mut ok = true;
+            for (a, &o) in args.iter().zip(&key[1..]) {
+                match a {
+                    Arg::Obj(x) => {
+                        if *x != o {
+                            ok = false;
+                            break;
+                        }
+                    }
+                    Arg::Var(v) => {
+                        let b = binding[*v as usize];
+                        if b == UNBOUND {
+                            binding[*v as usize] = o;
+                            newly.push(*v);
+                        } else if b != o {
+                            ok = false;
+                            break;
+                        }
+                    }
+                }
+            }
+            if ok {
+                self.join(ri, order, depth + 1, binding, out);
+            }
+            for &v in &newly {
+                binding[v as usize] = UNBOUND;
+            }
+        }
+    }
+
+    /// Enumerates values for params the atoms left unbound and checks types.
+    fn complete(&self, ri: usize, binding: &mut Vec<u32>, out: &mut Vec<Box<[u32]>>) {
+        let r = &self.rules[ri];
+        let vars = vars_table(self.norm, r.kind);
+        for &v in &r.params {
+            let b = binding[v as usize];
+            if b != UNBOUND && !vars.domains[v as usize].member[b as usize] {
+                return;
+            }
+        }
+        let free: Vec<u32> = r
+            .params
+            .iter()
+            .copied()
+            .filter(|&v| binding[v as usize] == UNBOUND)
+            .collect();
+        enumerate(&free, vars, binding, &mut |b| {
+            out.push(r.params.iter().map(|&v| b[v as usize]).collect());
+        });
+    }
+
+    fn try_fire(&mut self, ri: usize, values: Box<[u32]>) {
+        let mut key = Vec::with_capacity(values.len() + 1);
+        key.push(ri as u32);
+        key.extend_from_slice(&values);
+        if !self.seen.insert(key.into_boxed_slice()) {
+            return;
+        }
+        let vars = vars_table(self.norm, self.rules[ri].kind);
+        let mut binding = self.binding_of(ri, &values);
+        if Evaluator::new(&self.store, vars).relaxed(&self.rules[ri].rest, &mut binding) {
+            self.fire(ri, values);
+        } else {
+            self.pending_rules.push((ri, values));
+        }
+    }
+
+    fn fire(&mut self, ri: usize, values: Box<[u32]>) {
+        match self.rules[ri].kind {
+            RuleKind::Axiom(ax) => {
+                let a = &self.norm.axioms[ax];
+                let binding = self.binding_of(ri, &values);
+                let mut key = Vec::new();
+                let args: Vec<Arg> = a.params.iter().map(|&v| Arg::Var(v)).collect();
+                atom_key(a.pred, &args, &binding, &mut key);
+                self.axiom_instances.push((ri, values));
+                self.add_atom(&key);
+            }
+            RuleKind::Action(ai) => {
+                let inst = self.actions.len();
+                self.actions.push((ri, values));
+                let action = &self.norm.actions[ai];
+                for (ei, e) in action.effects.iter().enumerate() {
+                    if !e.add {
+                        continue;
+                    }
+                    let mut binding = self.binding_of(ri, &self.actions[inst].1);
+                    let mut combos = Vec::new();
+                    enumerate(&e.vars, &action.vars, &mut binding, &mut |b| {
+                        combos.push(e.vars.iter().map(|&v| b[v as usize]).collect::<Box<[u32]>>());
+                    });
+                    for vals in combos {
+                        if !self.try_effect(inst, ei, &vals) {
+                            self.pending_effects.push((inst, ei, vals));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Adds the atom of one add effect when its condition is reachable.
+    fn try_effect(&mut self, inst: usize, ei: usize, vals: &[u32]) -> bool {
+        let (ri, ref values) = self.actions[inst];
+        let RuleKind::Action(ai) = self.rules[ri].kind else {
+            return false;
+        };
+        let action = &self.norm.actions[ai];
+        let e = &action.effects[ei];
+        let mut binding = self.binding_of(ri, values);
+        for (&v, &o) in e.vars.iter().zip(vals) {
+            binding[v as usize] = o;
+        }
+        if !Evaluator::new(&self.store, &action.vars).relaxed(&e.cond, &mut binding) {
+            return false;
+        }
+        let mut key = Vec::new();
+        atom_key(e.pred, &e.args, &binding, &mut key);
+        self.add_atom(&key);
+        true
+    }
+}
+
+fn unify(args: &[Arg], objs: &[u32], binding: &mut [u32]) -> bool {
+    for (a, &o) in args.iter().zip(objs) {
+        match a {
+            Arg::Obj(x) => {
+                if *x != o {
+                    return false;
+                }
+            }
+            Arg::Var(v) => {
+                let b = binding[*v as usize];
+                if b == UNBOUND {
+                    binding[*v as usize] = o;
+                } else if b != o {
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Calls `f` for every assignment of `vars` over their domains.
+fn enumerate(vars: &[u32], table: &VarTable, binding: &mut Vec<u32>, f: &mut dyn FnMut(&[u32])) {
+    let Some((&v, rest)) = vars.split_first() else {
+        f(binding);
+        return;
+    };
+    let dom = table.domains[v as usize].clone();
+    for &o in &dom.list {
+        binding[v as usize] = o;
+        enumerate(rest, table, binding, f);
+    }
+    binding[v as usize] = UNBOUND;
+}
+
+fn eval_num(
+    e: &LNum,
+    binding: &[u32],
+    values: &FxHashMap<(String, Vec<u32>), f64>,
+) -> Option<f64> {
+    Some(match e {
+        LNum::Number(x) => *x,
+        LNum::Function(f, args) => {
+            let objs: Vec<u32> = args
+                .iter()
+                .map(|a| match a {
+                    Arg::Var(v) => binding[*v as usize],
+                    Arg::Obj(o) => *o,
+                })
+                .collect();
+            *values.get(&(f.clone(), objs))?
+        }
+        LNum::Binary(op, a, b) => {
+            let (a, b) = (eval_num(a, binding, values)?, eval_num(b, binding, values)?);
+            match op {
+                crate::pddl::ast::BinaryOp::Add => a + b,
+                crate::pddl::ast::BinaryOp::Sub => a - b,
+                crate::pddl::ast::BinaryOp::Mul => a * b,
+                crate::pddl::ast::BinaryOp::Div => a / b,
+            }
+        }
+        LNum::Negate(a) => -eval_num(a, binding, values)?,
+    })
+}
+
+/// Grounds a normalised task into the shared core (without goal).
+pub(crate) fn instantiate(norm: Normalized) -> Result<Core, Error> {
+    let strata = axioms::stratify(&norm)?;
+    let mut g = Grounder::new(&norm);
+    g.run();
+    log::debug!(
+        "grounding: {} atoms, {} action instances, {} axiom instances",
+        g.store.atoms.len(),
+        g.actions.len(),
+        g.axiom_instances.len()
+    );
+
+    // Facts: every reachable non-static atom, in discovery order.
+    let mut facts = Vec::new();
+    let mut fact_index: FxHashMap<Box<[u32]>, FactId> = FxHashMap::default();
+    let mut static_atoms: FxHashSet<Box<[u32]>> = FxHashSet::default();
+    let mut fact_of_atom = vec![u32::MAX; g.store.atoms.len()];
+    for (i, key) in g.store.atoms.iter().enumerate() {
+        let kind = g.store.kinds[key[0] as usize];
+        if kind == PredKind::Static {
+            static_atoms.insert(key.clone());
+            continue;
+        }
+        let id = FactId(facts.len() as u32);
+        fact_of_atom[i] = id.0;
+        fact_index.insert(key.clone(), id);
+        facts.push(Fact {
+            kind: FactKind::Atom {
+                predicate: key[0],
+                args: key[1..].into(),
+            },
+            derived: kind == PredKind::Derived,
+        });
+    }
+    let oracle = FactOracle {
+        store: &g.store,
+        fact_of_atom: &fact_of_atom,
+    };
+    let top_layer = strata.iter().copied().max().map_or(0, |m| m + 1);
+    let mut lowering = Lowering::new(facts.len() as u32, 0);
+    let use_costs = norm.metric_function.is_some();
+
+    let mut operators = Vec::with_capacity(g.actions.len());
+    let mut op_seen: FxHashSet<Operator> = FxHashSet::default();
+    let mut key = Vec::new();
+    for (ri, values) in &g.actions {
+        let r = &g.rules[*ri];
+        let RuleKind::Action(ai) = r.kind else {
+            continue;
+        };
+        let action = &norm.actions[ai];
+        let mut binding = g.binding_of(*ri, values);
+        let mut ev = Evaluator::new(&oracle, &action.vars);
+        let pre = ev.build(&r.rest, &mut binding);
+        let alternatives = lowering.alternatives(&pre, top_layer);
+        if alternatives.is_empty() {
+            continue;
+        }
+        let cost = match (&action.cost, use_costs) {
+            (Some(c), true) => match eval_num(c, &binding, &norm.function_values) {
+                Some(x) if x >= 0.0 => x.round() as u64,
+                Some(x) => {
+                    return Err(Error::Unsupported(format!(
+                        "negative action cost {x} in `{}`",
+                        norm.symbols.actions[ai]
+                    )))
+                }
+                None => {
+                    log::debug!("dropping an instance of `{}`: undefined cost", norm.symbols.actions[ai]);
+                    continue;
+                }
+            },
+            (None, true) => 0,
+            (_, false) => 1,
+        };
+        let mut add = Vec::new();
+        let mut del = Vec::new();
+        let mut cond = Vec::new();
+        for e in &action.effects {
+            let mut combos: Vec<Vec<u32>> = Vec::new();
+            enumerate(&e.vars, &action.vars, &mut binding, &mut |b| combos.push(b.to_vec()));
+            for mut b in combos {
+                atom_key(e.pred, &e.args, &b, &mut key);
+                let Status::Reached(f) = oracle.status(&key) else {
+                    continue;
+                };
+                let c = ev.build(&e.cond, &mut b);
+                for alt in lowering.alternatives(&c, top_layer) {
+                    if alt.is_empty() {
+                        if e.add {
+                            add.push(FactId(f));
+                        } else {
+                            del.push(FactId(f));
+                        }
+                    } else {
+                        cond.push(CondEffect {
+                            cond: alt,
+                            fact: FactId(f),
+                            add: e.add,
+                        });
+                    }
+                }
+            }
+        }
+        add.sort_unstable();
+        add.dedup();
+        del.sort_unstable();
+        del.dedup();
+        del.retain(|f| add.binary_search(f).is_err());
+        cond.retain(|c| !(c.add && add.binary_search(&c.fact).is_ok()));
+        cond.sort_by(|a, b| (a.fact, a.add, &a.cond).cmp(&(b.fact, b.add, &b.cond)));
+        cond.dedup();
+        let args: Box<[u32]> = action.params.iter().map(|&v| binding[v as usize]).collect();
+        for pre in alternatives {
+            let op = Operator {
+                schema: ai as u32,
+                args: args.clone(),
+                pre,
+                add: add.clone(),
+                del: del.clone(),
+                cond: cond.clone(),
+                cost,
+            };
+            if op.add.is_empty() && op.del.is_empty() && op.cond.is_empty() {
+                // An operator without effects never helps a plan.
+                continue;
+            }
+            if op_seen.insert(op.clone()) {
+                operators.push(op);
+            }
+        }
+    }
+
+    let mut axioms_out: Vec<(u32, Axiom)> = Vec::new();
+    for (ri, values) in &g.axiom_instances {
+        let r = &g.rules[*ri];
+        let RuleKind::Axiom(ax) = r.kind else {
+            continue;
+        };
+        let a = &norm.axioms[ax];
+        let mut binding = g.binding_of(*ri, values);
+        let args: Vec<Arg> = a.params.iter().map(|&v| Arg::Var(v)).collect();
+        atom_key(a.pred, &args, &binding, &mut key);
+        let Status::Reached(head) = oracle.status(&key) else {
+            continue;
+        };
+        let layer = strata[a.pred as usize];
+        let mut ev = Evaluator::new(&oracle, &a.vars);
+        let body = ev.build(&r.rest, &mut binding);
+        for alt in lowering.alternatives(&body, layer) {
+            axioms_out.push((
+                layer,
+                Axiom {
+                    head: FactId(head),
+                    body: alt,
+                },
+            ));
+        }
+    }
+    facts.extend(lowering.facts.drain(..));
+    axioms_out.append(&mut lowering.axioms);
+    axioms_out.sort_by_key(|(l, _)| *l);
+    axioms_out.dedup();
+    let mut layers: Vec<(u32, u32)> = Vec::new();
+    let mut axioms_sorted = Vec::with_capacity(axioms_out.len());
+    let mut cur_layer = None;
+    for (l, a) in axioms_out {
+        if cur_layer != Some(l) {
+            layers.push((axioms_sorted.len() as u32, axioms_sorted.len() as u32));
+            cur_layer = Some(l);
+        }
+        axioms_sorted.push(a);
+        if let Some(last) = layers.last_mut() {
+            last.1 = axioms_sorted.len() as u32;
+        }
+    }
+
+    let mut init = State::empty(facts.len());
+    for a in &norm.init {
+        if let Some(&f) = fact_index.get(&a[..]) {
+            init.insert(f);
+        }
+    }
+
+    // Successor generation index: each operator under its rarest positive precondition.
+    let mut count = vec![0u32; facts.len()];
+    for o in &operators {
+        for l in &o.pre {
+            if l.is_positive() {
+                count[l.fact().index()] += 1;
+            }
+        }
+    }
+    let mut ops_by_fact = vec![Vec::new(); facts.len()];
+    let mut free_ops = Vec::new();
+    for (i, o) in operators.iter().enumerate() {
+        match o
+            .pre
+            .iter()
+            .filter(|l| l.is_positive())
+            .min_by_key(|l| count[l.fact().index()])
+        {
+            Some(l) => ops_by_fact[l.fact().index()].push(OpId(i as u32)),
+            None => free_ops.push(OpId(i as u32)),
+        }
+    }
+
+    Ok(Core {
+        symbols: norm.symbols,
+        static_atoms,
+        fact_index,
+        facts,
+        operators,
+        axioms: axioms_sorted,
+        layers,
+        unit_cost: !use_costs,
+        ops_by_fact,
+        free_ops,
+        init,
+    })
+}
