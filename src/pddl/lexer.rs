@@ -13,7 +13,7 @@
 //! assert_eq!(tokens[1].text, "at");
 //! ```
 
-use nom::bytes::complete::{take_till, take_while, take_while1};
+use nom::bytes::complete::{take_till, take_while};
 use nom::character::complete::char;
 use nom::{IResult, Parser};
 
@@ -67,7 +67,12 @@ fn trivia(mut input: &str) -> &str {
 fn token(input: &str) -> IResult<&str, (TokenKind, &str)> {
     let open = char('(').map(|_| (TokenKind::Open, "("));
     let close = char(')').map(|_| (TokenKind::Close, ")"));
-    let word = take_while1(is_word_char).map(|w| (TokenKind::Word, w));
+    // A `?` inside a word starts a new one: `(aircraft?a)` is `aircraft ?a` (IPC zenotravel).
+    let word = nom::combinator::recognize((
+        nom::character::complete::satisfy(is_word_char),
+        nom::bytes::complete::take_while(|c| is_word_char(c) && c != '?'),
+    ))
+    .map(|w| (TokenKind::Word, w));
     nom::branch::alt((open, close, word)).parse(input)
 }
 

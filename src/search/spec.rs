@@ -29,7 +29,9 @@ enum Value {
 impl Value {
     fn pos(&self) -> usize {
         match self {
-            Value::Call(_, _, p) | Value::List(_, p) | Value::Number(_, p) | Value::Ident(_, p) => *p,
+            Value::Call(_, _, p) | Value::List(_, p) | Value::Number(_, p) | Value::Ident(_, p) => {
+                *p
+            }
         }
     }
 }
@@ -65,7 +67,8 @@ impl<'s> Parser<'s> {
         self.ws();
         let start = self.i;
         while self.i < self.s.len()
-            && (self.s[self.i].is_ascii_alphanumeric() || matches!(self.s[self.i], b'_' | b'-' | b'.'))
+            && (self.s[self.i].is_ascii_alphanumeric()
+                || matches!(self.s[self.i], b'_' | b'-' | b'.'))
         {
             self.i += 1;
         }
@@ -125,7 +128,9 @@ impl<'s> Parser<'s> {
 
 fn cost_type(v: &Value) -> Result<CostType, ConfigError> {
     match v {
-        Value::Ident(s, p) | Value::Call(s, _, p) if s == "adapt_costs" || s == "one" || s == "normal" || s == "plusone" => {
+        Value::Ident(s, p) | Value::Call(s, _, p)
+            if s == "adapt_costs" || s == "one" || s == "normal" || s == "plusone" =>
+        {
             let name = match v {
                 Value::Call(_, args, _) if s == "adapt_costs" => match args.first() {
                     Some((_, Value::Ident(x, _))) => x.clone(),
@@ -144,7 +149,10 @@ fn cost_type(v: &Value) -> Result<CostType, ConfigError> {
             let _ = p;
             Ok(CostType::Normal)
         }
-        other => Err(err(other.pos(), "expected a cost type (normal, one, plusone)")),
+        other => Err(err(
+            other.pos(),
+            "expected a cost type (normal, one, plusone)",
+        )),
     }
 }
 
@@ -203,27 +211,43 @@ impl SearchConfig {
         if t.eq_ignore_ascii_case("lama-first") || t.eq_ignore_ascii_case("lama_first") {
             return Ok(SearchConfig::lama_like());
         }
-        let mut p = Parser { s: t.as_bytes(), i: 0 };
+        let mut p = Parser {
+            s: t.as_bytes(),
+            i: 0,
+        };
         let v = p.value()?;
         p.ws();
         if p.i != t.len() {
             return Err(err(p.i, "unexpected text after the search"));
         }
         let Value::Call(name, args, pos) = &v else {
-            return Err(err(v.pos(), "expected a search such as lazy_greedy([ff()])"));
+            return Err(err(
+                v.pos(),
+                "expected a search such as lazy_greedy([ff()])",
+            ));
         };
-        let positional: Vec<&Value> = args.iter().filter(|(k, _)| k.is_none()).map(|(_, v)| v).collect();
+        let positional: Vec<&Value> = args
+            .iter()
+            .filter(|(k, _)| k.is_none())
+            .map(|(_, v)| v)
+            .collect();
         let first = positional
             .first()
             .ok_or_else(|| err(*pos, format!("{name} needs its evaluators")))?;
         let evals = heuristics(first)?;
         if positional.len() > 1 {
-            return Err(err(positional[1].pos(), "only one positional argument is accepted"));
+            return Err(err(
+                positional[1].pos(),
+                "only one positional argument is accepted",
+            ));
         }
         let single = |evals: &Vec<HeuristicSpec>| -> Result<HeuristicSpec, ConfigError> {
             match evals.as_slice() {
                 [h] => Ok(*h),
-                _ => Err(err(first.pos(), format!("{name} takes exactly one evaluator"))),
+                _ => Err(err(
+                    first.pos(),
+                    format!("{name} takes exactly one evaluator"),
+                )),
             }
         };
         let mut config = match name.as_str() {
@@ -258,7 +282,13 @@ impl SearchConfig {
                 "boost" => config.boost = number(v)?,
                 "reopen_closed" => config.reopen_closed = boolean(v)?,
                 "cost_type" => config.cost_type = cost_type(v)?,
-                "mpd" | "verbosity" | "bound" | "max_time" | "pruning" | "randomize_successors" | "preferred_successors_first" => {
+                "mpd"
+                | "verbosity"
+                | "bound"
+                | "max_time"
+                | "pruning"
+                | "randomize_successors"
+                | "preferred_successors_first" => {
                     log::warn!("search option `{k}` is ignored");
                 }
                 _ => return Err(err(v.pos(), format!("unknown option `{k}` of {name}"))),

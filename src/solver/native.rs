@@ -52,7 +52,12 @@ impl SymbolicSolver for NativeSolver {
         "native"
     }
 
-    fn solve(&self, domain: &Domain, problem: &Problem, budget: &Budget) -> Result<SolveReport, Error> {
+    fn solve(
+        &self,
+        domain: &Domain,
+        problem: &Problem,
+        budget: &Budget,
+    ) -> Result<SolveReport, Error> {
         let start = Instant::now();
         let task = Task::ground(domain, problem)?;
         let ground_s = start.elapsed().as_secs_f64();

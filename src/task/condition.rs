@@ -247,7 +247,9 @@ fn dnf_size(f: &GFormula) -> usize {
         GFormula::And(xs) => xs
             .iter()
             .fold(1usize, |acc, x| acc.saturating_mul(dnf_size(x))),
-        GFormula::Or(xs) => xs.iter().fold(0usize, |acc, x| acc.saturating_add(dnf_size(x))),
+        GFormula::Or(xs) => xs
+            .iter()
+            .fold(0usize, |acc, x| acc.saturating_add(dnf_size(x))),
     }
 }
 

@@ -236,7 +236,10 @@ impl Task {
     /// True when `op` is applicable in `state`.
     #[inline]
     pub fn is_applicable(&self, words: &[u64], op: OpId) -> bool {
-        self.operator(op).pre.iter().all(|&l| state::holds(words, l))
+        self.operator(op)
+            .pre
+            .iter()
+            .all(|&l| state::holds(words, l))
     }
 
     /// Appends to `out` every operator applicable in `state`.
@@ -347,7 +350,11 @@ impl Task {
         let o = self.operator(op);
         PlanStep {
             action: self.action_name(o.schema).clone(),
-            args: o.args.iter().map(|&a| self.object_name(a).clone()).collect(),
+            args: o
+                .args
+                .iter()
+                .map(|&a| self.object_name(a).clone())
+                .collect(),
             span: ast::Span::default(),
         }
     }

@@ -109,7 +109,7 @@ struct Grounder<'n> {
     pending_effects: Vec<(usize, usize, Box<[u32]>)>,
 }
 
-fn vars_table<'a>(norm: &'a Normalized, kind: RuleKind) -> &'a VarTable {
+fn vars_table(norm: &Normalized, kind: RuleKind) -> &VarTable {
     match kind {
         RuleKind::Action(a) => &norm.actions[a].vars,
         RuleKind::Axiom(a) => &norm.axioms[a].vars,
@@ -234,7 +234,8 @@ impl<'n> Grounder<'n> {
         }
         for ri in 0..self.rules.len() {
             if self.rules[ri].atoms.is_empty() {
-                let mut binding = vec![UNBOUND; vars_table(self.norm, self.rules[ri].kind).domains.len()];
+                let mut binding =
+                    vec![UNBOUND; vars_table(self.norm, self.rules[ri].kind).domains.len()];
                 let mut found = Vec::new();
                 self.complete(ri, &mut binding, &mut found);
                 for b in found {
@@ -301,7 +302,14 @@ impl<'n> Grounder<'n> {
         binding
     }
 
-    fn join(&self, ri: usize, order: &[usize], depth: usize, binding: &mut Vec<u32>, out: &mut Vec<Box<[u32]>>) {
+    fn join(
+        &self,
+        ri: usize,
+        order: &[usize],
+        depth: usize,
+        binding: &mut Vec<u32>,
+        out: &mut Vec<Box<[u32]>>,
+    ) {
         let r = &self.rules[ri];
         let Some(&ai) = order.get(depth) else {
             self.complete(ri, binding, out);
@@ -415,7 +423,12 @@ impl<'n> Grounder<'n> {
                     let mut binding = self.binding_of(ri, &self.actions[inst].1);
                     let mut combos = Vec::new();
                     enumerate(&e.vars, &action.vars, &mut binding, &mut |b| {
-                        combos.push(e.vars.iter().map(|&v| b[v as usize]).collect::<Box<[u32]>>());
+                        combos.push(
+                            e.vars
+                                .iter()
+                                .map(|&v| b[v as usize])
+                                .collect::<Box<[u32]>>(),
+                        );
                     });
                     for vals in combos {
                         if !self.try_effect(inst, ei, &vals) {
@@ -484,11 +497,7 @@ fn enumerate(vars: &[u32], table: &VarTable, binding: &mut Vec<u32>, f: &mut dyn
     binding[v as usize] = UNBOUND;
 }
 
-fn eval_num(
-    e: &LNum,
-    binding: &[u32],
-    values: &FxHashMap<(String, Vec<u32>), f64>,
-) -> Option<f64> {
+fn eval_num(e: &LNum, binding: &[u32], values: &FxHashMap<(String, Vec<u32>), f64>) -> Option<f64> {
     Some(match e {
         LNum::Number(x) => *x,
         LNum::Function(f, args) => {
@@ -582,7 +591,10 @@ pub(crate) fn instantiate(norm: Normalized) -> Result<Core, Error> {
                     )))
                 }
                 None => {
-                    log::debug!("dropping an instance of `{}`: undefined cost", norm.symbols.actions[ai]);
+                    log::debug!(
+                        "dropping an instance of `{}`: undefined cost",
+                        norm.symbols.actions[ai]
+                    );
                     continue;
                 }
             },
@@ -594,7 +606,9 @@ pub(crate) fn instantiate(norm: Normalized) -> Result<Core, Error> {
         let mut cond = Vec::new();
         for e in &action.effects {
             let mut combos: Vec<Vec<u32>> = Vec::new();
-            enumerate(&e.vars, &action.vars, &mut binding, &mut |b| combos.push(b.to_vec()));
+            enumerate(&e.vars, &action.vars, &mut binding, &mut |b| {
+                combos.push(b.to_vec())
+            });
             for mut b in combos {
                 atom_key(e.pred, &e.args, &b, &mut key);
                 let Status::Reached(f) = oracle.status(&key) else {
@@ -673,7 +687,7 @@ pub(crate) fn instantiate(norm: Normalized) -> Result<Core, Error> {
             ));
         }
     }
-    facts.extend(lowering.facts.drain(..));
+    facts.append(&mut lowering.facts);
     axioms_out.append(&mut lowering.axioms);
     axioms_out.sort_by_key(|(l, _)| *l);
     axioms_out.dedup();

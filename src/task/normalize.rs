@@ -363,9 +363,7 @@ impl Symbols {
                 "predicate `{}` takes {} arguments, used with {}",
                 name, self.predicates[id as usize].arity, arity
             ))),
-            None => Err(Error::InvalidTask(format!(
-                "undeclared predicate `{name}`"
-            ))),
+            None => Err(Error::InvalidTask(format!("undeclared predicate `{name}`"))),
         }
     }
 
@@ -602,7 +600,14 @@ fn normalize_action(
     let mut effects = Vec::new();
     let mut cost = Vec::new();
     if let Some(e) = &a.effect {
-        scope.effects(e, &mut Vec::new(), &mut Vec::new(), &mut effects, &mut cost, metric)?;
+        scope.effects(
+            e,
+            &mut Vec::new(),
+            &mut Vec::new(),
+            &mut effects,
+            &mut cost,
+            metric,
+        )?;
     }
     let cost = cost
         .into_iter()

@@ -140,7 +140,9 @@ fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
     let mut budget = Budget::unlimited();
     if let Some(t) = args.time_limit {
         if !(t > 0.0 && t.is_finite()) {
-            return Err(bad("--time-limit must be a positive number of seconds".into()));
+            return Err(bad(
+                "--time-limit must be a positive number of seconds".into()
+            ));
         }
         budget = budget.with_time(Duration::from_secs_f64(t));
     }
@@ -149,8 +151,10 @@ fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
     }
     let domain_file = args.domain.display().to_string();
     let problem_file = args.problem.display().to_string();
-    let domain = parse_domain(&read(&args.domain).map_err(bad)?, &domain_file).map_err(|e| bad(e.to_string()))?;
-    let problem = parse_problem(&read(&args.problem).map_err(bad)?, &problem_file).map_err(|e| bad(e.to_string()))?;
+    let domain = parse_domain(&read(&args.domain).map_err(bad)?, &domain_file)
+        .map_err(|e| bad(e.to_string()))?;
+    let problem = parse_problem(&read(&args.problem).map_err(bad)?, &problem_file)
+        .map_err(|e| bad(e.to_string()))?;
     let parse_s = start.elapsed().as_secs_f64();
     if let Some(t) = budget.time {
         budget.time = Some(t.saturating_sub(start.elapsed()));
@@ -168,7 +172,8 @@ fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
     let text = plan_text(&report);
     if let Some(f) = &args.plan_file {
         if report.outcome.plan().is_some() {
-            write_atomically(f, &text).map_err(|e| (exit::BAD_INPUT, format!("{}: {e}", f.display())))?;
+            write_atomically(f, &text)
+                .map_err(|e| (exit::BAD_INPUT, format!("{}: {e}", f.display())))?;
         }
     }
     if args.json {

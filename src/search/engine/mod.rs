@@ -135,8 +135,16 @@ impl<'t> Context<'t> {
                 specs.len() - 1
             })
         };
-        let eval_of: Vec<usize> = config.evaluators.iter().map(|s| index(s, &mut specs)).collect();
-        let pref_of: Vec<usize> = config.preferred.iter().map(|s| index(s, &mut specs)).collect();
+        let eval_of: Vec<usize> = config
+            .evaluators
+            .iter()
+            .map(|s| index(s, &mut specs))
+            .collect();
+        let pref_of: Vec<usize> = config
+            .preferred
+            .iter()
+            .map(|s| index(s, &mut specs))
+            .collect();
         let mut heuristics = Vec::with_capacity(specs.len());
         for s in &specs {
             heuristics.push(s.build(task)?);
@@ -165,7 +173,12 @@ impl<'t> Context<'t> {
 
     /// Evaluates a state with every evaluator, into `hs`; false for a dead end. With
     /// `want_preferred`, also fills [`Self::preferred`] (deduplicated, marked).
-    pub(crate) fn evaluate(&mut self, words: &[u64], hs: &mut Vec<u64>, want_preferred: bool) -> bool {
+    pub(crate) fn evaluate(
+        &mut self,
+        words: &[u64],
+        hs: &mut Vec<u64>,
+        want_preferred: bool,
+    ) -> bool {
         self.stats.evaluated += 1;
         for &o in &self.preferred {
             self.pref_mark[o.index()] = false;
@@ -232,7 +245,9 @@ impl<'t> Context<'t> {
             }
         }
         if let Some(m) = self.budget.memory_bytes {
-            let used = self.registry.bytes() + self.nodes.capacity() * std::mem::size_of::<Node>() + self.open_bytes;
+            let used = self.registry.bytes()
+                + self.nodes.capacity() * std::mem::size_of::<Node>()
+                + self.open_bytes;
             if used as u64 >= m {
                 return Some(Outcome::BudgetExhausted(Limit::Memory));
             }
@@ -245,7 +260,13 @@ impl<'t> Context<'t> {
     }
 
     /// Interns a state; for a new one, creates its node.
-    pub(crate) fn insert(&mut self, words: &[u64], parent: u32, op: u32, g: u64) -> (StateId, bool) {
+    pub(crate) fn insert(
+        &mut self,
+        words: &[u64],
+        parent: u32,
+        op: u32,
+        g: u64,
+    ) -> (StateId, bool) {
         let (id, new) = self.registry.insert(words);
         if new {
             self.nodes.push(Node {

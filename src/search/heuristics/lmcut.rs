@@ -74,7 +74,12 @@ impl LmCut {
         for o in task.operators() {
             let mut pre: Vec<u32> = o.pre.iter().filter_map(|&l| prop(task, l)).collect();
             let mut eff: Vec<u32> = o.add.iter().map(|f| 2 * f.0).collect();
-            eff.extend(o.del.iter().filter(|f| neg_used[f.index()]).map(|f| 2 * f.0 + 1));
+            eff.extend(
+                o.del
+                    .iter()
+                    .filter(|f| neg_used[f.index()])
+                    .map(|f| 2 * f.0 + 1),
+            );
             if eff.is_empty() {
                 continue;
             }

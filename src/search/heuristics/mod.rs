@@ -114,7 +114,10 @@ impl HeuristicSpec {
     }
 
     /// Builds the heuristic for `task`.
-    pub fn build<'t>(&self, task: &'t Task) -> Result<Box<dyn Heuristic + 't>, crate::solver::Error> {
+    pub fn build<'t>(
+        &self,
+        task: &'t Task,
+    ) -> Result<Box<dyn Heuristic + 't>, crate::solver::Error> {
         Ok(match self.kind {
             HeuristicKind::Blind => Box::new(blind::Blind::new(task, self.cost_type)),
             HeuristicKind::GoalCount => Box::new(goal_count::GoalCount::new(task)),

@@ -124,7 +124,12 @@ impl<'t> Relaxed<'t> {
         for (i, o) in task.operators().iter().enumerate() {
             effs.clear();
             effs.extend(o.add.iter().map(|f| 2 * f.0));
-            effs.extend(o.del.iter().filter(|f| r.neg_used[f.index()]).map(|f| 2 * f.0 + 1));
+            effs.extend(
+                o.del
+                    .iter()
+                    .filter(|f| r.neg_used[f.index()])
+                    .map(|f| 2 * f.0 + 1),
+            );
             let pre: Vec<u32> = o.pre.iter().filter_map(|&l| prop(task, l)).collect();
             let cost = cost_type.adjust(o.cost);
             if !effs.is_empty() {
@@ -235,7 +240,9 @@ impl<'t> Relaxed<'t> {
         for k in 0..self.free.len() {
             let oi = self.free[k];
             let c = self.ops[oi as usize].cost;
-            for e in self.ops[oi as usize].eff_start..self.ops[oi as usize].eff_start + self.ops[oi as usize].eff_len {
+            for e in self.ops[oi as usize].eff_start
+                ..self.ops[oi as usize].eff_start + self.ops[oi as usize].eff_len
+            {
                 let p = self.eff[e as usize];
                 self.reach(p, c, oi);
             }
@@ -249,12 +256,16 @@ impl<'t> Relaxed<'t> {
                 continue;
             }
             if small_goal && is_goal(p, &self.goal) {
-                goals_left = goals_left.saturating_sub(self.goal.iter().filter(|&&g| g == p).count());
+                goals_left =
+                    goals_left.saturating_sub(self.goal.iter().filter(|&&g| g == p).count());
                 if goals_left == 0 {
                     break;
                 }
             }
-            let (s, e) = (self.pre_of_start[p as usize], self.pre_of_start[p as usize + 1]);
+            let (s, e) = (
+                self.pre_of_start[p as usize],
+                self.pre_of_start[p as usize + 1],
+            );
             for k in s..e {
                 let oi = self.pre_of[k as usize] as usize;
                 self.acc[oi] = match combine {
@@ -264,7 +275,10 @@ impl<'t> Relaxed<'t> {
                 self.unsat[oi] -= 1;
                 if self.unsat[oi] == 0 {
                     let total = self.acc[oi].saturating_add(self.ops[oi].cost);
-                    let (es, ee) = (self.ops[oi].eff_start, self.ops[oi].eff_start + self.ops[oi].eff_len);
+                    let (es, ee) = (
+                        self.ops[oi].eff_start,
+                        self.ops[oi].eff_start + self.ops[oi].eff_len,
+                    );
                     for j in es..ee {
                         let q = self.eff[j as usize];
                         self.reach(q, total, oi as u32);

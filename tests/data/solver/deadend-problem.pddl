@@ -1,0 +1,6 @@
+(define (problem bridges-1)
+  (:domain bridges)
+  (:objects s m g)
+  (:init (at s) (road s m) (road m g) (= (total-cost) 0))
+  (:goal (at g))
+  (:metric minimize (total-cost)))

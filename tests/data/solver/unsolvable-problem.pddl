@@ -1,0 +1,4 @@
+(define (problem switch-1)
+  (:domain switch)
+  (:init)
+  (:goal (and (broken))))
