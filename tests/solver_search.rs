@@ -1,5 +1,5 @@
 //! The native solver on IPC tasks and ALFRED: every engine and heuristic solves small
-//! tasks, each plan re-checked by simulation from the initial state; A* with admissible
+//! tasks, each plan re-checked by the validator (and by replaying it on the ground task); A* with admissible
 //! heuristics finds the optimal cost (blind A* is the oracle); unsolvable tasks are
 //! proven so; grounding is deterministic; goal views and chained states work.
 
@@ -11,6 +11,7 @@ use std::time::Duration;
 use roblm::pddl::{parse_domain_file, parse_problem_file, Domain, Problem};
 use roblm::search::{solve, Budget, Outcome, SearchConfig, SolveReport};
 use roblm::task::Task;
+use roblm::validate::Validator;
 
 fn load(domain: &Path, problem: &Path) -> (Domain, Problem) {
     let d = parse_domain_file(domain).unwrap_or_else(|e| panic!("{e}"));
@@ -49,7 +50,20 @@ const SMALL: &[(&str, &str)] = &[
     ("zenotravel/domain.pddl", "zenotravel/p01.pddl"),
 ];
 
-/// Replays the plan from the task's initial state and checks the goal and the cost.
+/// Validates the plan against the PDDL task (validator: lifted semantics, metric cost)
+/// and replays it on the ground task.
+fn validate(domain: &Domain, problem: &Problem, task: &Task, report: &SolveReport) -> u64 {
+    let cost = check_plan(task, report);
+    let plan = report.outcome.plan().expect("solved").to_plan();
+    let verdict = Validator::new(domain, problem)
+        .expect("validator")
+        .validate(&plan);
+    assert!(verdict.is_valid(), "{}: {verdict}", problem.name);
+    assert_eq!(verdict.cost(), Some(cost as f64), "{}: cost", problem.name);
+    cost
+}
+
+/// Replays the plan from the task's initial state and checks the goal.
 fn check_plan(task: &Task, report: &SolveReport) -> u64 {
     let plan = match &report.outcome {
         Outcome::Solved(p) => p,
@@ -94,7 +108,7 @@ fn every_engine_and_heuristic_solves_small_tasks() {
             Task::ground(&domain, &problem).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         for spec in specs {
             let report = run(&task, spec);
-            check_plan(&task, &report);
+            validate(&domain, &problem, &task, &report);
         }
     }
 }
@@ -134,8 +148,8 @@ fn astar_costs_are_optimal() {
         let (d, p) = ipc(&shared, d, p);
         let (domain, problem) = load(&d, &p);
         let task = Task::ground(&domain, &problem).expect("grounds");
-        let oracle = check_plan(&task, &run(&task, "astar(blind())"));
-        let hmax = check_plan(&task, &run(&task, "astar(hmax())"));
+        let oracle = validate(&domain, &problem, &task, &run(&task, "astar(blind())"));
+        let hmax = validate(&domain, &problem, &task, &run(&task, "astar(hmax())"));
         assert_eq!(
             hmax,
             oracle,
@@ -144,7 +158,12 @@ fn astar_costs_are_optimal() {
         );
         if lmcut {
             let report = run(&task, "astar(lmcut())");
-            assert_eq!(check_plan(&task, &report), oracle, "{}", p.display());
+            assert_eq!(
+                validate(&domain, &problem, &task, &report),
+                oracle,
+                "{}",
+                p.display()
+            );
             let blind = run(&task, "astar(blind())");
             assert!(report.stats.expanded <= blind.stats.expanded);
         }
@@ -253,9 +272,9 @@ fn alfred_problem_is_solved_and_goal_views_reuse_the_grounding() {
     );
     let task = Task::ground(&domain, &problem).expect("grounds");
     let report = run(&task, "lama-first");
-    let cost = check_plan(&task, &report);
+    let cost = validate(&domain, &problem, &task, &report);
     assert!(cost > 0);
-    let optimal = check_plan(&task, &run(&task, "astar(hmax())"));
+    let optimal = validate(&domain, &problem, &task, &run(&task, "astar(hmax())"));
     assert!(optimal <= cost);
 
     // A subgoal: hold some egg (existential), over the same grounding.
@@ -281,10 +300,13 @@ fn alfred_problem_is_solved_and_goal_views_reuse_the_grounding() {
     let view = task.with_goal(&goal).expect("goal view");
     assert_eq!(view.operators().len(), task.operators().len());
     let sub = run(&view, "lama-first");
-    let end = view
-        .simulate(&sub.outcome.plan().expect("solved").steps)
-        .expect("applies");
+    let sub_plan = sub.outcome.plan().expect("solved").to_plan();
+    let end = view.simulate(&sub_plan.steps).expect("applies");
     assert!(view.is_goal(end.words()));
+    let world = roblm::validate::World::new(&domain, &problem).expect("world");
+    let sub_goal = world.compile_goal(&goal).expect("goal");
+    let verdict = world.validate_from(world.initial_state(), &sub_plan, &sub_goal);
+    assert!(verdict.is_valid(), "subgoal plan: {verdict}");
 
     // Chain: start the original goal from the subgoal's end state, given as atoms.
     let atoms = view.atoms_of(&end);
@@ -298,6 +320,10 @@ fn alfred_problem_is_solved_and_goal_views_reuse_the_grounding() {
     let next = task.with_initial_state(chained);
     let rest = run(&next, "lama-first");
     check_plan(&next, &rest);
+    let mid = world.run(world.initial_state(), &sub_plan).expect("runs");
+    let rest_plan = rest.outcome.plan().expect("solved").to_plan();
+    let verdict = world.validate_from(&mid, &rest_plan, world.goal());
+    assert!(verdict.is_valid(), "chained plan: {verdict}");
 }
 
 fn var(n: &str) -> roblm::pddl::ast::Term {
