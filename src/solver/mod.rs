@@ -1,7 +1,11 @@
 //! The [`SymbolicSolver`] trait and its implementations: the native search and the
 //! Fast Downward adapter.
 
+pub mod fast_downward;
 pub mod native;
+
+pub use fast_downward::FastDownward;
+pub use native::NativeSolver;
 
 use crate::pddl::{Domain, Problem};
 use crate::search::{Budget, SolveReport};
@@ -21,6 +25,9 @@ pub enum Error {
     /// An external program is missing, crashed or misbehaved.
     #[error("external planner failed: {0}")]
     External(String),
+    /// The Fast Downward adapter: the planner is missing, reported an error or crashed.
+    #[error(transparent)]
+    FastDownward(fast_downward::FdError),
 }
 
 /// A planner that solves a PDDL task within a budget.
