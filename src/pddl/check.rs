@@ -63,6 +63,7 @@ pub const KNOWN_REQUIREMENTS: &[&str] = &[
     "dag-expansions",
     "domain-axioms",
     "subgoal-through-axioms",
+    "subgoals-through-axioms",
     "safety-constraints",
     "expression-evaluation",
     "open-world",
