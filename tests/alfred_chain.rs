@@ -30,7 +30,9 @@ fn data() -> Option<(PathBuf, PathBuf)> {
 
 #[test]
 fn expert_chains_of_every_task_type_reach_the_task_goal() {
-    let Some((data, layouts)) = data() else { return };
+    let Some((data, layouts)) = data() else {
+        return;
+    };
     let mut lib = Library::new(&layouts);
     let config = SearchConfig::default();
     let budget = Budget::unlimited().with_time(std::time::Duration::from_secs(30));
@@ -42,14 +44,23 @@ fn expert_chains_of_every_task_type_reach_the_task_goal() {
 
         // The whole task from the start, re-checked by the validator.
         let report = e.solve(e.task_goal(), &config, &budget).unwrap();
-        let plan = report.outcome.plan().unwrap_or_else(|| panic!("{rel}: task goal {}", report.outcome.name()));
+        let plan = report
+            .outcome
+            .plan()
+            .unwrap_or_else(|| panic!("{rel}: task goal {}", report.outcome.name()));
         let mut probe = e.clone();
         probe.advance(&plan.steps, None).unwrap();
-        assert!(probe.task_goal_reached(), "{rel}: task plan misses the goal");
+        assert!(
+            probe.task_goal_reached(),
+            "{rel}: task plan misses the goal"
+        );
 
         let subgoals = t.expert_subgoals(&file).unwrap();
         for (i, sg) in subgoals.iter().enumerate() {
-            assert!(!e.task_goal_reached(), "{rel}: task goal reached before step {i} {sg}");
+            assert!(
+                !e.task_goal_reached(),
+                "{rel}: task goal reached before step {i} {sg}"
+            );
             let goal = e.compile_in_context(sg, subgoals.get(i + 1)).unwrap();
             let report = e.solve(&goal.condition, &config, &budget).unwrap();
             let plan = report
@@ -58,12 +69,20 @@ fn expert_chains_of_every_task_type_reach_the_task_goal() {
                 .unwrap_or_else(|| panic!("{rel}: step {i} {sg}: {}", report.outcome.name()))
                 .clone();
             // The validator applies every step; the goal must hold afterwards.
-            assert!(e.advance(&plan.steps, Some(&goal)).unwrap(), "{rel}: step {i} {sg} not reached");
+            assert!(
+                e.advance(&plan.steps, Some(&goal)).unwrap(),
+                "{rel}: step {i} {sg} not reached"
+            );
         }
-        assert!(e.task_goal_reached(), "{rel}: the chain misses the task goal");
+        assert!(
+            e.task_goal_reached(),
+            "{rel}: the chain misses the task goal"
+        );
         // The same chain as a standalone PDDL problem and plan, checked from scratch.
         let problem = roblm::alfred::problem::task_problem(e.world(), &e.world().initial_state());
-        let whole = roblm::pddl::Plan { steps: e.steps().to_vec() };
+        let whole = roblm::pddl::Plan {
+            steps: e.steps().to_vec(),
+        };
         let verdict = roblm::validate::validate(e.domain(), &problem, &whole).unwrap();
         assert!(verdict.is_valid(), "{rel}: {verdict}");
     }
@@ -71,7 +90,9 @@ fn expert_chains_of_every_task_type_reach_the_task_goal() {
 
 #[test]
 fn split_check_reports_every_key() {
-    let Some((data, layouts)) = data() else { return };
+    let Some((data, layouts)) = data() else {
+        return;
+    };
     let options = CheckOptions {
         limit: Some(4),
         budget: Budget::unlimited().with_time(std::time::Duration::from_secs(30)),
@@ -84,7 +105,14 @@ fn split_check_reports_every_key() {
     assert!(report.expert_valid <= report.converted);
     assert!(report.solvable >= 3, "{report}");
     let json = serde_json::to_value(&report).unwrap();
-    for key in ["trajectories", "converted", "solvable", "expert_valid", "placement_agreement", "failures"] {
+    for key in [
+        "trajectories",
+        "converted",
+        "solvable",
+        "expert_valid",
+        "placement_agreement",
+        "failures",
+    ] {
         assert!(json.get(key).is_some(), "missing {key}");
     }
 }

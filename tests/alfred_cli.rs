@@ -12,7 +12,9 @@ fn roblm() -> Command {
 
 #[test]
 fn convert_writes_a_problem_that_loads_against_the_household_domain() {
-    let Some(shared) = common::shared_dir() else { return };
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("problem.pddl");
     let domain_out = dir.path().join("domain.pddl");
@@ -27,16 +29,28 @@ fn convert_writes_a_problem_that_loads_against_the_household_domain() {
         .arg(&domain_out)
         .output()
         .unwrap();
-    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
-    let domain = roblm::pddl::parse_domain(&std::fs::read_to_string(&domain_out).unwrap(), "domain.pddl").unwrap();
-    let problem = roblm::pddl::parse_problem(&std::fs::read_to_string(&out).unwrap(), "problem.pddl").unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let domain = roblm::pddl::parse_domain(
+        &std::fs::read_to_string(&domain_out).unwrap(),
+        "domain.pddl",
+    )
+    .unwrap();
+    let problem =
+        roblm::pddl::parse_problem(&std::fs::read_to_string(&out).unwrap(), "problem.pddl")
+            .unwrap();
     roblm::validate::World::new(&domain, &problem).unwrap();
     assert!(std::fs::read_to_string(&out).unwrap().contains("isHot"));
 }
 
 #[test]
 fn convert_reports_bad_input_with_exit_code_2() {
-    let Some(shared) = common::shared_dir() else { return };
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("valid_seen/task/trial/traj_data.json");
     std::fs::create_dir_all(bad.parent().unwrap()).unwrap();
@@ -50,12 +64,17 @@ fn convert_reports_bad_input_with_exit_code_2() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("traj_data.json") && err.contains("pddl_params"), "{err}");
+    assert!(
+        err.contains("traj_data.json") && err.contains("pddl_params"),
+        "{err}"
+    );
 }
 
 #[test]
 fn check_prints_the_documented_json_keys() {
-    let Some(shared) = common::shared_dir() else { return };
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
     let out = roblm()
         .args(["alfred", "check", "--json", "--limit", "2", "--split"])
         .arg(shared.join("alfred/json_2.1.0/valid_seen"))
@@ -63,10 +82,20 @@ fn check_prints_the_documented_json_keys() {
         .arg(shared.join("alfred/layouts"))
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["trajectories"], 2);
-    for key in ["converted", "solvable", "expert_valid", "placement_agreement", "failures"] {
+    for key in [
+        "converted",
+        "solvable",
+        "expert_valid",
+        "placement_agreement",
+        "failures",
+    ] {
         assert!(v.get(key).is_some(), "missing {key}: {v}");
     }
 }

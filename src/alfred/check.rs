@@ -306,14 +306,7 @@ pub fn check_split(
                 continue;
             }
         };
-        let c = check_trajectory(
-            &mut lib,
-            file,
-            &t,
-            solver,
-            &options.budget,
-            options.skip_solve,
-        );
+        let c = check_trajectory(&mut lib, file, &t, options);
         report.converted += c.converted as usize;
         report.solvable += c.solvable as usize;
         report.expert_valid += c.expert_valid as usize;

@@ -81,12 +81,20 @@ pub fn run(args: AlfredArgs) -> u8 {
             layouts,
             json,
             limit,
+            search,
             time_limit,
             examples,
             skip_solve,
-        } => check(
-            split, layouts, json, limit, time_limit, examples, skip_solve,
-        ),
+        } => check(CheckArgs {
+            split,
+            layouts,
+            json,
+            limit,
+            search,
+            time_limit,
+            examples,
+            skip_solve,
+        }),
     }
 }
 

@@ -1,0 +1,94 @@
+//! ALFRED: rebuilding a trajectory's world as a PDDL problem, grounding it, and solving
+//! its task goal and its expert subgoal chain with the native search on goal views.
+//!
+//! Run: `cargo bench --bench alfred` (needs `../shared`; prints a skip message without it).
+
+use std::path::PathBuf;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+
+use roblm::alfred::problem::task_problem;
+use roblm::alfred::{Episode, Library, Trajectory};
+use roblm::search::{Budget, SearchConfig};
+
+const TRAJECTORIES: [&str; 3] = [
+    "valid_seen/pick_heat_then_place_in_recep-Apple-None-DiningTable-26/trial_T20190907_060234_011675/traj_data.json",
+    "valid_seen/pick_two_obj_and_place-AlarmClock-None-Dresser-305/trial_T20190907_165826_194855/traj_data.json",
+    "valid_seen/look_at_obj_in_light-AlarmClock-None-DeskLamp-323/trial_T20190909_044715_250790/traj_data.json",
+];
+
+fn shared() -> Option<PathBuf> {
+    let dir = std::env::var_os("ROBLM_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"));
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("skipped: {} is absent (set ROBLM_SHARED)", dir.display());
+        None
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let Some(shared) = shared() else { return };
+    let data = shared.join("alfred/json_2.1.0");
+    let mut lib = Library::new(&shared.join("alfred/layouts"));
+    let config = SearchConfig::default();
+    let budget = Budget::unlimited();
+    for rel in TRAJECTORIES {
+        let file = data.join(rel);
+        let Ok(t) = Trajectory::load(&file) else {
+            eprintln!("skipped: {} does not load", file.display());
+            continue;
+        };
+        let name = rel.split('/').nth(1).unwrap_or(rel);
+        // The floor-plan index is built once per floor plan and cached; measure the
+        // per-trajectory rebuild on top of it.
+        if lib.world_of(&file, &t).is_err() {
+            continue;
+        }
+        c.bench_function(&format!("convert/{name}"), |b| {
+            b.iter(|| {
+                let w = lib.world_of(&file, &t).expect("converts");
+                task_problem(&w, &w.initial_state())
+            })
+        });
+        let world = lib.world_of(&file, &t).expect("converts");
+        let episode = Episode::new(world).expect("episode");
+        c.bench_function(&format!("ground/{name}"), |b| {
+            b.iter(|| {
+                Episode::new(episode.world().clone())
+                    .expect("episode")
+                    .grounded()
+                    .expect("grounds")
+            })
+        });
+        episode.grounded().expect("grounds");
+        let goal = episode.task_goal().clone();
+        c.bench_function(&format!("solve_task_goal/{name}"), |b| {
+            b.iter(|| episode.solve(&goal, &config, &budget).expect("solves"))
+        });
+        let subgoals = t.expert_subgoals(&file).expect("usable plan");
+        c.bench_function(&format!("expert_chain/{name}"), |b| {
+            b.iter(|| {
+                let mut e = episode.clone();
+                for (i, sg) in subgoals.iter().enumerate() {
+                    let goal = e
+                        .compile_in_context(sg, subgoals.get(i + 1))
+                        .expect("compiles");
+                    let report = e.solve(&goal.condition, &config, &budget).expect("solves");
+                    let plan = report.outcome.plan().expect("a plan").clone();
+                    e.advance(&plan.steps, Some(&goal)).expect("applies");
+                }
+                e.task_goal_reached()
+            })
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20);
+    targets = bench
+}
+criterion_main!(benches);
