@@ -233,3 +233,16 @@ fn missing_files_are_io_errors_naming_the_file() {
         .to_string()
         .starts_with("/nonexistent/d.pddl: cannot read"));
 }
+
+#[test]
+fn operator_words_are_not_bare_function_names() {
+    // `(+)` could not be read back, so a bare `+` is refused rather than taken as a function.
+    let text = "(define (problem p) (:domain d) (:metric minimize +))";
+    assert!(pddl::parse_problem(text, "p").is_err());
+    let text = "(define (problem p) (:domain d) (:metric minimize total-time))";
+    let p = pddl::parse_problem(text, "p").unwrap();
+    assert_eq!(
+        pddl::parse_problem(&pddl::write_problem(&p), "again").unwrap(),
+        p
+    );
+}

@@ -50,6 +50,20 @@ fn typed_list(max: usize) -> impl Strategy<Value = Vec<TypedName>> {
         })
 }
 
+/// Any mix of typed and untyped names, as merged sections produce.
+fn mixed_list(max: usize) -> impl Strategy<Value = Vec<TypedName>> {
+    prop::collection::vec((name(), prop::option::of(ty())), 0..max).prop_map(|items| {
+        items
+            .into_iter()
+            .map(|(name, ty)| TypedName {
+                name,
+                ty: ty.unwrap_or_default(),
+                span: Span::default(),
+            })
+            .collect()
+    })
+}
+
 fn term() -> impl Strategy<Value = Term> {
     prop_oneof![name().prop_map(Term::Var), name().prop_map(Term::Const)]
 }
@@ -157,23 +171,17 @@ fn predicate_decl() -> impl Strategy<Value = PredicateDecl> {
 }
 
 fn functions() -> impl Strategy<Value = Vec<FunctionDecl>> {
-    (
-        prop::collection::vec((predicate_decl(), ty()), 0..3),
-        prop::collection::vec(predicate_decl(), 0..2),
-    )
-        .prop_map(|(typed, untyped)| {
-            let typed = typed.into_iter();
-            let untyped = untyped.into_iter().map(|p| (p, Type::Untyped));
-            typed
-                .chain(untyped)
-                .map(|(p, ty)| FunctionDecl {
-                    name: p.name,
-                    params: p.params,
-                    ty,
-                    span: Span::default(),
-                })
-                .collect()
-        })
+    prop::collection::vec((predicate_decl(), prop::option::of(ty())), 0..4).prop_map(|decls| {
+        decls
+            .into_iter()
+            .map(|(p, ty)| FunctionDecl {
+                name: p.name,
+                params: p.params,
+                ty: ty.unwrap_or_default(),
+                span: Span::default(),
+            })
+            .collect()
+    })
 }
 
 fn action() -> impl Strategy<Value = Action> {
@@ -196,8 +204,8 @@ fn domain() -> impl Strategy<Value = Domain> {
     (
         name(),
         requirements(),
-        typed_list(4),
-        typed_list(3),
+        mixed_list(5),
+        mixed_list(4),
         prop::collection::vec(predicate_decl(), 0..4),
         functions(),
         prop::collection::vec(action(), 0..3),
@@ -244,7 +252,7 @@ fn problem() -> impl Strategy<Value = Problem> {
         name(),
         name(),
         requirements(),
-        typed_list(5),
+        mixed_list(6),
         prop::collection::vec(init, 0..6),
         condition(),
         prop::option::of(metric),

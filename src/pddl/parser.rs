@@ -501,7 +501,7 @@ impl<'a> Parser<'a> {
                     self.bump();
                     return Ok(NumericExpr::Number(x));
                 }
-                if is_plain_name(t.text) {
+                if is_plain_name(t.text) && !matches!(t.text, "+" | "*" | "/") {
                     self.bump();
                     return Ok(NumericExpr::Function(FunctionTerm {
                         function: Name::new(t.text),

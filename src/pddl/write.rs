@@ -4,8 +4,10 @@
 //! over indented lines; everything else is written on one line.
 //!
 //! In a typed list, PDDL gives a `- type` to every name before it that has none yet, so
-//! an untyped name can only come last (as the parser produces them); an untyped name
-//! followed by typed ones is written as it is and takes their type when read back.
+//! an untyped name can only come last. Types, constants, objects and functions are
+//! split over several sections where needed (the parser merges them back); in
+//! parameter lists an untyped name followed by typed ones is written as it is and
+//! takes their type when read back (the parser never produces such a list).
 
 use std::fmt::Write as _;
 
@@ -20,16 +22,8 @@ pub fn write_domain(d: &Domain) -> String {
     let mut w = String::with_capacity(4096);
     let _ = writeln!(w, "(define (domain {})", d.name);
     requirements(&mut w, &d.requirements);
-    if !d.types.is_empty() {
-        w.push_str("  (:types");
-        typed_list(&mut w, &d.types, false);
-        w.push_str(")\n");
-    }
-    if !d.constants.is_empty() {
-        w.push_str("  (:constants");
-        typed_list(&mut w, &d.constants, false);
-        w.push_str(")\n");
-    }
+    typed_sections(&mut w, ":types", &d.types);
+    typed_sections(&mut w, ":constants", &d.constants);
     if !d.predicates.is_empty() {
         w.push_str("  (:predicates\n");
         for p in &d.predicates {
@@ -39,9 +33,12 @@ pub fn write_domain(d: &Domain) -> String {
         }
         w.push_str("  )\n");
     }
-    if !d.functions.is_empty() {
+    for chunk in d
+        .functions
+        .chunk_by(|a, b| !untyped_before_typed(&a.ty, &b.ty))
+    {
         w.push_str("  (:functions\n");
-        functions(&mut w, &d.functions);
+        functions(&mut w, chunk);
         w.push_str("  )\n");
     }
     for a in &d.actions {
@@ -60,11 +57,7 @@ pub fn write_problem(p: &Problem) -> String {
     let _ = writeln!(w, "(define (problem {})", p.name);
     let _ = writeln!(w, "  (:domain {})", p.domain);
     requirements(&mut w, &p.requirements);
-    if !p.objects.is_empty() {
-        w.push_str("  (:objects");
-        typed_list(&mut w, &p.objects, false);
-        w.push_str(")\n");
-    }
+    typed_sections(&mut w, ":objects", &p.objects);
     w.push_str("  (:init\n");
     for e in &p.init {
         w.push_str("    ");
@@ -118,6 +111,21 @@ fn requirements(w: &mut String, reqs: &[Name]) {
         let _ = write!(w, " :{r}");
     }
     w.push_str(")\n");
+}
+
+/// True between an untyped name and a typed one: a `- type` would claim the untyped one.
+fn untyped_before_typed(a: &Type, b: &Type) -> bool {
+    *a == Type::Untyped && *b != Type::Untyped
+}
+
+/// `(:keyword a b - t ...)`, one section per run that PDDL can write in one list
+/// (sections of the same kind are merged when read).
+fn typed_sections(w: &mut String, keyword: &str, items: &[TypedName]) {
+    for chunk in items.chunk_by(|a, b| !untyped_before_typed(&a.ty, &b.ty)) {
+        let _ = write!(w, "  ({keyword}");
+        typed_list(w, chunk, false);
+        w.push_str(")\n");
+    }
 }
 
 fn type_spec(w: &mut String, ty: &Type) {
