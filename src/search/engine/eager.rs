@@ -6,7 +6,7 @@
 use super::{Context, SearchConfig, Status, NONE};
 use crate::search::open_list::Alternation;
 use crate::search::{Budget, Outcome, Stats};
-use crate::task::{OpId, Task};
+use crate::task::Task;
 
 fn key(config: &SearchConfig, g: u64, h: u64) -> (u64, u64) {
     (
@@ -113,6 +113,5 @@ pub fn search(
         }
         cx.set_open_bytes(open.bytes() + hvals.capacity() * 8);
     }
-    let _ = OpId(0);
     Ok(cx.finish(Outcome::Unsolvable))
 }

@@ -28,6 +28,7 @@ pub fn search(
     let mut best = hs.clone();
     let mut ops = Vec::new();
     let mut succ = vec![0u64; task.state_words()];
+    let mut pw = vec![0u64; task.state_words()];
     loop {
         if let Some(o) = cx.check_budget() {
             return Ok(cx.finish(o));
@@ -68,7 +69,7 @@ pub fn search(
             let op = OpId(entry as u32);
             let pg = cx.nodes[parent as usize].g;
             let ng = pg.saturating_add(cx.op_cost(op));
-            let pw = cx.registry.get(StateId(parent)).to_vec();
+            pw.copy_from_slice(cx.registry.get(StateId(parent)));
             task.successor(&pw, op, &mut succ);
             let (sid, new) = cx.insert(&succ, parent, op.0, ng);
             if !new {
@@ -97,9 +98,6 @@ pub fn search(
             std::mem::swap(&mut cur, &mut succ);
             cur_id = sid;
             break;
-        }
-        if let Some(o) = cx.check_budget() {
-            return Ok(cx.finish(o));
         }
     }
 }

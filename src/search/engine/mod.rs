@@ -120,6 +120,8 @@ pub(crate) struct Context<'t> {
     cost_type: CostType,
     /// Memory of the caller's open list, for the budget.
     open_bytes: usize,
+    values: Vec<Option<u64>>,
+    scratch: Vec<OpId>,
 }
 
 impl<'t> Context<'t> {
@@ -164,6 +166,8 @@ impl<'t> Context<'t> {
             ticks: 0,
             cost_type: config.cost_type,
             open_bytes: 0,
+            values: Vec::new(),
+            scratch: Vec::new(),
         })
     }
 
@@ -184,9 +188,10 @@ impl<'t> Context<'t> {
             self.pref_mark[o.index()] = false;
         }
         self.preferred.clear();
-        let n = self.heuristics.len();
-        let mut values = vec![None; n];
-        let mut scratch = Vec::new();
+        let mut values = std::mem::take(&mut self.values);
+        values.clear();
+        values.resize(self.heuristics.len(), None);
+        let mut scratch = std::mem::take(&mut self.scratch);
         for (i, h) in self.heuristics.iter_mut().enumerate() {
             let wants = want_preferred && self.pref_of.contains(&i);
             let v = if wants {
@@ -204,13 +209,19 @@ impl<'t> Context<'t> {
             };
             match v {
                 Some(x) => values[i] = Some(x),
-                None => return false,
+                None => {
+                    self.values = values;
+                    self.scratch = scratch;
+                    return false;
+                }
             }
         }
         hs.clear();
         for &i in &self.eval_of {
             hs.push(values[i].unwrap_or(u64::MAX));
         }
+        self.values = values;
+        self.scratch = scratch;
         true
     }
 
