@@ -146,3 +146,21 @@ fn briefcase_moves_its_contents_and_derives_delivery() {
         "invalid: step 1 (move home home): precondition (not (= home home)) is false"
     );
 }
+
+#[test]
+fn conditional_effects_read_the_state_before_the_step() {
+    let d = parse_domain_file(common::data("validate/swap_domain.pddl")).unwrap();
+    let p = parse_problem_file(common::data("validate/swap_problem.pddl")).unwrap();
+    let v = Validator::new(&d, &p).unwrap();
+    // One swap exchanges r1 and r2; reading effects one after the other would copy.
+    let swap = parse_plan("(swap r1 r2)\n", "plan").unwrap();
+    assert_eq!(v.validate(&swap).to_string(), "valid, cost 1");
+    // Swapping equal values keeps them: the adds win over the deletes.
+    let same = parse_plan("(swap r1 r2)\n(swap r1 r3)\n", "plan").unwrap();
+    assert_eq!(v.validate(&same).to_string(), "valid, cost 2");
+    let twice = parse_plan("(swap r1 r2)\n(swap r2 r1)\n", "plan").unwrap();
+    assert_eq!(
+        v.validate(&twice).to_string(),
+        "invalid: goal not reached: (holds r1 two) is false"
+    );
+}

@@ -1,0 +1,6 @@
+(define (problem swap-3)
+  (:domain registers)
+  (:objects r1 r2 r3 - register one two - value)
+  (:init (holds r1 one) (holds r2 two) (holds r3 two))
+  (:goal (and (holds r1 two) (holds r2 one) (not (holds r1 one)) (not (holds r2 two))
+              (holds r3 two))))
