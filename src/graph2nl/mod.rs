@@ -1,4 +1,18 @@
-//! Graph2NL: scene graphs to the text the language model reads (verbose words or condensed symbols).
+//! Graph2NL: scene graphs to the text the language model reads (verbose words or
+//! condensed symbols).
+//!
+//! - [`relations`]: the mapping table from geometry to words and symbols, and the
+//!   symbol lists to register as special tokens;
+//! - [`describe`]: the graph, full and scene contexts;
+//! - [`target`]: the target type named by a goal sentence.
+
+pub mod describe;
+pub mod relations;
+
+pub use describe::{
+    describe_target, full_context, scene_context, Context, DescribeOptions, Describer, Form,
+};
+pub use relations::Relation;
 
 /// Errors of this module.
 #[derive(Debug, thiserror::Error)]

@@ -5,7 +5,11 @@
 //! graph is built from it. [`knowledge`] holds the AI2-THOR object types.
 
 mod csv;
+pub mod geometry;
+pub mod graph;
 pub mod knowledge;
+
+pub use graph::{GraphOptions, SceneGraph};
 
 pub use knowledge::Knowledge;
 
