@@ -8,11 +8,13 @@
 
 pub mod describe;
 pub mod relations;
+pub mod target;
 
 pub use describe::{
     describe_target, full_context, scene_context, Context, DescribeOptions, Describer, Form,
 };
 pub use relations::Relation;
+pub use target::{find_target, TargetMatch, TargetTable};
 
 /// Errors of this module.
 #[derive(Debug, thiserror::Error)]

@@ -5,6 +5,7 @@
 //! graph is built from it. [`knowledge`] holds the AI2-THOR object types.
 
 mod csv;
+pub mod from_pddl;
 pub mod geometry;
 pub mod graph;
 pub mod knowledge;
@@ -61,6 +62,67 @@ pub struct Scene {
     pub nodes: Vec<SceneNode>,
 }
 
+impl Scene {
+    /// Parses the documented scene JSON; `file` names it in errors. Node names must be
+    /// unique and types non-empty.
+    pub fn from_json_str(text: &str, file: &str) -> Result<Scene, Error> {
+        let scene: Scene = serde_json::from_str(text).map_err(|e| Error::Json {
+            file: file.to_owned(),
+            message: e.to_string(),
+        })?;
+        scene.check(file)?;
+        Ok(scene)
+    }
+
+    /// Reads a scene JSON file.
+    pub fn from_json_file(path: impl AsRef<std::path::Path>) -> Result<Scene, Error> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Scene::from_json_str(&text, &path.display().to_string())
+    }
+
+    /// The scene as pretty JSON (the documented form).
+    pub fn to_json(&self) -> String {
+        // A Scene holds only strings, numbers and lists: serialising cannot fail.
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Checks what the JSON schema cannot: unique names, non-empty types, finite numbers.
+    pub fn check(&self, file: &str) -> Result<(), Error> {
+        let bad = |field: String, message: String| Error::Field {
+            file: file.to_owned(),
+            field,
+            message,
+        };
+        let finite = |p: &Point3<f64>| p.iter().all(|v| v.is_finite());
+        if !finite(&self.agent.position) || !self.agent.yaw.is_finite() {
+            return Err(bad(
+                "agent".into(),
+                "positions and yaw must be finite".into(),
+            ));
+        }
+        let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+        for (i, n) in self.nodes.iter().enumerate() {
+            if n.type_name.trim().is_empty() {
+                return Err(bad(format!("nodes[{i}].type"), "empty type".into()));
+            }
+            if !finite(&n.position) {
+                return Err(bad(format!("nodes[{i}].position"), "must be finite".into()));
+            }
+            if let Some(first) = seen.insert(n.name.as_str(), i) {
+                return Err(bad(
+                    format!("nodes[{i}].name"),
+                    format!("`{}` is already the name of nodes[{first}]", n.name),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Errors of this module.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -82,6 +144,24 @@ pub enum Error {
         line: usize,
         /// 1-based column.
         column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A JSON document does not parse as the expected form.
+    #[error("{file}: {message}")]
+    Json {
+        /// The file.
+        file: String,
+        /// What serde found, with line and column.
+        message: String,
+    },
+    /// A field holds a value that is not allowed.
+    #[error("{file}: {field}: {message}")]
+    Field {
+        /// The file.
+        file: String,
+        /// The field (`nodes[3].name`).
+        field: String,
         /// What is wrong.
         message: String,
     },

@@ -1,0 +1,126 @@
+//! `roblm graph2nl` end to end: the exact text on stdout, answers and errors with their
+//! exit codes.
+
+mod common;
+
+use std::process::Command;
+
+fn roblm(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_roblm"))
+        .arg("graph2nl")
+        .args(args)
+        .output();
+    match out {
+        Ok(o) => (
+            o.status.code().unwrap_or(-1),
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        ),
+        Err(e) => panic!("cannot run roblm: {e}"),
+    }
+}
+
+fn bathroom() -> String {
+    common::data("graph2nl/bathroom.json").display().to_string()
+}
+
+#[test]
+fn paper_example_in_both_forms() {
+    let scene = bathroom();
+    let (code, out, err) = roblm(&[&scene, "--target", "SoapBar"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(
+        out,
+        "[Bathroom=\n- closer below left sink near below back soapbar\n- close below back toilet closer below back soapbar]\n"
+    );
+    let (code, out, _) = roblm(&[&scene, "--target", "soapbar", "--condensed"]);
+    assert_eq!(code, 0);
+    assert_eq!(
+        out,
+        "[Bathroom=\n- fnk sink dnj soapbar\n- enj toilet fnj soapbar]\n"
+    );
+}
+
+#[test]
+fn goal_sentences_find_the_target_or_say_it_is_absent() {
+    let scene = bathroom();
+    let (code, out, _) = roblm(&[
+        &scene,
+        "--goal",
+        "Put the bar of soap on the toilet.",
+        "--condensed",
+    ]);
+    assert_eq!(code, 0);
+    assert_eq!(
+        out,
+        "[Bathroom=\n- fnk sink dnj soapbar\n- enj toilet fnj soapbar]\n"
+    );
+    let (code, out, _) = roblm(&[&scene, "--goal", "Put the keys on the sofa"]);
+    assert_eq!((code, out.as_str()), (1, "no keys in this scene\n"));
+    let (code, out, _) = roblm(&[&scene, "--target", "Sofa"]);
+    assert_eq!((code, out.as_str()), (1, "no sofa in this scene\n"));
+}
+
+#[test]
+fn options_and_other_contexts() {
+    let scene = bathroom();
+    let (_, out, _) = roblm(&[&scene, "--target", "SoapBar", "--no-knowledge"]);
+    assert_eq!(out, "[Bathroom=\n- near below back soapbar]\n");
+    let (_, out, _) = roblm(&[&scene, "--target", "SoapBar", "--depth", "1"]);
+    assert_eq!(out, "[Bathroom=]\n");
+    let (_, out, _) = roblm(&[&scene, "--context", "scene"]);
+    assert_eq!(out, "[Bathroom=mirror, sink, soapbar, toilet]\n");
+    let (_, out, _) = roblm(&[&scene, "--context", "full", "--condensed"]);
+    assert_eq!(
+        out,
+        "[Bathroom=\n- fnk sink\n- fmk mirror\n- enj toilet\n- dnj soapbar]\n"
+    );
+}
+
+#[test]
+fn bad_input_is_exit_2_with_nothing_on_stdout() {
+    let scene = bathroom();
+    let (code, out, err) = roblm(&[&scene]);
+    assert_eq!((code, out.as_str()), (2, ""));
+    assert!(err.contains("--target TYPE or --goal TEXT"), "{err}");
+    let (code, out, err) = roblm(&["/nonexistent.json", "--target", "Apple"]);
+    assert_eq!((code, out.as_str()), (2, ""));
+    assert!(err.starts_with("error: /nonexistent.json: "), "{err}");
+    let broken = std::env::temp_dir().join("roblm_graph2nl_broken.json");
+    let _ = std::fs::write(
+        &broken,
+        r#"{"room": "R", "agent": {"position": [0, 0, 0], "yaw": 0}, "nodes": [{"name": "a", "type": "Apple"}]}"#,
+    );
+    let (code, out, err) = roblm(&[&broken.display().to_string(), "--target", "Apple"]);
+    assert_eq!((code, out.as_str()), (2, ""));
+    assert!(err.contains("missing field `position`"), "{err}");
+}
+
+#[test]
+fn alfred_pddl_problem() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let problem = shared.join("benchmarks/alfred/problem_0_0.pddl");
+    let (code, out, err) = roblm(&[&problem.display().to_string(), "--context", "scene"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(
+        out,
+        "[Kitchen=egg, fridge, garbagecan, microwave, mug, sink, stoveburner, tabletop, tomato]\n"
+    );
+    let (code, out, _) = roblm(&[
+        &problem.display().to_string(),
+        "--target",
+        "Egg",
+        "--condensed",
+    ]);
+    assert_eq!(code, 0);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "[Kitchen=");
+    assert!(
+        lines.len() > 3
+            && lines[1..]
+                .iter()
+                .all(|l| l.starts_with("- ") && l.contains(" egg"))
+    );
+}
