@@ -39,7 +39,7 @@
 //! };
 //! let g = SceneGraph::build(&scene, Knowledge::builtin(), &GraphOptions::default());
 //! let options = DescribeOptions { form: Form::Condensed, ..DescribeOptions::default() };
-//! assert_eq!(describe_target(&g, "Apple", &options), "[Kitchen=\n- eml fridge hnl apple]");
+//! assert_eq!(describe_target(&g, "Apple", &options), "[Kitchen=\n- eml fridge gnl apple]");
 //! ```
 
 use std::cmp::Ordering;
