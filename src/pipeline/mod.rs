@@ -7,8 +7,9 @@
 //!   sub-plan and chains; when a subgoal cannot be reached it tries the next candidate,
 //!   then falls back to solving the remaining task goal directly. Every plan it returns
 //!   has been re-checked by the world's validator.
-//! - [`World`] is what the planner plans in: the ALFRED household world
-//!   or any other domain that can compile subgoals into goals.
+//! - [`World`] is what the planner plans in: a household PDDL problem ([`PddlWorld`]),
+//!   or any other domain that can compile subgoals into goals; [`context`] writes the
+//!   proposer's context.
 //! - [`trace`] holds the result: the full ground plan, the subgoals, each sub-plan with
 //!   its solve statistics, timings, and which path was taken.
 //! - [`eval`] holds the paper's metrics (action, argument and full-plan accuracy; task
@@ -23,7 +24,9 @@
 //! assert_eq!(PlannerOptions::default().candidates, 3);
 //! ```
 
+pub mod context;
 pub mod eval;
+mod pddl_world;
 mod planner;
 pub mod plot;
 pub mod rules;
@@ -32,6 +35,8 @@ mod toy;
 pub mod trace;
 mod world;
 
+pub use context::ContextSource;
+pub use pddl_world::{PddlGoal, PddlState, PddlWorld};
 pub use planner::{PlanBudget, PlanRequest, Planner, PlannerOptions};
 pub use trace::{Attempt, AttemptFailure, PlanPath, PlanReport, PlanStatus, SubPlan, Timings};
 pub use world::{ContextMode, GroundingContext, Refusal, World};

@@ -1,13 +1,351 @@
-//! `roblm plan`.
+//! `roblm plan`: plans a household request end to end and prints the context, the
+//! subgoals, each sub-plan and the final validated plan (or, with `--json`, what a robot
+//! executes). Exit 0 when the request is achieved, 1 when not (with the reason), 2 on bad
+//! input, 3 when the model needs the `lm` feature, 4 when an external solver fails.
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use roblm::pipeline::rules::RuleProposer;
+use roblm::pipeline::{
+    ContextMode, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner, PlannerOptions, World,
+};
+use roblm::scene::from_pddl::{decode_location, scene_from_problem};
+use roblm::scene::{Knowledge, Scene};
+use roblm::search::SearchConfig;
+use roblm::solver::native::NativeSolver;
+use roblm::{SubgoalProposer, SymbolicSolver};
+use serde_json::json;
 
 use crate::exit;
 
+/// Which solver reaches each subgoal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SolverChoice {
+    /// The native heuristic search.
+    Native,
+    /// The external Fast Downward (`up-fast-downward`).
+    FastDownward,
+}
+
 /// Plan a household request end to end.
+///
+/// The model is a folder trained with `roblm train` (feature `lm`), or `rules` for the
+/// keyword-based proposer, which needs no language model.
 #[derive(Debug, clap::Args)]
-pub struct PlanArgs {}
+pub struct PlanArgs {
+    /// Model folder (config.json, model.safetensors, tokenizer.json), or `rules`.
+    #[arg(long, value_name = "DIR")]
+    pub model: String,
+    /// The scene and start state: an ALFRED trajectory (`traj_data.json`).
+    #[arg(
+        long,
+        value_name = "TRAJ_DATA_JSON",
+        required_unless_present = "problem"
+    )]
+    pub traj: Option<PathBuf>,
+    /// Floor-plan layouts for `--traj`.
+    #[arg(long, value_name = "DIR", requires = "traj")]
+    pub layouts: Option<PathBuf>,
+    /// A household-domain PDDL domain (with `--problem`).
+    #[arg(long, value_name = "D", requires = "problem", conflicts_with = "traj")]
+    pub domain: Option<PathBuf>,
+    /// A PDDL problem of the household domain.
+    #[arg(long, value_name = "P", requires = "domain", conflicts_with = "traj")]
+    pub problem: Option<PathBuf>,
+    /// A scene JSON for the context of `--problem`.
+    #[arg(long, value_name = "S.json", requires = "problem")]
+    pub scene: Option<PathBuf>,
+    /// The request ("put a washed apple on the table"); default with `--traj`: its first annotation.
+    #[arg(long, value_name = "TEXT")]
+    pub goal: Option<String>,
+    /// The context the model reads: none, scene, graph or full (default: the model's own).
+    #[arg(long, value_name = "MODE")]
+    pub context: Option<String>,
+    /// The solver for the subgoals.
+    #[arg(long, value_enum, default_value = "native")]
+    pub solver: SolverChoice,
+    /// Also require the trajectory's own task goal (`pddl_params`) and fall back to it.
+    #[arg(long)]
+    pub task_goal: bool,
+    /// Candidate subgoal sequences to try.
+    #[arg(long, default_value_t = 3, value_name = "N")]
+    pub candidates: usize,
+    /// Time limit for the whole request, in seconds.
+    #[arg(long, value_name = "SECS")]
+    pub time_limit: Option<f64>,
+    /// Print what a robot executes as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// An error with its exit code.
+pub type Failure = (u8, String);
+
+/// The proposer named by `--model`: `rules`, or a model folder (feature `lm`).
+pub fn load_proposer(model: &str) -> Result<Box<dyn SubgoalProposer>, Failure> {
+    if model == "rules" {
+        return Ok(Box::new(RuleProposer::new()));
+    }
+    let dir = Path::new(model);
+    if !dir.is_dir() {
+        return Err((
+            exit::BAD_INPUT,
+            format!("--model {model}: no such folder (or use `rules`)"),
+        ));
+    }
+    load_model(dir)
+}
+
+#[cfg(feature = "lm")]
+fn load_model(dir: &Path) -> Result<Box<dyn SubgoalProposer>, Failure> {
+    use roblm::lm::{Gpt2Proposer, ProposerOptions};
+    let proposer = Gpt2Proposer::load(dir, ProposerOptions::default())
+        .map_err(|e| (exit::BAD_INPUT, format!("--model {}: {e}", dir.display())))?;
+    Ok(Box::new(proposer))
+}
+
+#[cfg(not(feature = "lm"))]
+fn load_model(dir: &Path) -> Result<Box<dyn SubgoalProposer>, Failure> {
+    Err((
+        exit::UNSUPPORTED,
+        format!(
+            "--model {}: language models need roblm built with `--features lm` (or use `--model rules`)",
+            dir.display()
+        ),
+    ))
+}
+
+/// The context a model folder was trained with (`training.json`'s `context`), if recorded.
+pub fn model_context(model: &str) -> Option<ContextMode> {
+    let text = std::fs::read_to_string(Path::new(model).join("training.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    v.get("context")?.as_str()?.parse().ok()
+}
+
+/// `--context`, else the model's, else none.
+pub fn context_mode(arg: Option<&str>, model: &str) -> Result<ContextMode, Failure> {
+    match arg {
+        Some(s) => s
+            .parse()
+            .map_err(|e: roblm::pipeline::Error| (exit::BAD_INPUT, format!("--context: {e}"))),
+        None => Ok(model_context(model).unwrap_or(ContextMode::None)),
+    }
+}
+
+/// The solver named by `--solver`.
+pub fn make_solver(choice: SolverChoice) -> Result<Box<dyn SymbolicSolver>, Failure> {
+    match choice {
+        SolverChoice::Native => Ok(Box::new(NativeSolver::new(SearchConfig::default()))),
+        SolverChoice::FastDownward => roblm::solver::fast_downward::FastDownward::discover()
+            .map(|fd| Box::new(fd) as Box<dyn SymbolicSolver>)
+            .map_err(|e| (exit::EXTERNAL, format!("fast-downward: {e}"))),
+    }
+}
 
 /// Runs `plan`.
-pub fn run(_args: PlanArgs) -> u8 {
-    eprintln!("error: plan is not available in this build");
-    exit::UNSUPPORTED
+pub fn run(args: PlanArgs) -> u8 {
+    match run_inner(&args) {
+        Ok(code) => code,
+        Err((code, message)) => {
+            eprintln!("error: {message}");
+            code
+        }
+    }
+}
+
+fn run_inner(args: &PlanArgs) -> Result<u8, Failure> {
+    let bad = |m: String| (exit::BAD_INPUT, m);
+    if args.goal.as_deref().is_some_and(|g| g.trim().is_empty()) {
+        return Err(bad("--goal is empty".into()));
+    }
+    let mode = context_mode(args.context.as_deref(), &args.model)?;
+    if args.traj.is_some() {
+        return Err((
+            exit::UNSUPPORTED,
+            "planning on ALFRED trajectories needs the ALFRED world, not in this build; use --domain/--problem".into(),
+        ));
+    }
+    let _ = &args.layouts;
+    run_problem(args, mode)
+}
+
+/// `--domain D --problem P [--scene S.json]`: the problem's goal is the task goal.
+fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
+    let bad = |m: String| (exit::BAD_INPUT, m);
+    let (Some(d), Some(p)) = (&args.domain, &args.problem) else {
+        return Err(bad(
+            "give --traj and --layouts, or --domain and --problem".into()
+        ));
+    };
+    let goal = args
+        .goal
+        .clone()
+        .ok_or_else(|| bad("--problem needs --goal TEXT".into()))?;
+    let domain = roblm::pddl::parse_domain_file(d).map_err(|e| bad(e.to_string()))?;
+    let problem = roblm::pddl::parse_problem_file(p).map_err(|e| bad(e.to_string()))?;
+    let scene = match &args.scene {
+        Some(s) => {
+            let text =
+                std::fs::read_to_string(s).map_err(|e| bad(format!("{}: {e}", s.display())))?;
+            Some(
+                serde_json::from_str::<Scene>(&text)
+                    .map_err(|e| bad(format!("{}: {e}", s.display())))?,
+            )
+        }
+        None => scene_from_problem(&problem, Knowledge::builtin(), &p.display().to_string()).ok(),
+    };
+    let world = PddlWorld::new(domain, problem, scene).map_err(|e| bad(e.to_string()))?;
+    let report = plan_in(&world, args, goal, mode)?;
+    let actions = || {
+        report
+            .steps
+            .iter()
+            .map(|s| {
+                let pose = s.args.iter().find_map(|a| decode_location(a.as_str()));
+                json!({
+                    "action": s.action.original(),
+                    "args": s.args.iter().map(|a| a.original().to_string()).collect::<Vec<_>>(),
+                    "pose": pose.map(|g| json!({"x": g.x as f64 * 0.25, "z": g.z as f64 * 0.25, "rotation": g.yaw(), "horizon": g.horizon})),
+                    "pddl": s.to_string(),
+                })
+            })
+            .collect()
+    };
+    finish(args, &report, mode, actions)
+}
+
+fn plan_in<W: World>(
+    world: &W,
+    args: &PlanArgs,
+    goal: String,
+    mode: ContextMode,
+) -> Result<PlanReport, Failure> {
+    let proposer = load_proposer(&args.model)?;
+    let solver = make_solver(args.solver)?;
+    let planner = Planner::from_boxes(proposer, solver).with_options(PlannerOptions {
+        candidates: args.candidates.max(1),
+        ..Default::default()
+    });
+    let mut budget = PlanBudget::unlimited();
+    if let Some(t) = args.time_limit {
+        budget = budget.with_total(Duration::from_secs_f64(t.max(0.0)));
+    }
+    let request = PlanRequest::new(goal).context(mode).budget(budget);
+    planner
+        .plan(world, &request)
+        .map_err(|e| (exit::EXTERNAL, e.to_string()))
+}
+
+fn finish(
+    args: &PlanArgs,
+    report: &PlanReport,
+    mode: ContextMode,
+    actions: impl Fn() -> Vec<serde_json::Value>,
+) -> Result<u8, Failure> {
+    if args.json {
+        println!("{}", robot_json(report, actions()));
+    } else {
+        print!("{}", text(report, mode));
+    }
+    if report.achieved() {
+        Ok(exit::SUCCESS)
+    } else {
+        if !args.json {
+            eprintln!(
+                "not achieved: {}",
+                report.failure_reason().unwrap_or_default()
+            );
+        }
+        Ok(exit::NEGATIVE)
+    }
+}
+
+fn text(report: &PlanReport, mode: ContextMode) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let _ = writeln!(out, "goal: {}", report.goal);
+    let _ = writeln!(
+        out,
+        "context ({mode}): {}",
+        if report.context.is_empty() {
+            "-"
+        } else {
+            &report.context
+        }
+    );
+    for (k, p) in report.proposals.iter().enumerate() {
+        let _ = writeln!(out, "proposal {k} (score {:.3}): {}", p.score, p.text);
+    }
+    for a in &report.attempts {
+        if let Some(f) = &a.failure {
+            let _ = writeln!(
+                out,
+                "proposal {} failed: {}",
+                a.index,
+                f.describe(&a.proposal.subgoals)
+            );
+        }
+    }
+    let _ = writeln!(out, "subgoals:");
+    for (i, s) in report.subgoals.iter().enumerate() {
+        let _ = writeln!(out, "  {i}. {s}");
+    }
+    let _ = writeln!(out, "sub-plans:");
+    for p in &report.sub_plans {
+        let name = p
+            .subgoal
+            .as_ref()
+            .map_or("task goal (fallback)".to_string(), |s| s.to_string());
+        let _ = writeln!(
+            out,
+            "  {name}: {}, {} actions, cost {}, {} expanded, {:.3} s",
+            p.outcome,
+            p.steps.len(),
+            p.cost,
+            p.stats.expanded,
+            p.stats.total_s
+        );
+        for s in &p.steps {
+            let _ = writeln!(out, "    {s}");
+        }
+    }
+    if report.achieved() {
+        let _ = writeln!(
+            out,
+            "plan (validated, {} actions, cost {}, {}):",
+            report.steps.len(),
+            report.cost,
+            report.path.describe()
+        );
+        for (i, s) in report.steps.iter().enumerate() {
+            let _ = writeln!(out, "  {:>2}. {s}", i + 1);
+        }
+    }
+    let t = &report.timings;
+    let _ = writeln!(
+        out,
+        "{} in {:.3} s (context {:.3}, proposals {:.3}, solving {:.3}, validation {:.3})",
+        report.status.name(),
+        t.total_s,
+        t.context_s,
+        t.propose_s,
+        t.solve_s,
+        t.validate_s
+    );
+    out
+}
+
+fn robot_json(report: &PlanReport, actions: Vec<serde_json::Value>) -> serde_json::Value {
+    json!({
+        "goal": report.goal,
+        "achieved": report.achieved(),
+        "reason": report.failure_reason(),
+        "path": report.path.describe(),
+        "context": report.context,
+        "subgoals": report.subgoals.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+        "cost": report.cost,
+        "actions": actions,
+        "timings": report.to_json()["timings"].clone(),
+    })
 }
