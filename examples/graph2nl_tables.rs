@@ -5,7 +5,9 @@
 //!   learned from the goal sentences of ALFRED `train` and their `pddl_params`;
 //! - then prints the extraction's accuracy on `train` and `valid_seen` against
 //!   `pddl_params.object_target` (the scene's types from the floor plan's
-//!   `FloorPlan<N>-objects.json` and the trajectory's object poses).
+//!   `FloorPlan<N>-objects.json` and the trajectory's object poses);
+//! - and times the contexts of every `train` trajectory (its object poses plus the
+//!   floor plan's receptacles).
 //!
 //! ```sh
 //! cargo run --release --example graph2nl_tables -- ../shared
@@ -15,8 +17,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use nalgebra::Point3;
+use roblm::graph2nl::describe::{scene_context, DescribeOptions, Describer, Form};
 use roblm::graph2nl::target::{find_target_with, Example, TargetMatch, TargetTable};
-use roblm::scene::Knowledge;
+use roblm::scene::{Agent, GraphOptions, Knowledge, NodeKind, Scene, SceneGraph, SceneNode};
 use serde::Deserialize;
 
 #[derive(Deserialize)]
@@ -42,12 +46,124 @@ struct SceneInfo {
     floor_plan: String,
     #[serde(default)]
     object_poses: Vec<Pose>,
+    init_action: InitAction,
+}
+
+#[derive(Deserialize)]
+struct InitAction {
+    x: f64,
+    y: f64,
+    z: f64,
+    rotation: f64,
 }
 
 #[derive(Deserialize)]
 struct Pose {
     #[serde(rename = "objectName")]
     object_name: String,
+    position: Xyz,
+}
+
+#[derive(Deserialize)]
+struct Xyz {
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+/// A trajectory's scene: its object poses and the floor plan's receptacles (from the
+/// ids of `FloorPlan<N>-openable.json`), for timing the contexts.
+fn scene_of(t: &Traj, openable: &[String]) -> Scene {
+    let mut nodes: Vec<SceneNode> = Vec::new();
+    for id in openable {
+        let parts: Vec<&str> = id.split('|').collect();
+        let xyz: Vec<f64> = parts
+            .iter()
+            .skip(1)
+            .take(3)
+            .filter_map(|v| v.parse().ok())
+            .collect();
+        if xyz.len() == 3 {
+            nodes.push(SceneNode {
+                name: id.clone(),
+                type_name: parts.get(4).unwrap_or(&parts[0]).to_string(),
+                kind: Some(NodeKind::Receptacle),
+                position: Point3::new(xyz[0], xyz[1], xyz[2]),
+            });
+        }
+    }
+    for (i, p) in t.scene.object_poses.iter().enumerate() {
+        nodes.push(SceneNode {
+            name: format!("{}#{i}", p.object_name),
+            type_name: p
+                .object_name
+                .split('_')
+                .next()
+                .unwrap_or_default()
+                .to_owned(),
+            kind: Some(NodeKind::Object),
+            position: Point3::new(p.position.x, p.position.y, p.position.z),
+        });
+    }
+    let a = &t.scene.init_action;
+    Scene {
+        room: "Room".into(),
+        agent: Agent {
+            position: Point3::new(a.x, a.y, a.z),
+            yaw: a.rotation,
+        },
+        nodes,
+    }
+}
+
+/// Builds every trajectory's graph and writes its graph (object target, condensed),
+/// full and scene contexts; prints the time taken.
+fn time_contexts(trajs: &[(PathBuf, Traj)], layouts: &Path) -> Result<(), String> {
+    let mut openable: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for (_, t) in trajs {
+        let plan = &t.scene.floor_plan;
+        if !openable.contains_key(plan) {
+            let f = layouts.join(format!("{plan}-openable.json"));
+            let text = std::fs::read_to_string(&f).map_err(|e| format!("{}: {e}", f.display()))?;
+            let map: BTreeMap<String, serde_json::Value> =
+                serde_json::from_str(&text).map_err(|e| format!("{}: {e}", f.display()))?;
+            openable.insert(plan.clone(), map.into_keys().collect());
+        }
+    }
+    let scenes: Vec<(Scene, &str)> = trajs
+        .iter()
+        .map(|(_, t)| {
+            let ids = openable
+                .get(&t.scene.floor_plan)
+                .map(Vec::as_slice)
+                .unwrap_or(&[]);
+            (scene_of(t, ids), t.pddl_params.object_target.as_str())
+        })
+        .collect();
+    let start = std::time::Instant::now();
+    let options = DescribeOptions {
+        form: Form::Condensed,
+        ..DescribeOptions::default()
+    };
+    let mut describer = Describer::new();
+    let (mut bytes, mut nodes) = (0usize, 0usize);
+    for (scene, target) in &scenes {
+        let g = SceneGraph::build(scene, Knowledge::builtin(), &GraphOptions::default());
+        let mut out = String::new();
+        describer.describe_target_into(&g, target, &options, &mut out);
+        describer.full_into(&g, Form::Condensed, &mut out);
+        out.push_str(&scene_context(&g));
+        bytes += out.len();
+        nodes += scene.nodes.len();
+    }
+    println!(
+        "contexts (graph for the object target, full, scene) of {} train trajectories ({:.0} nodes on average, {} bytes of text): {:.2} s",
+        scenes.len(),
+        nodes as f64 / scenes.len().max(1) as f64,
+        bytes,
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
 }
 
 #[derive(Deserialize)]
@@ -185,6 +301,7 @@ fn run(shared: &Path) -> Result<(), String> {
         table.priors.len()
     );
     let layouts = shared.join("alfred/layouts");
+    time_contexts(&train, &layouts)?;
     for (name, split) in [("train", &train), ("valid_seen", &valid)] {
         let (correct, absent, total) = accuracy(split, &layouts, &table, &knowledge)?;
         println!(
