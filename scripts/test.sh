@@ -9,3 +9,6 @@ bash scripts/setup_venv.sh
 cargo fmt --all -- --check
 cargo clippy --all-targets -- -D warnings
 cargo test --no-fail-fast
+# The GPT-2 (feature `lm`): libtorch and Hugging Face transformers (the reference) in .venv.
+bash scripts/setup_transformers.sh
+(. scripts/env.sh && cargo clippy --all-targets --features lm -- -D warnings && cargo test --features lm --no-fail-fast)

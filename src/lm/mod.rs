@@ -1,10 +1,129 @@
-//! GPT-2 in libtorch (feature `lm`): config, model, tokenizer, training, generation, and the GPT-2 subgoal proposer.
+//! GPT-2 in libtorch (feature `lm`): config, model, tokenizer, sample format, training,
+//! generation, and the GPT-2 subgoal proposer.
+//!
+//! - [`Gpt2Config`] ([`config`]): the model's shape, Hugging Face `config.json` in and out.
+//! - [`Gpt2`] ([`model`]): the network; loads and saves Hugging Face checkpoints
+//!   (`model.safetensors`) unchanged, with a key/value cache for decoding.
+//! - [`PlanTokenizer`] ([`tokenizer`]): a GPT-2 `tokenizer.json`, or a byte-level BPE trained
+//!   on the training texts, with the special tokens `<SEP>`, `<BOS>`, `<EOS>`.
+//! - [`TrainingSample`] ([`sample`]): `goal [<SEP> context] <BOS> 0.Action(arg) ... <EOS>`.
+//! - [`train`]: causal-LM fine-tuning or training from scratch on the plan tokens.
+//! - [`generate`]: greedy, sampling, beam search, batched, optionally constrained.
+//! - [`Gpt2Proposer`] ([`proposer`]): a [`SubgoalProposer`](crate::SubgoalProposer).
+//!
+//! ```no_run
+//! use roblm::lm::{Gpt2Proposer, ProposerOptions};
+//! use roblm::subgoal::{ProposalRequest, SubgoalProposer};
+//! let proposer = Gpt2Proposer::load("models/gpt2-none", ProposerOptions::default())?;
+//! let request = ProposalRequest {
+//!     goal: "put a washed apple on the table".into(),
+//!     max_candidates: 3,
+//!     ..Default::default()
+//! };
+//! for p in proposer.propose(&request)? {
+//!     println!("{:.2} {}", p.score, p.text);
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
-/// Errors of this module.
+use std::path::Path;
+
+pub mod config;
+pub mod generate;
+pub mod model;
+pub mod proposer;
+pub mod sample;
+pub mod tokenizer;
+pub mod train;
+
+pub use config::Gpt2Config;
+pub use generate::{Decoding, GenerateOptions, Generated, Generator};
+pub use model::{Gpt2, KvCache};
+pub use proposer::{Gpt2Proposer, ProposerOptions};
+pub use sample::{ContextKind, TrainingSample};
+pub use tokenizer::PlanTokenizer;
+pub use train::{TrainOptions, TrainReport, Trainer};
+
+/// Errors of the language model.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// Not available in this build.
-    #[error("not available: {0}")]
-    Unavailable(String),
+    /// libtorch failed.
+    #[error("libtorch: {0}")]
+    Torch(#[from] tch::TchError),
+    /// Reading or writing a file.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A JSON file is malformed.
+    #[error("{path}: {message}")]
+    Json {
+        /// The file.
+        path: String,
+        /// What is wrong (serde's message names the field, line and column).
+        message: String,
+    },
+    /// A configuration field is unusable.
+    #[error("config field `{field}`: {message}")]
+    Config {
+        /// The field.
+        field: String,
+        /// Why.
+        message: String,
+    },
+    /// A checkpoint does not fit the model.
+    #[error("checkpoint {path}: {message}")]
+    Checkpoint {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The tokenizer failed or lacks a needed token.
+    #[error("tokenizer: {0}")]
+    Tokenizer(String),
+    /// Training data is unusable.
+    #[error("{path}: {message}")]
+    Data {
+        /// The file or folder.
+        path: String,
+        /// What is wrong (with the field).
+        message: String,
+    },
+    /// Tensors of unexpected shapes (a bug, reported instead of a panic).
+    #[error("shape: {0}")]
+    Shape(String),
+    /// A bad argument (too long a sequence, zero beams...).
+    #[error("{0}")]
+    Invalid(String),
+    /// Something this implementation does not support.
+    #[error("unsupported: {0}")]
+    Unsupported(String),
+}
+
+impl Error {
+    pub(crate) fn io(path: impl AsRef<Path>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.as_ref().display().to_string(),
+            source,
+        }
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary file beside it and a rename.
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = std::path::PathBuf::from(tmp);
+    std::fs::write(&tmp, bytes).map_err(|e| Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+}
+
+/// The device to compute on: CUDA when libtorch sees a GPU, else the CPU.
+pub fn default_device() -> tch::Device {
+    tch::Device::cuda_if_available()
 }

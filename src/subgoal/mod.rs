@@ -145,3 +145,9 @@ pub trait SubgoalProposer: Send {
     /// Ranked candidates, best first (at most `request.max_candidates`).
     fn propose(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError>;
 }
+
+mod parse;
+mod prefix;
+
+pub use parse::{format_plan, parse_plan, PlanParseError};
+pub use prefix::{PlanGrammar, PrefixState};

@@ -1,13 +1,204 @@
-//! `roblm lm`.
+//! `roblm lm`: logits and generation with a GPT-2 folder (feature `lm`).
+
+use std::path::PathBuf;
 
 use crate::exit;
 
 /// Language-model tools.
 #[derive(Debug, clap::Args)]
-pub struct LmArgs {}
+pub struct LmArgs {
+    #[command(subcommand)]
+    command: LmCommand,
+}
+
+#[derive(Debug, clap::Subcommand)]
+enum LmCommand {
+    /// Print the token ids of TEXT and the logits after its last token as JSON
+    /// `{"ids": [...], "last_logits": [...]}`.
+    Logits(LogitsArgs),
+    /// Continue a prompt. A model trained on the sample format gets `PROMPT <BOS>` (the
+    /// prompt is the goal, optionally `goal <SEP> context`); other models get the prompt
+    /// as it is. Prints one continuation per line.
+    Generate(GenerateArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct LogitsArgs {
+    /// Model folder: config.json, model.safetensors, tokenizer.json.
+    #[arg(long, value_name = "DIR")]
+    model: PathBuf,
+    /// The text.
+    #[arg(long, value_name = "TEXT")]
+    text: String,
+}
+
+#[derive(Debug, clap::Args)]
+struct GenerateArgs {
+    /// Model folder: config.json, model.safetensors, tokenizer.json.
+    #[arg(long, value_name = "DIR")]
+    model: PathBuf,
+    /// The prompt.
+    #[arg(long, value_name = "TEXT")]
+    prompt: String,
+    /// At most this many new tokens.
+    #[arg(long, default_value_t = 64, value_name = "N")]
+    max_new_tokens: usize,
+    /// Sample from the K most likely tokens.
+    #[arg(long, value_name = "K")]
+    top_k: Option<usize>,
+    /// Sample from the smallest set of tokens with probability P.
+    #[arg(long, value_name = "P")]
+    top_p: Option<f64>,
+    /// Sampling temperature.
+    #[arg(long, default_value_t = 1.0, value_name = "T")]
+    temperature: f64,
+    /// Seed of the sampler.
+    #[arg(long, default_value_t = 0, value_name = "S")]
+    seed: u64,
+    /// Beam search with B beams.
+    #[arg(long, value_name = "B", conflicts_with_all = ["top_k", "top_p"])]
+    beams: Option<usize>,
+    /// Continuations to print (samples, or the best beams).
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    num_return_sequences: usize,
+    /// Constrain the output to a valid plan over these comma-separated types (`any`: any
+    /// lower-case word).
+    #[arg(long, value_name = "TYPES")]
+    constrain: Option<String>,
+    /// Print JSON lines {"text", "ids", "log_prob", "finished"} instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Use the prompt exactly as given.
+    #[arg(long)]
+    raw: bool,
+}
 
 /// Runs `lm`.
-pub fn run(_args: LmArgs) -> u8 {
-    eprintln!("error: lm is not available in this build");
-    exit::UNSUPPORTED
+pub fn run(args: LmArgs) -> u8 {
+    imp::run(args)
+}
+
+#[cfg(not(feature = "lm"))]
+mod imp {
+    use super::*;
+
+    pub fn run(_args: LmArgs) -> u8 {
+        eprintln!("error: roblm was built without the lm feature (rebuild with `--features lm`)");
+        exit::UNSUPPORTED
+    }
+}
+
+#[cfg(feature = "lm")]
+mod imp {
+    use super::*;
+    use roblm::lm::generate::{Decoding, GenerateOptions, Generator};
+    use roblm::lm::sample::prompt_text;
+    use roblm::lm::{Gpt2, PlanTokenizer};
+    use roblm::subgoal::PlanGrammar;
+
+    fn load(dir: &std::path::Path) -> Result<(Gpt2, PlanTokenizer), roblm::lm::Error> {
+        let model = Gpt2::load(dir, roblm::lm::default_device())?;
+        let tokenizer = PlanTokenizer::load(dir.join("tokenizer.json"))?;
+        Ok((model, tokenizer))
+    }
+
+    pub fn run(args: LmArgs) -> u8 {
+        let result = match args.command {
+            LmCommand::Logits(a) => logits(a),
+            LmCommand::Generate(a) => generate(a),
+        };
+        match result {
+            Ok(()) => exit::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                exit::BAD_INPUT
+            }
+        }
+    }
+
+    fn logits(args: LogitsArgs) -> Result<(), roblm::lm::Error> {
+        let (model, tokenizer) = load(&args.model)?;
+        let ids = tokenizer.encode(&args.text)?;
+        if ids.is_empty() {
+            return Err(roblm::lm::Error::Invalid("the text has no tokens".into()));
+        }
+        let input: Vec<i64> = ids.iter().map(|&t| t as i64).collect();
+        let _guard = tch::no_grad_guard();
+        let input = tch::Tensor::from_slice(&input)
+            .f_view([1, ids.len() as i64])?
+            .f_to_device(model.device())?;
+        let logits = model.forward(&input, false)?;
+        let last = logits
+            .f_select(1, -1)?
+            .f_squeeze_dim(0)?
+            .f_to_device(tch::Device::Cpu)?;
+        let last = Vec::<f32>::try_from(last)?;
+        let out = serde_json::json!({ "ids": ids, "last_logits": last });
+        println!("{out}");
+        Ok(())
+    }
+
+    fn generate(args: GenerateArgs) -> Result<(), roblm::lm::Error> {
+        let (model, tokenizer) = load(&args.model)?;
+        let format = tokenizer.knows_sample_format();
+        let text = if format && !args.raw && !args.prompt.contains("<BOS>") {
+            match args.prompt.split_once("<SEP>") {
+                Some((goal, context)) => prompt_text(goal, context),
+                None => prompt_text(&args.prompt, ""),
+            }
+        } else {
+            args.prompt.clone()
+        };
+        let prompt = tokenizer.encode(&text)?;
+        let eos = if format {
+            Some(tokenizer.eos_id())
+        } else {
+            model.config().eos_token_id.map(|e| e as u32)
+        };
+        let decoding = if let Some(beams) = args.beams {
+            Decoding::Beam {
+                beams,
+                length_penalty: 1.0,
+            }
+        } else if args.top_k.is_some() || args.top_p.is_some() || args.temperature != 1.0 {
+            Decoding::Sample {
+                temperature: args.temperature,
+                top_k: args.top_k,
+                top_p: args.top_p,
+                seed: args.seed,
+            }
+        } else {
+            Decoding::Greedy
+        };
+        let grammar = args.constrain.as_deref().map(|types| {
+            if types == "any" {
+                PlanGrammar::any_types()
+            } else {
+                PlanGrammar::new(types.split(',').map(str::trim).filter(|t| !t.is_empty()))
+            }
+        });
+        let texts = grammar
+            .is_some()
+            .then(|| tokenizer.token_texts(model.config().vocab_size as usize));
+        let options = GenerateOptions {
+            max_new_tokens: args.max_new_tokens,
+            decoding,
+            num_return_sequences: args.num_return_sequences,
+            eos,
+            grammar,
+        };
+        let generated = Generator::new(&model, texts).generate(&[prompt], &options)?;
+        for g in generated.into_iter().flatten() {
+            let text = tokenizer.decode(&g.ids, format)?;
+            if args.json {
+                let out = serde_json::json!({
+                    "text": text, "ids": g.ids, "log_prob": g.log_prob, "finished": g.finished
+                });
+                println!("{out}");
+            } else {
+                println!("{}", text.trim());
+            }
+        }
+        Ok(())
+    }
 }

@@ -1,0 +1,566 @@
+//! Decoding: greedy, top-k/top-p sampling with a seed and temperature, beam search; `n`
+//! sequences per prompt, batched prompts, a key/value cache (one position per new token),
+//! stop at `<EOS>`, and optional constrained decoding over the plan language.
+
+use tch::{Kind, Tensor};
+
+use crate::subgoal::{PlanGrammar, PrefixState};
+
+use super::model::Gpt2;
+use super::Error;
+
+/// How to pick the next token.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Decoding {
+    /// The most likely token.
+    Greedy,
+    /// Sampling from the temperature-scaled distribution, cut to the `top_k` most likely
+    /// tokens and/or the smallest set with probability `top_p`; reproducible by `seed`.
+    Sample {
+        /// Temperature (> 0).
+        temperature: f64,
+        /// Keep only this many most likely tokens.
+        top_k: Option<usize>,
+        /// Keep the smallest set of most likely tokens with this much probability.
+        top_p: Option<f64>,
+        /// Seed of the sampler.
+        seed: u64,
+    },
+    /// Beam search with `beams` hypotheses; finished ones ranked by log-probability over
+    /// length to the power `length_penalty` (Hugging Face's rule).
+    Beam {
+        /// Number of beams.
+        beams: usize,
+        /// Length penalty exponent (1.0: mean log-probability per token).
+        length_penalty: f64,
+    },
+}
+
+/// Options of [`Generator::generate`].
+#[derive(Debug, Clone)]
+pub struct GenerateOptions {
+    /// At most this many new tokens.
+    pub max_new_tokens: usize,
+    /// The decoding rule.
+    pub decoding: Decoding,
+    /// Sequences returned per prompt (at most `beams` for beam search).
+    pub num_return_sequences: usize,
+    /// Stop a sequence at this token (`None`: run to `max_new_tokens`).
+    pub eos: Option<u32>,
+    /// Only allow tokens that keep the text a valid plan prefix (and `eos` only after a
+    /// complete plan).
+    pub grammar: Option<PlanGrammar>,
+}
+
+impl Default for GenerateOptions {
+    fn default() -> Self {
+        GenerateOptions {
+            max_new_tokens: 64,
+            decoding: Decoding::Greedy,
+            num_return_sequences: 1,
+            eos: None,
+            grammar: None,
+        }
+    }
+}
+
+/// One generated continuation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Generated {
+    /// The new token ids (without `eos`).
+    pub ids: Vec<u32>,
+    /// Sum of the log-probabilities of the chosen tokens (with `eos` when it ended there).
+    pub log_prob: f64,
+    /// Whether it ended with `eos`.
+    pub finished: bool,
+}
+
+/// Runs a model over prompts. Token texts are needed only for constrained decoding.
+pub struct Generator<'a> {
+    model: &'a Gpt2,
+    token_texts: Option<Vec<Option<String>>>,
+}
+
+/// SplitMix64: a small, seedable generator so sampling is reproducible without
+/// libtorch's global generator.
+#[derive(Debug, Clone)]
+pub(crate) struct SplitMix64(u64);
+
+impl SplitMix64 {
+    pub(crate) fn new(seed: u64) -> Self {
+        SplitMix64(seed)
+    }
+    pub(crate) fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub(crate) fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A row being decoded.
+#[derive(Debug, Clone)]
+struct Row {
+    ids: Vec<u32>,
+    text: String,
+    log_prob: f64,
+    finished: bool,
+}
+
+impl<'a> Generator<'a> {
+    /// A generator; pass the tokenizer's [`token_texts`](super::PlanTokenizer::token_texts)
+    /// to allow constrained decoding.
+    pub fn new(model: &'a Gpt2, token_texts: Option<Vec<Option<String>>>) -> Self {
+        Generator { model, token_texts }
+    }
+
+    /// Continuations of each prompt (`num_return_sequences` each, best first for beams).
+    pub fn generate(
+        &self,
+        prompts: &[Vec<u32>],
+        options: &GenerateOptions,
+    ) -> Result<Vec<Vec<Generated>>, Error> {
+        if prompts.iter().any(|p| p.is_empty()) {
+            return Err(Error::Invalid("empty prompt".into()));
+        }
+        if options.grammar.is_some() && self.token_texts.is_none() {
+            return Err(Error::Invalid(
+                "constrained decoding needs the tokenizer's token texts".into(),
+            ));
+        }
+        if options.num_return_sequences == 0 {
+            return Err(Error::Invalid(
+                "num_return_sequences must be at least 1".into(),
+            ));
+        }
+        let _guard = tch::no_grad_guard();
+        match &options.decoding {
+            Decoding::Beam {
+                beams,
+                length_penalty,
+            } => {
+                if *beams == 0 || options.num_return_sequences > *beams {
+                    return Err(Error::Invalid(format!(
+                        "{} sequences from {beams} beams",
+                        options.num_return_sequences
+                    )));
+                }
+                prompts
+                    .iter()
+                    .map(|p| self.beam_search(p, *beams, *length_penalty, options))
+                    .collect()
+            }
+            _ => self.sample_batch(prompts, options),
+        }
+    }
+
+    fn capacity(&self, longest_prompt: usize, options: &GenerateOptions) -> Result<i64, Error> {
+        let n_positions = self.model.config().n_positions as usize;
+        if longest_prompt >= n_positions {
+            return Err(Error::Invalid(format!(
+                "prompt of {longest_prompt} tokens, the model has {n_positions} positions"
+            )));
+        }
+        Ok((longest_prompt + options.max_new_tokens).min(n_positions) as i64)
+    }
+
+    /// Greedy or sampled decoding of all prompts (x `num_return_sequences`) in one batch.
+    fn sample_batch(
+        &self,
+        prompts: &[Vec<u32>],
+        options: &GenerateOptions,
+    ) -> Result<Vec<Vec<Generated>>, Error> {
+        let n = options.num_return_sequences;
+        let longest = prompts.iter().map(Vec::len).max().unwrap_or(0);
+        let capacity = self.capacity(longest, options)?;
+        let device = self.model.device();
+        let rows_count = prompts.len() * n;
+        // Left-pad to the longest prompt.
+        let mut ids = Vec::with_capacity(rows_count * longest);
+        let mut real = Vec::with_capacity(rows_count * longest);
+        for p in prompts {
+            for _ in 0..n {
+                let pad = longest - p.len();
+                ids.extend(std::iter::repeat_n(0i64, pad));
+                ids.extend(p.iter().map(|&t| t as i64));
+                real.extend(std::iter::repeat_n(false, pad));
+                real.extend(std::iter::repeat_n(true, p.len()));
+            }
+        }
+        let padded = prompts.iter().any(|p| p.len() != longest);
+        let input = Tensor::from_slice(&ids)
+            .f_view([rows_count as i64, longest as i64])?
+            .f_to_device(device)?;
+        let mask = if padded {
+            Some(
+                Tensor::from_slice(&real)
+                    .f_view([rows_count as i64, longest as i64])?
+                    .f_to_device(device)?,
+            )
+        } else {
+            None
+        };
+        let mut cache = self.model.new_cache(rows_count as i64, capacity)?;
+        let mut logits = self
+            .model
+            .forward_cached(&input, mask.as_ref(), &mut cache)?;
+        let mut rows = vec![
+            Row {
+                ids: Vec::new(),
+                text: String::new(),
+                log_prob: 0.0,
+                finished: false,
+            };
+            rows_count
+        ];
+        let mut rng = match &options.decoding {
+            Decoding::Sample { seed, .. } => SplitMix64::new(*seed),
+            _ => SplitMix64::new(0),
+        };
+        let max_steps = options
+            .max_new_tokens
+            .min((capacity as usize).saturating_sub(longest) + 1);
+        for step in 0..max_steps {
+            let next = self.pick(&logits, &mut rows, options, &mut rng)?;
+            if rows.iter().all(|r| r.finished) || step + 1 == max_steps || cache.remaining() == 0 {
+                break;
+            }
+            let next: Vec<i64> = next.iter().map(|&t| t as i64).collect();
+            let input = Tensor::from_slice(&next)
+                .f_view([rows_count as i64, 1])?
+                .f_to_device(device)?;
+            logits = self.model.forward_cached(&input, None, &mut cache)?;
+        }
+        Ok(rows
+            .chunks(n)
+            .map(|chunk| {
+                chunk
+                    .iter()
+                    .map(|r| Generated {
+                        ids: r.ids.clone(),
+                        log_prob: r.log_prob,
+                        finished: r.finished,
+                    })
+                    .collect()
+            })
+            .collect())
+    }
+
+    /// Chooses each unfinished row's next token from `logits` `[rows, vocab]`; returns the
+    /// tokens fed back (finished rows repeat their last token; its output is ignored).
+    fn pick(
+        &self,
+        logits: &Tensor,
+        rows: &mut [Row],
+        options: &GenerateOptions,
+        rng: &mut SplitMix64,
+    ) -> Result<Vec<u32>, Error> {
+        let log_probs = logits
+            .f_to_kind(Kind::Float)?
+            .f_log_softmax(-1, Kind::Float)?;
+        let greedy_fast = matches!(options.decoding, Decoding::Greedy) && options.grammar.is_none();
+        let mut next = Vec::with_capacity(rows.len());
+        if greedy_fast {
+            let best = Vec::<i64>::try_from(
+                log_probs
+                    .f_argmax(-1, false)?
+                    .f_to_device(tch::Device::Cpu)?,
+            )?;
+            let best_lp = Vec::<f32>::try_from(
+                log_probs
+                    .f_gather(1, &best_tensor(&best, logits.device())?, false)?
+                    .f_squeeze_dim(1)?
+                    .f_to_device(tch::Device::Cpu)?,
+            )?;
+            for (i, row) in rows.iter_mut().enumerate() {
+                let token = best[i] as u32;
+                next.push(token);
+                if !row.finished {
+                    self.advance(row, token, best_lp[i] as f64, options);
+                }
+            }
+            return Ok(next);
+        }
+        let cpu = log_probs.f_to_device(tch::Device::Cpu)?;
+        for (i, row) in rows.iter_mut().enumerate() {
+            if row.finished {
+                next.push(row.ids.last().copied().unwrap_or(0));
+                continue;
+            }
+            let lp = Vec::<f32>::try_from(cpu.f_get(i as i64)?)?;
+            let (token, token_lp) = match &options.decoding {
+                Decoding::Sample {
+                    temperature,
+                    top_k,
+                    top_p,
+                    ..
+                } => {
+                    let want = top_k.unwrap_or(usize::MAX);
+                    let candidates = self.allowed(&row.text, &lp, want, options)?;
+                    sample_from(&candidates, *temperature, *top_p, rng)
+                }
+                _ => *self
+                    .allowed(&row.text, &lp, 1, options)?
+                    .first()
+                    .ok_or_else(|| Error::Invalid("no token is allowed".into()))?,
+            };
+            next.push(token);
+            self.advance(row, token, token_lp, options);
+        }
+        Ok(next)
+    }
+
+    fn advance(&self, row: &mut Row, token: u32, token_lp: f64, options: &GenerateOptions) {
+        row.log_prob += token_lp;
+        if Some(token) == options.eos {
+            row.finished = true;
+            return;
+        }
+        row.ids.push(token);
+        if let Some(texts) = &self.token_texts {
+            if let Some(Some(t)) = texts.get(token as usize) {
+                row.text.push_str(t);
+            }
+        }
+    }
+
+    /// The most likely tokens allowed after `text` (up to `want`), best first, with their
+    /// log-probabilities. Without a grammar every token is allowed.
+    fn allowed(
+        &self,
+        text: &str,
+        log_probs: &[f32],
+        want: usize,
+        options: &GenerateOptions,
+    ) -> Result<Vec<(u32, f64)>, Error> {
+        let mut order: Vec<u32> = (0..log_probs.len() as u32).collect();
+        let want = want.min(order.len());
+        let key = |&t: &u32| std::cmp::Reverse(OrderedF32(log_probs[t as usize]));
+        let (Some(grammar), Some(texts)) = (&options.grammar, &self.token_texts) else {
+            if want < order.len() {
+                order.select_nth_unstable_by_key(want.saturating_sub(1), key);
+                order.truncate(want);
+            }
+            order.sort_by_key(key);
+            return Ok(order
+                .iter()
+                .map(|&t| (t, log_probs[t as usize] as f64))
+                .collect());
+        };
+        order.sort_by_key(key);
+        let state = grammar.check(text);
+        let mut out = Vec::new();
+        let mut buffer = String::with_capacity(text.len() + 16);
+        for &t in &order {
+            if out.len() >= want || log_probs[t as usize] == f32::NEG_INFINITY {
+                break;
+            }
+            let ok = if Some(t) == options.eos {
+                state == PrefixState::Complete
+            } else {
+                match texts.get(t as usize) {
+                    Some(Some(piece)) if !piece.is_empty() => {
+                        buffer.clear();
+                        buffer.push_str(text);
+                        buffer.push_str(piece);
+                        grammar.check(&buffer) != PrefixState::Invalid
+                    }
+                    _ => false,
+                }
+            };
+            if ok {
+                out.push((t, log_probs[t as usize] as f64));
+            }
+        }
+        if out.is_empty() {
+            return Err(Error::Invalid(format!(
+                "constrained decoding: no token continues `{text}`"
+            )));
+        }
+        Ok(out)
+    }
+
+    fn beam_search(
+        &self,
+        prompt: &[u32],
+        beams: usize,
+        length_penalty: f64,
+        options: &GenerateOptions,
+    ) -> Result<Vec<Generated>, Error> {
+        let capacity = self.capacity(prompt.len(), options)?;
+        let device = self.model.device();
+        let ids: Vec<i64> = prompt.iter().map(|&t| t as i64).collect();
+        let input = Tensor::from_slice(&ids)
+            .f_view([1, ids.len() as i64])?
+            .f_to_device(device)?;
+        let mut cache = self.model.new_cache(1, capacity)?;
+        let mut logits = self.model.forward_cached(&input, None, &mut cache)?;
+        let mut alive = vec![Row {
+            ids: Vec::new(),
+            text: String::new(),
+            log_prob: 0.0,
+            finished: false,
+        }];
+        let mut done: Vec<(f64, Row)> = Vec::new();
+        let normalized = |lp: f64, len: usize| lp / (len.max(1) as f64).powf(length_penalty);
+        for step in 0..options.max_new_tokens {
+            let cpu = logits
+                .f_to_kind(Kind::Float)?
+                .f_log_softmax(-1, Kind::Float)?
+                .f_to_device(tch::Device::Cpu)?;
+            let mut candidates: Vec<(f64, usize, u32, f64)> = Vec::new();
+            for (b, row) in alive.iter().enumerate() {
+                let lp = Vec::<f32>::try_from(cpu.f_get(b as i64)?)?;
+                for (t, tlp) in self.allowed(&row.text, &lp, 2 * beams, options)? {
+                    candidates.push((row.log_prob + tlp, b, t, tlp));
+                }
+            }
+            candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
+            let mut next_rows = Vec::new();
+            let mut origin = Vec::new();
+            for (score, b, t, tlp) in candidates {
+                if Some(t) == options.eos {
+                    let mut row = alive[b].clone();
+                    row.log_prob = score;
+                    row.finished = true;
+                    let len = row.ids.len() + 1;
+                    done.push((normalized(score, len), row));
+                } else if next_rows.len() < beams {
+                    let mut row = alive[b].clone();
+                    self.advance(&mut row, t, tlp, options);
+                    next_rows.push(row);
+                    origin.push(b as i64);
+                }
+                if next_rows.len() >= beams {
+                    break;
+                }
+            }
+            done.sort_by(|a, b| b.0.total_cmp(&a.0));
+            done.truncate(beams);
+            // Stop when no alive beam can beat the worst kept finished one (Hugging Face's
+            // heuristic: its score at the current length), or nothing is alive.
+            let best_alive = next_rows
+                .iter()
+                .map(|r| normalized(r.log_prob, r.ids.len()))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let enough =
+                done.len() >= beams && done.last().is_some_and(|(worst, _)| *worst >= best_alive);
+            if next_rows.is_empty()
+                || enough
+                || step + 1 == options.max_new_tokens
+                || cache.remaining() == 0
+            {
+                for row in next_rows {
+                    let s = normalized(row.log_prob, row.ids.len());
+                    done.push((s, row));
+                }
+                break;
+            }
+            let index = Tensor::from_slice(&origin).f_to_device(device)?;
+            cache.reorder(&index)?;
+            let last: Vec<i64> = next_rows
+                .iter()
+                .map(|r| r.ids.last().copied().unwrap_or(0) as i64)
+                .collect();
+            let input = Tensor::from_slice(&last)
+                .f_view([last.len() as i64, 1])?
+                .f_to_device(device)?;
+            logits = self.model.forward_cached(&input, None, &mut cache)?;
+            alive = next_rows;
+        }
+        done.sort_by(|a, b| b.1.finished.cmp(&a.1.finished).then(b.0.total_cmp(&a.0)));
+        Ok(done
+            .into_iter()
+            .take(options.num_return_sequences)
+            .map(|(_, r)| Generated {
+                ids: r.ids,
+                log_prob: r.log_prob,
+                finished: r.finished,
+            })
+            .collect())
+    }
+}
+
+fn best_tensor(best: &[i64], device: tch::Device) -> Result<Tensor, Error> {
+    Ok(Tensor::from_slice(best)
+        .f_view([best.len() as i64, 1])?
+        .f_to_device(device)?)
+}
+
+/// Total order on `f32` for sorting logits (NaN last).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct OrderedF32(f32);
+impl Eq for OrderedF32 {}
+impl PartialOrd for OrderedF32 {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for OrderedF32 {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+/// Samples from `candidates` (best first, with log-probabilities) at `temperature`, within
+/// nucleus `top_p`; returns the token and its (untempered) log-probability.
+fn sample_from(
+    candidates: &[(u32, f64)],
+    temperature: f64,
+    top_p: Option<f64>,
+    rng: &mut SplitMix64,
+) -> (u32, f64) {
+    let t = if temperature > 0.0 { temperature } else { 1.0 };
+    let max = candidates.first().map_or(0.0, |c| c.1);
+    let mut weights: Vec<f64> = candidates.iter().map(|c| ((c.1 - max) / t).exp()).collect();
+    let total: f64 = weights.iter().sum();
+    if let Some(p) = top_p {
+        let mut acc = 0.0;
+        let mut keep = weights.len();
+        for (i, w) in weights.iter().enumerate() {
+            acc += w / total;
+            if acc >= p {
+                keep = i + 1;
+                break;
+            }
+        }
+        weights.truncate(keep.max(1));
+    }
+    let total: f64 = weights.iter().sum();
+    let mut u = rng.next_f64() * total;
+    for (i, w) in weights.iter().enumerate() {
+        if u < *w {
+            return candidates[i];
+        }
+        u -= w;
+    }
+    candidates[weights.len().saturating_sub(1)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sampling_respects_top_p_and_seed() {
+        let c = vec![(7, (0.7f64).ln()), (8, (0.2f64).ln()), (9, (0.1f64).ln())];
+        let mut rng = SplitMix64::new(1);
+        for _ in 0..200 {
+            assert_eq!(sample_from(&c, 1.0, Some(0.5), &mut rng).0, 7);
+        }
+        let draw = |seed| {
+            let mut rng = SplitMix64::new(seed);
+            (0..50)
+                .map(|_| sample_from(&c, 1.0, None, &mut rng).0)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(draw(3), draw(3));
+        let counts = draw(5).iter().filter(|&&t| t == 7).count();
+        assert!((20..=48).contains(&counts), "{counts}");
+    }
+}

@@ -1,0 +1,644 @@
+//! Training: causal language-model loss on the plan tokens (what follows `<BOS>`), AdamW
+//! with linear warm-up and cosine decay, gradient-norm clipping, batches bucketed by
+//! length, deterministic for a seed, with a progress bar (loss, tokens/s), checkpoints,
+//! resume, a validation loss per epoch and a wall-clock limit.
+//!
+//! The trainer works over [`EncodedSample`]s, so any context (none, scene, Graph2NL) feeds
+//! it the same way; fine-tuning a Hugging Face `gpt2` and training from scratch are the
+//! same code path, differing only in the model passed in.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+use tch::{Kind, Tensor};
+
+use super::generate::SplitMix64;
+use super::model::{save_tensors, Gpt2};
+use super::sample::EncodedSample;
+use super::tokenizer::PlanTokenizer;
+use super::Error;
+
+/// Training options (the paper fine-tunes GPT-2 with Adam at 5e-5 for 2 epochs; a small
+/// model from scratch wants a higher rate, the default here).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainOptions {
+    /// Passes over the training samples.
+    pub epochs: usize,
+    /// Sequences per batch.
+    pub batch_size: usize,
+    /// Peak learning rate.
+    pub learning_rate: f64,
+    /// The cosine decay ends at this fraction of the peak.
+    pub min_lr_ratio: f64,
+    /// Linear warm-up steps.
+    pub warmup_steps: usize,
+    /// AdamW decoupled weight decay (matrices only).
+    pub weight_decay: f64,
+    /// AdamW betas.
+    pub betas: (f64, f64),
+    /// Clip the global gradient norm to this.
+    pub max_grad_norm: f64,
+    /// Seed of batching, initialisation-independent dropout and everything random.
+    pub seed: u64,
+    /// Stop this run (with a checkpoint to resume from) after this long.
+    pub time_limit: Option<Duration>,
+    /// Stop (with a checkpoint) once this many optimiser steps are done in all.
+    pub max_steps: Option<usize>,
+    /// Also checkpoint every this many steps (0: at epoch ends only).
+    pub checkpoint_every: usize,
+    /// Resume from `out/checkpoint` when it is there.
+    pub resume: bool,
+    /// Draw a progress bar on stderr.
+    pub progress: bool,
+}
+
+impl Default for TrainOptions {
+    fn default() -> Self {
+        TrainOptions {
+            epochs: 10,
+            batch_size: 32,
+            learning_rate: 1e-3,
+            min_lr_ratio: 0.1,
+            warmup_steps: 200,
+            weight_decay: 0.01,
+            betas: (0.9, 0.98),
+            max_grad_norm: 1.0,
+            seed: 0,
+            time_limit: None,
+            max_steps: None,
+            checkpoint_every: 500,
+            resume: true,
+            progress: true,
+        }
+    }
+}
+
+/// What a training run did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainReport {
+    /// Optimiser steps taken (over all runs, with resume).
+    pub steps: usize,
+    /// Full epochs completed.
+    pub epochs_completed: usize,
+    /// Mean training loss of each completed epoch (per plan token).
+    pub train_losses: Vec<f64>,
+    /// Validation loss after each completed epoch (per plan token).
+    pub valid_losses: Vec<f64>,
+    /// Training tokens (inputs, padding excluded) per second.
+    pub tokens_per_second: f64,
+    /// Wall-clock training time, seconds.
+    pub seconds: f64,
+    /// Whether the time limit (or the step limit) stopped it before the last epoch.
+    pub stopped_early: bool,
+    /// Parameters of the model.
+    pub parameters: i64,
+    /// Training and validation samples.
+    pub samples: (usize, usize),
+}
+
+/// The trainer's resumable state, `checkpoint/trainer_state.json`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct TrainerState {
+    epoch: usize,
+    batch: usize,
+    step: usize,
+    tokens: u64,
+    seconds: f64,
+    epoch_loss_sum: f64,
+    epoch_loss_tokens: f64,
+    train_losses: Vec<f64>,
+    valid_losses: Vec<f64>,
+    /// Guards against resuming on other data.
+    data_fingerprint: u64,
+}
+
+/// AdamW with decoupled weight decay on the matrices, state savable as safetensors.
+struct AdamW {
+    names: Vec<String>,
+    params: Vec<Tensor>,
+    decay: Vec<bool>,
+    m: Vec<Tensor>,
+    v: Vec<Tensor>,
+    t: i64,
+}
+
+impl AdamW {
+    fn new(model: &Gpt2) -> Result<Self, Error> {
+        let vars = model.var_store().variables();
+        let mut names: Vec<String> = vars.keys().cloned().collect();
+        names.sort();
+        let params: Vec<Tensor> = names.iter().map(|n| vars[n].shallow_clone()).collect();
+        // Decay the projection matrices, not biases, LayerNorms or embeddings.
+        let decay = names
+            .iter()
+            .zip(&params)
+            .map(|(n, p)| p.dim() == 2 && !n.contains(".wte.") && !n.contains(".wpe."))
+            .collect();
+        let m = params
+            .iter()
+            .map(|p| p.f_zeros_like())
+            .collect::<Result<Vec<_>, _>>()?;
+        let v = params
+            .iter()
+            .map(|p| p.f_zeros_like())
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(AdamW {
+            names,
+            params,
+            decay,
+            m,
+            v,
+            t: 0,
+        })
+    }
+
+    fn zero_grad(&mut self) {
+        for p in &mut self.params {
+            p.zero_grad();
+        }
+    }
+
+    /// The global gradient norm.
+    fn grad_norm(&self) -> Result<f64, Error> {
+        let norms = self
+            .params
+            .iter()
+            .map(|p| p.grad())
+            .filter(|g| g.defined())
+            .map(|g| g.f_norm())
+            .collect::<Result<Vec<_>, _>>()?;
+        if norms.is_empty() {
+            return Ok(0.0);
+        }
+        Ok(Tensor::f_stack(&norms, 0)?.f_norm()?.f_double_value(&[])?)
+    }
+
+    fn step(&mut self, lr: f64, options: &TrainOptions, grad_scale: f64) -> Result<(), Error> {
+        let _guard = tch::no_grad_guard();
+        self.t += 1;
+        let (b1, b2) = options.betas;
+        let bc1 = 1.0 - b1.powi(self.t as i32);
+        let bc2 = 1.0 - b2.powi(self.t as i32);
+        let eps = 1e-8;
+        for i in 0..self.params.len() {
+            let g = self.params[i].grad();
+            if !g.defined() {
+                continue;
+            }
+            let g = if grad_scale != 1.0 {
+                g.f_mul_scalar(grad_scale)?
+            } else {
+                g
+            };
+            let m = &mut self.m[i];
+            *m = m.f_mul_scalar(b1)?.f_add(&g.f_mul_scalar(1.0 - b1)?)?;
+            let v = &mut self.v[i];
+            *v = v
+                .f_mul_scalar(b2)?
+                .f_add(&g.f_square()?.f_mul_scalar(1.0 - b2)?)?;
+            let update = self.m[i]
+                .f_div_scalar(bc1)?
+                .f_div(&self.v[i].f_div_scalar(bc2)?.f_sqrt()?.f_add_scalar(eps)?)?;
+            let p = &mut self.params[i];
+            if self.decay[i] && options.weight_decay > 0.0 {
+                let _ = p.f_mul_scalar_(1.0 - lr * options.weight_decay)?;
+            }
+            let _ = p.f_sub_(&update.f_mul_scalar(lr)?)?;
+        }
+        Ok(())
+    }
+
+    fn save(&self, path: &Path) -> Result<(), Error> {
+        let mut tensors = HashMap::new();
+        for (i, name) in self.names.iter().enumerate() {
+            tensors.insert(format!("m.{name}"), self.m[i].shallow_clone());
+            tensors.insert(format!("v.{name}"), self.v[i].shallow_clone());
+        }
+        tensors.insert("t".to_string(), Tensor::from_slice(&[self.t as f32]));
+        save_tensors(&tensors, path)
+    }
+
+    fn load(&mut self, path: &Path) -> Result<(), Error> {
+        let shown = path.display().to_string();
+        let tensors: HashMap<String, Tensor> = Tensor::read_safetensors(path)
+            .map_err(|e| Error::Checkpoint {
+                path: shown.clone(),
+                message: e.to_string(),
+            })?
+            .into_iter()
+            .collect();
+        let device = self.params.first().map_or(tch::Device::Cpu, |p| p.device());
+        let get = |key: &str| {
+            tensors.get(key).ok_or_else(|| Error::Checkpoint {
+                path: shown.clone(),
+                message: format!("missing `{key}`"),
+            })
+        };
+        for (i, name) in self.names.iter().enumerate() {
+            self.m[i] = get(&format!("m.{name}"))?.f_to_device(device)?;
+            self.v[i] = get(&format!("v.{name}"))?.f_to_device(device)?;
+        }
+        self.t = get("t")?.f_double_value(&[0])? as i64;
+        Ok(())
+    }
+}
+
+/// A padded batch: inputs `[B, L]`, targets `[B, L]` (-100 outside the plan), real tokens.
+struct Batch {
+    inputs: Tensor,
+    targets: Tensor,
+    tokens: u64,
+}
+
+fn make_batch(samples: &[&EncodedSample], device: tch::Device) -> Result<Batch, Error> {
+    let len = samples.iter().map(|s| s.ids.len() - 1).max().unwrap_or(0);
+    let b = samples.len();
+    let mut inputs = vec![0i64; b * len];
+    let mut targets = vec![-100i64; b * len];
+    let mut tokens = 0u64;
+    for (row, s) in samples.iter().enumerate() {
+        let n = s.ids.len() - 1;
+        tokens += n as u64;
+        for i in 0..n {
+            inputs[row * len + i] = s.ids[i] as i64;
+            if i + 1 >= s.plan_start {
+                targets[row * len + i] = s.ids[i + 1] as i64;
+            }
+        }
+    }
+    let shape = [b as i64, len as i64];
+    Ok(Batch {
+        inputs: Tensor::from_slice(&inputs)
+            .f_view(shape)?
+            .f_to_device(device)?,
+        targets: Tensor::from_slice(&targets)
+            .f_view(shape)?
+            .f_to_device(device)?,
+        tokens,
+    })
+}
+
+/// Batches of similar length: shuffle (seeded by epoch), sort by length (stable), cut into
+/// `batch_size` chunks, shuffle the chunks.
+fn bucketed_batches(samples: &[EncodedSample], batch_size: usize, seed: u64) -> Vec<Vec<usize>> {
+    let mut rng = SplitMix64::new(seed);
+    let mut order: Vec<usize> = (0..samples.len()).collect();
+    shuffle(&mut order, &mut rng);
+    order.sort_by_key(|&i| samples[i].ids.len());
+    let mut batches: Vec<Vec<usize>> = order
+        .chunks(batch_size.max(1))
+        .map(|c| c.to_vec())
+        .collect();
+    shuffle(&mut batches, &mut rng);
+    batches
+}
+
+fn shuffle<T>(items: &mut [T], rng: &mut SplitMix64) {
+    for i in (1..items.len()).rev() {
+        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+        items.swap(i, j);
+    }
+}
+
+fn fingerprint(samples: &[EncodedSample]) -> u64 {
+    // FNV-1a over the ids and plan starts.
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: u64| {
+        h ^= x;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    };
+    for s in samples {
+        eat(s.plan_start as u64);
+        for &t in &s.ids {
+            eat(t as u64);
+        }
+        eat(u64::MAX);
+    }
+    h
+}
+
+/// Runs training into an output folder.
+#[derive(Debug, Clone)]
+pub struct Trainer {
+    options: TrainOptions,
+    out_dir: PathBuf,
+}
+
+impl Trainer {
+    /// A trainer writing to `out_dir` (the final model, and `checkpoint/` while training).
+    pub fn new(options: TrainOptions, out_dir: impl Into<PathBuf>) -> Self {
+        Trainer {
+            options,
+            out_dir: out_dir.into(),
+        }
+    }
+
+    fn lr_at(&self, step: usize, total: usize) -> f64 {
+        let o = &self.options;
+        if step < o.warmup_steps {
+            return o.learning_rate * (step + 1) as f64 / o.warmup_steps as f64;
+        }
+        let span = total.saturating_sub(o.warmup_steps).max(1) as f64;
+        let progress = ((step - o.warmup_steps) as f64 / span).min(1.0);
+        let cosine = 0.5 * (1.0 + (std::f64::consts::PI * progress).cos());
+        o.learning_rate * (o.min_lr_ratio + (1.0 - o.min_lr_ratio) * cosine)
+    }
+
+    /// Mean loss per plan token over `samples` (no dropout, no gradients).
+    pub fn evaluate(&self, model: &Gpt2, samples: &[EncodedSample]) -> Result<f64, Error> {
+        let _guard = tch::no_grad_guard();
+        let mut sum = 0.0;
+        let mut count = 0.0;
+        for batch in bucketed_batches(samples, self.options.batch_size, 0) {
+            let refs: Vec<&EncodedSample> = batch.iter().map(|&i| &samples[i]).collect();
+            let b = make_batch(&refs, model.device())?;
+            let (loss, n) = batch_loss(model, &b, false, tch::Reduction::Sum)?;
+            sum += loss.f_double_value(&[])?;
+            count += n;
+        }
+        Ok(if count > 0.0 { sum / count } else { f64::NAN })
+    }
+
+    /// Trains `model` on `train` (validating on `valid` after each epoch); saves the final
+    /// model, `tokenizer.json` and `training.json` in the output folder.
+    pub fn train(
+        &self,
+        model: &mut Gpt2,
+        tokenizer: &PlanTokenizer,
+        train: &[EncodedSample],
+        valid: &[EncodedSample],
+    ) -> Result<TrainReport, Error> {
+        let o = &self.options;
+        if o.epochs == 0 || o.batch_size == 0 {
+            return Err(Error::Invalid(
+                "epochs and batch size must be at least 1".into(),
+            ));
+        }
+        let max_len = model.config().n_positions as usize + 1;
+        let keep = |s: &[EncodedSample]| -> Vec<EncodedSample> {
+            s.iter()
+                .filter(|x| {
+                    x.ids.len() >= 2 && x.ids.len() <= max_len && x.plan_start < x.ids.len()
+                })
+                .cloned()
+                .collect()
+        };
+        let (train, valid) = (keep(train), keep(valid));
+        if train.is_empty() {
+            return Err(Error::Invalid(format!(
+                "no training sample fits the model's {} positions",
+                max_len - 1
+            )));
+        }
+        std::fs::create_dir_all(&self.out_dir).map_err(|e| Error::io(&self.out_dir, e))?;
+        let ckpt = self.out_dir.join("checkpoint");
+        let mut optimizer = AdamW::new(model)?;
+        let print = fingerprint(&train);
+        let mut state = TrainerState {
+            epoch: 0,
+            batch: 0,
+            step: 0,
+            tokens: 0,
+            seconds: 0.0,
+            epoch_loss_sum: 0.0,
+            epoch_loss_tokens: 0.0,
+            train_losses: Vec::new(),
+            valid_losses: Vec::new(),
+            data_fingerprint: print,
+        };
+        let state_file = ckpt.join("trainer_state.json");
+        if o.resume && state_file.is_file() {
+            let text =
+                std::fs::read_to_string(&state_file).map_err(|e| Error::io(&state_file, e))?;
+            let saved: TrainerState = serde_json::from_str(&text).map_err(|e| Error::Json {
+                path: state_file.display().to_string(),
+                message: e.to_string(),
+            })?;
+            if saved.data_fingerprint != print {
+                return Err(Error::Data {
+                    path: ckpt.display().to_string(),
+                    message: "the checkpoint was trained on other samples".into(),
+                });
+            }
+            model.load_weights(ckpt.join("model.safetensors"))?;
+            optimizer.load(&ckpt.join("optimizer.safetensors"))?;
+            log::info!("resuming at epoch {}, step {}", saved.epoch, saved.step);
+            state = saved;
+        }
+        let batches_per_epoch = train.len().div_ceil(o.batch_size);
+        let total_steps = batches_per_epoch * o.epochs;
+        let bar = if o.progress {
+            indicatif::ProgressBar::new(total_steps as u64)
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:30}] {pos}/{len} steps {msg}",
+            )
+            .map_err(|e| Error::Invalid(e.to_string()))?
+            .progress_chars("=> "),
+        );
+        bar.set_position(state.step as u64);
+        let start = Instant::now();
+        let base_seconds = state.seconds;
+        let base_tokens = state.tokens;
+        let mut stopped = false;
+        let mut last_save = Instant::now();
+        'epochs: while state.epoch < o.epochs {
+            let batches = bucketed_batches(
+                &train,
+                o.batch_size,
+                o.seed.wrapping_add(state.epoch as u64),
+            );
+            while state.batch < batches.len() {
+                if let Some(limit) = o.time_limit {
+                    // The limit bounds this run (a resumed run gets it afresh).
+                    if start.elapsed() >= limit {
+                        stopped = true;
+                        break 'epochs;
+                    }
+                }
+                if o.max_steps.is_some_and(|m| state.step >= m) {
+                    stopped = true;
+                    break 'epochs;
+                }
+                let refs: Vec<&EncodedSample> =
+                    batches[state.batch].iter().map(|&i| &train[i]).collect();
+                let batch = make_batch(&refs, model.device())?;
+                // Dropout is seeded per step, so a resumed run draws what a straight one would.
+                tch::manual_seed(
+                    (o.seed
+                        .wrapping_mul(1_000_003)
+                        .wrapping_add(state.step as u64)) as i64,
+                );
+                optimizer.zero_grad();
+                let (loss, n) = batch_loss(model, &batch, true, tch::Reduction::Mean)?;
+                loss.f_backward()?;
+                let norm = optimizer.grad_norm()?;
+                let scale = if norm > o.max_grad_norm {
+                    o.max_grad_norm / (norm + 1e-6)
+                } else {
+                    1.0
+                };
+                let lr = self.lr_at(state.step, total_steps);
+                optimizer.step(lr, o, scale)?;
+                let loss_value = loss.f_double_value(&[])?;
+                if !loss_value.is_finite() {
+                    return Err(Error::Invalid(format!(
+                        "loss became {loss_value} at step {}",
+                        state.step
+                    )));
+                }
+                state.epoch_loss_sum += loss_value * n;
+                state.epoch_loss_tokens += n;
+                state.tokens += batch.tokens;
+                state.step += 1;
+                state.batch += 1;
+                state.seconds = base_seconds + start.elapsed().as_secs_f64();
+                let tps =
+                    (state.tokens - base_tokens) as f64 / start.elapsed().as_secs_f64().max(1e-9);
+                bar.set_position(state.step as u64);
+                bar.set_message(format!(
+                    "epoch {} loss {loss_value:.3} lr {lr:.2e} {tps:.0} tok/s",
+                    state.epoch + 1
+                ));
+                if o.checkpoint_every > 0
+                    && state.step % o.checkpoint_every == 0
+                    && last_save.elapsed() > Duration::from_secs(5)
+                {
+                    self.save_checkpoint(model, tokenizer, &optimizer, &state)?;
+                    last_save = Instant::now();
+                }
+            }
+            let train_loss = state.epoch_loss_sum / state.epoch_loss_tokens.max(1.0);
+            let valid_loss = if valid.is_empty() {
+                f64::NAN
+            } else {
+                self.evaluate(model, &valid)?
+            };
+            state.train_losses.push(train_loss);
+            state.valid_losses.push(valid_loss);
+            bar.println(format!(
+                "epoch {}: train loss {train_loss:.4}, valid loss {valid_loss:.4}",
+                state.epoch + 1
+            ));
+            log::info!(
+                "epoch {}: train loss {train_loss:.4}, valid loss {valid_loss:.4}",
+                state.epoch + 1
+            );
+            state.epoch += 1;
+            state.batch = 0;
+            state.epoch_loss_sum = 0.0;
+            state.epoch_loss_tokens = 0.0;
+            self.save_checkpoint(model, tokenizer, &optimizer, &state)?;
+            last_save = Instant::now();
+        }
+        bar.finish_and_clear();
+        if stopped {
+            log::info!("time or step limit reached at step {}", state.step);
+            self.save_checkpoint(model, tokenizer, &optimizer, &state)?;
+        }
+        let seconds = base_seconds + start.elapsed().as_secs_f64();
+        let report = TrainReport {
+            steps: state.step,
+            epochs_completed: state.epoch,
+            train_losses: state.train_losses.clone(),
+            valid_losses: state.valid_losses.clone(),
+            tokens_per_second: (state.tokens - base_tokens) as f64
+                / start.elapsed().as_secs_f64().max(1e-9),
+            seconds,
+            stopped_early: stopped,
+            parameters: model.num_parameters(),
+            samples: (train.len(), valid.len()),
+        };
+        model.save(&self.out_dir)?;
+        tokenizer.save(self.out_dir.join("tokenizer.json"))?;
+        let text =
+            serde_json::to_string_pretty(&report).map_err(|e| Error::Invalid(e.to_string()))?;
+        super::write_atomic(&self.out_dir.join("training.json"), text.as_bytes())?;
+        Ok(report)
+    }
+
+    fn save_checkpoint(
+        &self,
+        model: &Gpt2,
+        tokenizer: &PlanTokenizer,
+        optimizer: &AdamW,
+        state: &TrainerState,
+    ) -> Result<(), Error> {
+        let ckpt = self.out_dir.join("checkpoint");
+        model.save(&ckpt)?;
+        tokenizer.save(ckpt.join("tokenizer.json"))?;
+        optimizer.save(&ckpt.join("optimizer.safetensors"))?;
+        let text =
+            serde_json::to_string_pretty(state).map_err(|e| Error::Invalid(e.to_string()))?;
+        // Written last: a checkpoint counts only once its state is there.
+        super::write_atomic(&ckpt.join("trainer_state.json"), text.as_bytes())
+    }
+}
+
+/// Cross-entropy over the plan targets; returns the loss and the number of targets.
+fn batch_loss(
+    model: &Gpt2,
+    batch: &Batch,
+    train: bool,
+    reduction: tch::Reduction,
+) -> Result<(Tensor, f64), Error> {
+    let logits = model.forward(&batch.inputs, train)?;
+    let vocab = logits.size().last().copied().unwrap_or(0);
+    let targets = batch.targets.f_view([-1])?;
+    let n = targets
+        .f_ne(-100)?
+        .f_sum(Kind::Float)?
+        .f_double_value(&[])?;
+    let loss = logits
+        .f_view([-1, vocab])?
+        .f_cross_entropy_loss::<Tensor>(&targets, None, reduction, -100, 0.0)?;
+    Ok((loss, n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(len: usize) -> EncodedSample {
+        EncodedSample {
+            ids: (0..len as u32).collect(),
+            plan_start: 1,
+        }
+    }
+
+    #[test]
+    fn batches_cover_every_sample_once_and_are_seeded() {
+        let samples: Vec<_> = (2..40).map(sample).collect();
+        let a = bucketed_batches(&samples, 5, 7);
+        let mut all: Vec<usize> = a.iter().flatten().copied().collect();
+        all.sort();
+        assert_eq!(all, (0..samples.len()).collect::<Vec<_>>());
+        assert_eq!(a, bucketed_batches(&samples, 5, 7));
+        assert_ne!(a, bucketed_batches(&samples, 5, 8));
+        // Bucketed: lengths inside a batch are close.
+        for b in &a {
+            let lens: Vec<usize> = b.iter().map(|&i| samples[i].ids.len()).collect();
+            assert!(lens.iter().max().unwrap() - lens.iter().min().unwrap() < 5);
+        }
+    }
+
+    #[test]
+    fn schedule_warms_up_then_decays() {
+        let t = Trainer::new(
+            TrainOptions {
+                warmup_steps: 10,
+                ..Default::default()
+            },
+            "x",
+        );
+        assert!(t.lr_at(0, 100) < t.lr_at(9, 100));
+        assert!((t.lr_at(9, 100) - 1e-3).abs() < 1e-12);
+        assert!(t.lr_at(50, 100) < t.lr_at(10, 100));
+        assert!((t.lr_at(100, 100) - 1e-4).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,80 @@
+//! `Gpt2Proposer` as a `SubgoalProposer`: ranked, parsed candidates; constrained decoding
+//! keeps to the scene's types; the shipped `models/gpt2-none` plans ALFRED goals.
+#![cfg(feature = "lm")]
+
+mod common;
+
+use std::path::PathBuf;
+
+use roblm::lm::generate::Decoding;
+use roblm::lm::{Gpt2Proposer, ProposerOptions};
+use roblm::subgoal::{ProposalRequest, SubgoalProposer};
+
+fn cpu() -> ProposerOptions {
+    ProposerOptions {
+        device: Some(tch::Device::Cpu),
+        max_new_tokens: 40,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn constrained_proposals_use_only_scene_types() {
+    let proposer = Gpt2Proposer::load(common::data("lm/tiny-gpt2"), cpu()).unwrap();
+    let types = ["mug", "coffeemachine", "fridge"];
+    let request = ProposalRequest {
+        goal: "put a chilled mug in the coffee machine".into(),
+        context: String::new(),
+        scene_types: types.iter().map(|t| t.to_string()).collect(),
+        max_candidates: 3,
+    };
+    let proposals = proposer.propose(&request).unwrap();
+    assert!(proposals.len() <= 3);
+    for w in proposals.windows(2) {
+        assert!(w[0].score >= w[1].score);
+    }
+    for p in &proposals {
+        assert!(p.score <= 0.0);
+        for s in &p.subgoals {
+            assert!(
+                s.args.iter().all(|a| types.contains(&a.as_str())),
+                "{}",
+                p.text
+            );
+        }
+    }
+    assert!(proposer.name().starts_with("gpt2"));
+}
+
+#[test]
+fn shipped_none_model_plans_alfred_goals() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models/gpt2-none");
+    if !dir.join("model.safetensors").is_file() {
+        eprintln!("skipped: {} is absent", dir.display());
+        return;
+    }
+    for decoding in [
+        Decoding::Beam {
+            beams: 3,
+            length_penalty: 1.0,
+        },
+        Decoding::Greedy,
+    ] {
+        let proposer = Gpt2Proposer::load(&dir, ProposerOptions { decoding, ..cpu() }).unwrap();
+        let request = ProposalRequest {
+            goal: "Put a clean mug in the coffee maker.".into(),
+            max_candidates: 1,
+            ..Default::default()
+        };
+        let best = &proposer.propose(&request).unwrap()[0];
+        let actions: Vec<_> = best.subgoals.iter().map(|s| s.action.as_str()).collect();
+        assert!(actions.contains(&"CleanObject"), "{}", best.text);
+        assert!(
+            best.subgoals
+                .iter()
+                .any(|s| s.args.contains(&"mug".to_string())),
+            "{}",
+            best.text
+        );
+    }
+}
