@@ -111,12 +111,7 @@ fn generate_decodes_and_constrains() {
         2
     );
     // Constrained: whatever the random model writes is a plan prefix over the types.
-    let text = run(&[
-        "--constrain",
-        "mug,coffeemachine,fridge",
-        "--max-new-tokens",
-        "30",
-    ]);
+    let text = run(&["--constrain", "mug,coffeemachine,fridge"]);
     let grammar = roblm::subgoal::PlanGrammar::new(["mug", "coffeemachine", "fridge"]);
     assert_ne!(
         grammar.check(text.trim()),

@@ -131,7 +131,7 @@ fn cached_steps_and_left_padded_batches_give_the_full_forward_logits() {
     assert!(max_diff(&stepped, &full_long[split - 1..]) < 1e-4);
     // Several tokens after a filled cache (a chunked prefill).
     let mut cache = model.new_cache(1, long.len() as i64).unwrap();
-    model
+    let _ = model
         .forward_cached(&as_tensor(&long[..split]), None, &mut cache)
         .unwrap();
     let l = model

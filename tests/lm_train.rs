@@ -9,6 +9,9 @@ use roblm::lm::{Gpt2, Gpt2Config, PlanTokenizer, TrainOptions, Trainer, Training
 use roblm::subgoal::parse_plan;
 use tch::Device;
 
+/// libtorch's generator is global: tests that seed it and train run one at a time.
+static TORCH_RNG: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn samples() -> (PlanTokenizer, Vec<EncodedSample>) {
     let records = alfred_none_samples(&common::data("lm/alfred_mini")).unwrap();
     let samples: Vec<TrainingSample> = records.into_iter().flat_map(|(_, s)| s).collect();
@@ -54,6 +57,7 @@ fn fresh(tok: &PlanTokenizer) -> Gpt2 {
 
 #[test]
 fn loss_falls_and_outputs_load_back() {
+    let _rng = TORCH_RNG.lock().unwrap_or_else(|e| e.into_inner());
     let (tok, enc) = samples();
     let (train, valid) = enc.split_at(enc.len() - 3);
     let out = tmp("train-falls");
@@ -91,6 +95,7 @@ fn loss_falls_and_outputs_load_back() {
 
 #[test]
 fn training_is_deterministic_and_resume_matches_a_straight_run() {
+    let _rng = TORCH_RNG.lock().unwrap_or_else(|e| e.into_inner());
     let (tok, enc) = samples();
     let straight_dir = tmp("train-straight");
     let mut straight = fresh(&tok);
@@ -136,6 +141,7 @@ fn training_is_deterministic_and_resume_matches_a_straight_run() {
 
 #[test]
 fn fine_tuning_a_hugging_face_checkpoint_grows_the_vocabulary() {
+    let _rng = TORCH_RNG.lock().unwrap_or_else(|e| e.into_inner());
     // The reference checkpoint's tokenizer without our special tokens stands for `gpt2`.
     let dir = common::data("lm/tiny-gpt2");
     let base = Gpt2::load(&dir, Device::Cpu).unwrap();
