@@ -95,7 +95,7 @@ fn arguments(input: &str) -> IResult<&str, Vec<&str>> {
 /// assert_eq!(plan[1].action, SubgoalAction::PickupObject);
 /// assert_eq!(plan[1].args, ["soap"]);
 /// let err = parse_plan("0.GotoLocation(countertop) 1.PickupObject soap").unwrap_err();
-/// assert_eq!((err.column, err.expected.as_str()), (43, "`(`"));
+/// assert_eq!((err.column, err.expected.as_str()), (42, "`(`"));
 /// ```
 pub fn parse_plan(text: &str) -> Result<Vec<Subgoal>, PlanParseError> {
     let offset = |rest: &str| text.len() - rest.len();
