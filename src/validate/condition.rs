@@ -61,16 +61,67 @@ pub(crate) enum Cond {
     And(Vec<Cond>),
     Or(Vec<Cond>),
     Imply(Box<Cond>, Box<Cond>),
+    /// `stages[k]` holds the conjuncts whose variables are bound once the first `k`
+    /// quantified variables are: they are checked as early as possible (`body` is kept
+    /// for printing and explanations).
     Exists {
         base: usize,
         vars: Vec<QVar>,
         body: Box<Cond>,
+        stages: Vec<Vec<Cond>>,
     },
+    /// Like `Exists`, with the disjuncts of the body in `stages`.
     Forall {
         base: usize,
         vars: Vec<QVar>,
         body: Box<Cond>,
+        stages: Vec<Vec<Cond>>,
     },
+}
+
+/// Splits `parts` (conjuncts or disjuncts over slots `base..base + n`) into `n + 1`
+/// stages by the last quantified slot each one reads.
+pub(crate) fn stage(parts: Vec<Cond>, base: usize, n: usize) -> Vec<Vec<Cond>> {
+    let mut stages = vec![Vec::new(); n + 1];
+    for part in parts {
+        let k = part
+            .max_slot_below(base + n)
+            .filter(|&s| s >= base)
+            .map_or(0, |s| s - base + 1);
+        stages[k].push(part);
+    }
+    stages
+}
+
+/// Searches bindings of `vars` (slots `base + k..`) for which every condition of the
+/// remaining `stages` holds (`all`) or every one is false (`!all`), calling `full` on
+/// each complete binding; stops and returns true when `full` does.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn solve_stages(
+    base: usize,
+    vars: &[QVar],
+    stages: &[Vec<Cond>],
+    k: usize,
+    all: bool,
+    state: &State,
+    env: &mut [u32],
+    full: &mut dyn FnMut(&mut [u32]) -> bool,
+) -> bool {
+    for c in &stages[k] {
+        if c.holds(state, env) != all {
+            return false;
+        }
+    }
+    if k == vars.len() {
+        return full(env);
+    }
+    for &o in &vars[k].domain {
+        env[base + k] = o;
+        if solve_stages(base, vars, stages, k + 1, all, state, env, full) {
+            return true;
+        }
+    }
+    false
 }
 
 /// Calls `f` with the ground key `[symbol, args...]` of an atom, without allocating for
@@ -150,12 +201,12 @@ impl Cond {
                 false
             }
             Cond::Imply(a, b) => !a.holds(state, env) || b.holds(state, env),
-            Cond::Exists { base, vars, body } => {
-                find_binding(*base, vars, env, &mut |env| body.holds(state, env))
-            }
-            Cond::Forall { base, vars, body } => {
-                !find_binding(*base, vars, env, &mut |env| !body.holds(state, env))
-            }
+            Cond::Exists {
+                base, vars, stages, ..
+            } => solve_stages(*base, vars, stages, 0, true, state, env, &mut |_| true),
+            Cond::Forall {
+                base, vars, stages, ..
+            } => !solve_stages(*base, vars, stages, 0, false, state, env, &mut |_| true),
         }
     }
 
@@ -184,8 +235,13 @@ impl Cond {
                     None
                 }
             }
-            Cond::Forall { base, vars, body } => {
-                let found = find_binding(*base, vars, env, &mut |env| !body.holds(state, env));
+            Cond::Forall {
+                base,
+                vars,
+                body,
+                stages,
+            } => {
+                let found = solve_stages(*base, vars, stages, 0, false, state, env, &mut |_| true);
                 if found {
                     body.explain(state, env, base + vars.len(), syms)
                 } else {
@@ -236,7 +292,12 @@ impl Cond {
                 a.print(env, bound, syms),
                 b.print(env, bound, syms)
             ),
-            Cond::Exists { vars, body, base } | Cond::Forall { vars, body, base } => {
+            Cond::Exists {
+                vars, body, base, ..
+            }
+            | Cond::Forall {
+                vars, body, base, ..
+            } => {
                 let head = if matches!(self, Cond::Exists { .. }) {
                     "exists"
                 } else {
@@ -260,6 +321,22 @@ impl Cond {
                     body.print(env, inner, syms)
                 )
             }
+        }
+    }
+
+    /// The highest variable slot below `limit` the condition reads, if any.
+    pub fn max_slot_below(&self, limit: usize) -> Option<usize> {
+        let arg = |a: &Arg| match a {
+            Arg::Var(s, _) if *s < limit => Some(*s),
+            _ => None,
+        };
+        match self {
+            Cond::Atom { args, .. } => args.iter().filter_map(arg).max(),
+            Cond::Eq(a, b) => arg(a).max(arg(b)),
+            Cond::Not(c) => c.max_slot_below(limit),
+            Cond::And(cs) | Cond::Or(cs) => cs.iter().filter_map(|c| c.max_slot_below(limit)).max(),
+            Cond::Imply(a, b) => a.max_slot_below(limit).max(b.max_slot_below(limit)),
+            Cond::Exists { body, .. } | Cond::Forall { body, .. } => body.max_slot_below(limit),
         }
     }
 

@@ -4,7 +4,7 @@
 //! before any rule reading it runs; within a stratum the rules run to a fixpoint (the
 //! least one, as the bodies are monotone in that stratum's predicates).
 
-use super::condition::{find_binding, Cond, QVar};
+use super::condition::{solve_stages, Cond, QVar};
 use super::state::{Fact, State};
 
 /// One rule `(:derived (head ?params) body)`; the parameters occupy slots `0..params.len()`.
@@ -13,6 +13,8 @@ pub(crate) struct Rule {
     pub head: u32,
     pub params: Vec<QVar>,
     pub body: Cond,
+    /// The conjuncts of `body` by the last parameter they read (see `stage`).
+    pub stages: Vec<Vec<Cond>>,
     /// Environment size (parameters plus quantified variables).
     pub slots: usize,
 }
@@ -83,15 +85,24 @@ impl Axioms {
                     let rule = &self.rules[ri];
                     let mut env = vec![0u32; rule.slots.max(1)];
                     let st: &State = state;
-                    find_binding(0, &rule.params, &mut env, &mut |env| {
-                        let key: Vec<u32> = std::iter::once(rule.head)
-                            .chain(env[..rule.params.len()].iter().copied())
-                            .collect();
-                        if !st.derived.contains(&key[..]) && rule.body.holds(st, env) {
-                            new.push(Fact::from_key(&key));
-                        }
-                        false
-                    });
+                    let n = rule.params.len();
+                    let mut key = vec![rule.head; n + 1];
+                    solve_stages(
+                        0,
+                        &rule.params,
+                        &rule.stages,
+                        0,
+                        true,
+                        st,
+                        &mut env,
+                        &mut |env| {
+                            key[1..].copy_from_slice(&env[..n]);
+                            if !st.derived.contains(&key[..]) {
+                                new.push(Fact::from_key(&key));
+                            }
+                            false
+                        },
+                    );
                 }
                 let before = state.derived.len();
                 state.derived.extend(new);

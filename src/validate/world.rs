@@ -6,7 +6,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use super::condition::{Arg, Cond, QVar, Symbols};
+use super::condition::{stage, Arg, Cond, QVar, Symbols};
 use super::derived::{Axioms, Rule};
 use super::effect::{Changes, Eff, Expr, Undefined};
 use super::error::{Error, ErrorKind, Part};
@@ -169,10 +169,16 @@ impl World {
             }
             let body = w.compile_cond(&d.body, &mut scope)?;
             let head = w.predicate_index[d.head.name.as_str()];
+            let parts = match &body {
+                Cond::And(cs) => cs.clone(),
+                other => vec![other.clone()],
+            };
+            let stages = stage(parts, 0, params.len());
             rules.push(Rule {
                 head,
                 params,
                 body,
+                stages,
                 slots: scope.max,
             });
         }
@@ -490,11 +496,31 @@ impl World {
                 let (base, vars) = self.compile_quantifier(params, scope)?;
                 let body = self.compile_cond(body, scope);
                 scope.vars.truncate(base);
-                let body = Box::new(body?);
+                let body = body?;
+                let n = vars.len();
                 if matches!(c, Condition::Exists(..)) {
-                    Cond::Exists { base, vars, body }
+                    let parts = match &body {
+                        Cond::And(cs) => cs.clone(),
+                        other => vec![other.clone()],
+                    };
+                    Cond::Exists {
+                        base,
+                        vars,
+                        stages: stage(parts, base, n),
+                        body: Box::new(body),
+                    }
                 } else {
-                    Cond::Forall { base, vars, body }
+                    let parts = match &body {
+                        Cond::Or(cs) => cs.clone(),
+                        Cond::Imply(a, b) => vec![Cond::Not(a.clone()), (**b).clone()],
+                        other => vec![other.clone()],
+                    };
+                    Cond::Forall {
+                        base,
+                        vars,
+                        stages: stage(parts, base, n),
+                        body: Box::new(body),
+                    }
                 }
             }
         })
