@@ -124,3 +124,39 @@ fn alfred_pddl_problem() {
                 .all(|l| l.starts_with("- ") && l.contains(" egg"))
     );
 }
+
+#[test]
+fn alfred_trajectory_with_layouts() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let traj = shared.join(
+        "alfred/json_2.1.0/valid_seen/look_at_obj_in_light-AlarmClock-None-DeskLamp-323/trial_T20190909_044715_250790/traj_data.json",
+    );
+    let layouts = shared.join("alfred/layouts");
+    let traj = traj.display().to_string();
+    let layouts = layouts.display().to_string();
+    let (code, out, err) = roblm(&[&traj, "--layouts", &layouts, "--context", "scene"]);
+    assert_eq!((code, err.as_str()), (0, ""), "{out}");
+    assert!(
+        out.starts_with("[Bedroom=") && out.contains("alarmclock"),
+        "{out}"
+    );
+    let (code, out, _) = roblm(&[
+        &traj,
+        "--layouts",
+        &layouts,
+        "--goal",
+        "look at the alarm clock under the lamp",
+    ]);
+    assert_eq!(code, 0, "{out}");
+    assert!(
+        out.lines()
+            .skip(1)
+            .all(|l| l.starts_with("- ") && l.contains("alarmclock")),
+        "{out}"
+    );
+    let (code, out, err) = roblm(&[&traj, "--target", "AlarmClock"]);
+    assert_eq!((code, out.as_str()), (2, ""));
+    assert!(err.contains("--layouts"), "{err}");
+}

@@ -65,8 +65,6 @@ enum Stop {
     Answer(String),
     /// Bad input.
     Bad(String),
-    /// Not supported in this build.
-    Unsupported(String),
 }
 
 /// Runs `graph2nl`.
@@ -83,10 +81,6 @@ pub fn run(args: Graph2nlArgs) -> u8 {
         Err(Stop::Bad(e)) => {
             eprintln!("error: {e}");
             exit::BAD_INPUT
-        }
-        Err(Stop::Unsupported(e)) => {
-            eprintln!("error: {e}");
-            exit::UNSUPPORTED
         }
     }
 }
@@ -194,10 +188,15 @@ fn load_scene(path: &Path, layouts: Option<&Path>, knowledge: &Knowledge) -> Res
             Scene::from_json_str(&text, &file).map_err(|e| Stop::Bad(e.to_string()))
         }
         Input::Trajectory => {
-            let _ = layouts;
-            Err(Stop::Unsupported(format!(
-                "{file}: ALFRED trajectories are not supported by this build"
-            )))
+            let layouts = layouts.ok_or_else(|| {
+                Stop::Bad(format!(
+                    "{file}: an ALFRED trajectory needs --layouts DIR (the floor-plan layouts)"
+                ))
+            })?;
+            let world = roblm::alfred::Library::new(layouts)
+                .world(path)
+                .map_err(|e| Stop::Bad(e.to_string()))?;
+            Ok(world.scene())
         }
     }
 }
