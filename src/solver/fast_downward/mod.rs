@@ -142,20 +142,20 @@ impl From<FdError> for Error {
 /// What Fast Downward should search with.
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[non_exhaustive]
-pub enum SearchConfig {
+pub enum FdSearch {
     /// A named configuration of the driver (`--alias lama-first`, `seq-opt-lmcut`...).
     Alias(String),
     /// A search string (`--search "astar(lmcut())"`).
     Search(String),
 }
 
-impl Default for SearchConfig {
+impl Default for FdSearch {
     fn default() -> Self {
-        SearchConfig::Alias(DEFAULT_ALIAS.into())
+        FdSearch::Alias(DEFAULT_ALIAS.into())
     }
 }
 
-impl FromStr for SearchConfig {
+impl FromStr for FdSearch {
     type Err = FdError;
 
     /// A spec with parentheses is a search string; a bare name is an alias.
@@ -165,18 +165,18 @@ impl FromStr for SearchConfig {
             return Err(FdError::Config("empty search spec".into()));
         }
         Ok(if spec.contains('(') {
-            SearchConfig::Search(spec.into())
+            FdSearch::Search(spec.into())
         } else {
-            SearchConfig::Alias(spec.into())
+            FdSearch::Alias(spec.into())
         })
     }
 }
 
-impl fmt::Display for SearchConfig {
+impl fmt::Display for FdSearch {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            SearchConfig::Alias(a) => write!(f, "--alias {a}"),
-            SearchConfig::Search(s) => write!(f, "--search {s}"),
+            FdSearch::Alias(a) => write!(f, "--alias {a}"),
+            FdSearch::Search(s) => write!(f, "--search {s}"),
         }
     }
 }
@@ -191,7 +191,7 @@ enum Location {
 #[derive(Debug, Clone)]
 pub struct FastDownward {
     location: Location,
-    search: SearchConfig,
+    search: FdSearch,
     time_limit: Option<Duration>,
     memory_limit: Option<u64>,
     temp_root: Option<PathBuf>,
@@ -233,7 +233,7 @@ impl FastDownward {
     fn with_location(location: Location) -> Self {
         FastDownward {
             location,
-            search: SearchConfig::default(),
+            search: FdSearch::default(),
             time_limit: None,
             memory_limit: None,
             temp_root: None,
@@ -242,18 +242,18 @@ impl FastDownward {
 
     /// Searches with a driver alias (`lama-first`, the default; `seq-opt-lmcut`, ...).
     pub fn alias(mut self, name: impl Into<String>) -> Self {
-        self.search = SearchConfig::Alias(name.into());
+        self.search = FdSearch::Alias(name.into());
         self
     }
 
     /// Searches with a search string, passed as is (`astar(lmcut())`).
     pub fn search(mut self, search: impl Into<String>) -> Self {
-        self.search = SearchConfig::Search(search.into());
+        self.search = FdSearch::Search(search.into());
         self
     }
 
     /// Searches with a parsed configuration.
-    pub fn config(mut self, config: SearchConfig) -> Self {
+    pub fn config(mut self, config: FdSearch) -> Self {
         self.search = config;
         self
     }
@@ -278,7 +278,7 @@ impl FastDownward {
     }
 
     /// The configured search.
-    pub fn search_config(&self) -> &SearchConfig {
+    pub fn search_config(&self) -> &FdSearch {
         &self.search
     }
 
@@ -338,7 +338,7 @@ impl FastDownward {
         }
         args.push("--plan-file".into());
         args.push(dir.path().join(plan_file::PLAN_FILE_NAME).into_os_string());
-        if let SearchConfig::Alias(a) = &self.search {
+        if let FdSearch::Alias(a) = &self.search {
             args.push("--alias".into());
             args.push(a.into());
         }
@@ -458,14 +458,12 @@ impl FastDownward {
     /// The arguments after the task files: `--search S` for a search string.
     fn search_args(&self) -> Result<Vec<OsString>, FdError> {
         match &self.search {
-            SearchConfig::Alias(a) if a.trim().is_empty() => {
-                Err(FdError::Config("empty alias".into()))
-            }
-            SearchConfig::Search(s) if s.trim().is_empty() => {
+            FdSearch::Alias(a) if a.trim().is_empty() => Err(FdError::Config("empty alias".into())),
+            FdSearch::Search(s) if s.trim().is_empty() => {
                 Err(FdError::Config("empty search string".into()))
             }
-            SearchConfig::Alias(_) => Ok(Vec::new()),
-            SearchConfig::Search(s) => Ok(vec!["--search".into(), s.into()]),
+            FdSearch::Alias(_) => Ok(Vec::new()),
+            FdSearch::Search(s) => Ok(vec!["--search".into(), s.into()]),
         }
     }
 }
@@ -532,14 +530,14 @@ mod tests {
     #[test]
     fn specs_with_parentheses_are_search_strings() {
         assert_eq!(
-            "lama-first".parse::<SearchConfig>().unwrap(),
-            SearchConfig::Alias("lama-first".into())
+            "lama-first".parse::<FdSearch>().unwrap(),
+            FdSearch::Alias("lama-first".into())
         );
         assert_eq!(
-            " astar(lmcut()) ".parse::<SearchConfig>().unwrap(),
-            SearchConfig::Search("astar(lmcut())".into())
+            " astar(lmcut()) ".parse::<FdSearch>().unwrap(),
+            FdSearch::Search("astar(lmcut())".into())
         );
-        assert!("  ".parse::<SearchConfig>().is_err());
+        assert!("  ".parse::<FdSearch>().is_err());
     }
 
     #[test]
@@ -551,14 +549,11 @@ mod tests {
             .memory_limit(1 << 30);
         assert_eq!(
             fd.search_config(),
-            &SearchConfig::Search("astar(blind())".into())
+            &FdSearch::Search("astar(blind())".into())
         );
         assert_eq!(fd.time_limit, Some(Duration::from_secs(3)));
         assert_eq!(fd.memory_limit, Some(1 << 30));
-        assert_eq!(
-            FastDownward::new("x").search_config(),
-            &SearchConfig::default()
-        );
+        assert_eq!(FastDownward::new("x").search_config(), &FdSearch::default());
     }
 
     #[test]
