@@ -1,8 +1,8 @@
 //! The external Fast Downward planner as a [`SymbolicSolver`].
 //!
 //! [`FastDownward`] writes the task in the dialect Fast Downward reads ([`dialect`]),
-//! runs the planner in a fresh temporary folder per call ([`runner`]), and reads back
-//! the best plan ([`plan_file`]), the statistics of its log ([`output`]) and the
+//! runs the planner in a fresh temporary folder per call (module `runner`), and reads back
+//! the best plan ([`plan_file`]), the statistics of its log (module `output`) and the
 //! meaning of its exit code ([`exit_code`]). "No plan" answers are
 //! [`Outcome`]s; errors reported by Fast Downward, a missing planner or a crash are
 //! [`FdError`]s inside [`solver::Error::FastDownward`](crate::solver::Error::FastDownward).
@@ -38,9 +38,9 @@
 pub mod dialect;
 pub mod discovery;
 pub mod exit_code;
-pub mod output;
+mod output;
 pub mod plan_file;
-pub mod runner;
+mod runner;
 
 use std::ffi::OsString;
 use std::fmt;
@@ -354,8 +354,8 @@ impl FastDownward {
                 ..stats.clone()
             },
         };
-        let mut fd_run = FdRun {
-            report: finish(Outcome::Cancelled, &stats),
+        let not_started = |outcome: Outcome| FdRun {
+            report: finish(outcome, &Stats::default()),
             exit_code: None,
             exhausted: None,
             plans_found: 0,
@@ -364,18 +364,19 @@ impl FastDownward {
         };
         let cancel = budget.cancel.as_ref();
         if cancel.is_some_and(|c| c.is_cancelled()) {
-            return Ok(fd_run);
+            return Ok(not_started(Outcome::Cancelled));
         }
         if deadline.is_some_and(|d| Instant::now() >= d) {
-            fd_run.report = finish(Outcome::BudgetExhausted(Limit::Time), &stats);
-            return Ok(fd_run);
+            return Ok(not_started(Outcome::BudgetExhausted(Limit::Time)));
         }
 
         let finished = runner::run(&planner, &args, dir.path(), deadline, cancel)?;
         output::read_stats(&finished.stdout, &mut stats);
         let message = || output::error_message(&finished.stdout, &finished.stderr, MESSAGE_LINES);
-        let plans = plan_file::plan_paths(dir.path()).len();
-        let best = plan_file::best_plan(dir.path()).map_err(FdError::from)?;
+        let plans = plan_file::read_plans(dir.path()).map_err(FdError::from)?;
+        let mut fd_run = not_started(Outcome::Cancelled);
+        fd_run.plans_found = plans.len();
+        let best = plan_file::best(plans);
         let spelling = plan_file::Spelling::new(domain, problem);
         let solved = |p: plan_file::PlanFile| {
             Outcome::Solved(SolvedPlan {
@@ -383,7 +384,6 @@ impl FastDownward {
                 cost: p.cost.unwrap_or(0),
             })
         };
-        fd_run.plans_found = plans;
         let outcome = match finished.ended {
             Ended::Cancelled => Outcome::Cancelled,
             Ended::DeadlinePassed => {

@@ -140,11 +140,11 @@ pub fn plan_paths(dir: &Path) -> Vec<PathBuf> {
     paths
 }
 
-/// Reads every plan file in `dir` and returns the best complete one: the lowest cost,
-/// and among equal costs the last written. Incomplete files are skipped; an unreadable
-/// or malformed complete file is an error.
-pub fn best_plan(dir: &Path) -> Result<Option<PlanFile>, PlanFileError> {
-    let mut best: Option<PlanFile> = None;
+/// Reads the complete plan files in `dir`, in the order they were written. Incomplete
+/// files (cut off by a limit or a kill) are skipped; an unreadable or malformed complete
+/// file is an error.
+pub fn read_plans(dir: &Path) -> Result<Vec<PlanFile>, PlanFileError> {
+    let mut plans = Vec::new();
     for path in plan_paths(dir) {
         let name = path
             .file_name()
@@ -155,24 +155,34 @@ pub fn best_plan(dir: &Path) -> Result<Option<PlanFile>, PlanFileError> {
             line: 0,
             message: e.to_string(),
         })?;
-        let plan = match PlanFile::parse(&text, &name) {
-            Ok(plan) => plan,
-            // A file cut off mid-line by a kill has no cost line either: skip it.
+        match PlanFile::parse(&text, &name) {
+            Ok(plan) if plan.is_complete() => plans.push(plan),
+            Ok(_) => log::warn!("skipping incomplete plan file {name}"),
+            // A file cut off mid-line has no cost line either.
             Err(_) if !text.contains("; cost =") => {
-                log::warn!("skipping incomplete plan file {name}");
-                continue;
+                log::warn!("skipping incomplete plan file {name}")
             }
             Err(e) => return Err(e),
-        };
-        let Some(cost) = plan.cost else {
-            log::warn!("skipping incomplete plan file {name}");
-            continue;
-        };
-        if best.as_ref().and_then(|b| b.cost).is_none_or(|b| cost <= b) {
+        }
+    }
+    Ok(plans)
+}
+
+/// The best of `plans`: the lowest cost, and among equal costs the last written.
+pub fn best(plans: Vec<PlanFile>) -> Option<PlanFile> {
+    let mut best: Option<PlanFile> = None;
+    for plan in plans {
+        if best.as_ref().is_none_or(|b| plan.cost <= b.cost) {
             best = Some(plan);
         }
     }
-    Ok(best)
+    best
+}
+
+/// Reads the plan files in `dir` and returns the best complete one (see [`read_plans`]
+/// and [`best`]).
+pub fn best_plan(dir: &Path) -> Result<Option<PlanFile>, PlanFileError> {
+    Ok(best(read_plans(dir)?))
 }
 
 /// Maps lower-cased names back to their spelling in the domain and problem.
@@ -260,6 +270,7 @@ mod tests {
         write("sas_plan.1", "(a)\n(b)\n(c)\n; cost = 3 (general cost)\n");
         write("sas_plan.2", "(a)\n(c)\n; cost = 2 (general cost)\n");
         write("sas_plan.3", "(c)\n(d"); // cut off by a kill
+        assert_eq!(read_plans(dir.path()).unwrap().len(), 2);
         let best = best_plan(dir.path()).unwrap().unwrap();
         assert_eq!(best.cost, Some(2));
         assert_eq!(best.steps.len(), 2);
