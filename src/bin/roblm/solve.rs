@@ -8,7 +8,9 @@ use std::time::{Duration, Instant};
 
 use roblm::pddl::{parse_domain, parse_problem};
 use roblm::search::{Budget, Outcome, SearchConfig, SolveReport};
+use roblm::solver::fast_downward::FdSearch;
 use roblm::solver::native::NativeSolver;
+use roblm::solver::FastDownward;
 use roblm::SymbolicSolver;
 
 use crate::exit;
@@ -34,7 +36,8 @@ pub struct SolveArgs {
     pub solver: SolverChoice,
     /// The search, as an FD-style string, e.g. `lazy_greedy([ff()], preferred=[ff()])`,
     /// `astar(lmcut())`, `lazy_wastar([ff()], w=5)`. Default: lazy greedy search with
-    /// h^FF and preferred operators.
+    /// h^FF and preferred operators. With `--solver fast-downward` the spec goes to Fast
+    /// Downward as is: an alias (default `lama-first`) or a search string.
     #[arg(long)]
     pub search: Option<String>,
     /// Wall-clock limit in seconds (parse, ground and search).
@@ -52,12 +55,18 @@ pub struct SolveArgs {
 }
 
 /// The Fast Downward solver for `solve --solver fast-downward`.
+/// `--search` is passed to Fast Downward as is: an alias (`lama-first`, the default) or a
+/// search string (`astar(lmcut())`). The time and memory limits come with the budget.
 fn fast_downward_solver(args: &SolveArgs) -> Result<Box<dyn SymbolicSolver>, (u8, String)> {
-    let _ = args;
-    Err((
-        exit::UNSUPPORTED,
-        "the fast-downward solver is not available in this build".into(),
-    ))
+    let fd = FastDownward::discover().map_err(|e| (exit::EXTERNAL, e.to_string()))?;
+    let fd = match &args.search {
+        Some(spec) => fd.config(
+            spec.parse::<FdSearch>()
+                .map_err(|e| (exit::BAD_INPUT, format!("--search: {e}")))?,
+        ),
+        None => fd,
+    };
+    Ok(Box::new(fd))
 }
 
 fn read(path: &Path) -> Result<String, String> {
@@ -162,7 +171,9 @@ fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
     let mut report = solver.solve(&domain, &problem, &budget).map_err(|e| {
         let code = match e {
             roblm::solver::Error::Unsupported(_) => exit::UNSUPPORTED,
-            roblm::solver::Error::External(_) => exit::EXTERNAL,
+            roblm::solver::Error::External(_) | roblm::solver::Error::FastDownward(_) => {
+                exit::EXTERNAL
+            }
             _ => exit::BAD_INPUT,
         };
         (code, e.to_string())
