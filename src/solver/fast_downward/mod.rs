@@ -1,8 +1,8 @@
 //! The external Fast Downward planner as a [`SymbolicSolver`].
 //!
 //! [`FastDownward`] writes the task in the dialect Fast Downward reads ([`dialect`]),
-//! runs the planner in a fresh temporary folder per call ([`runner`]), and reads back
-//! the best plan ([`plan_file`]), the statistics of its log ([`output`]) and the
+//! runs the planner in a fresh temporary folder per call (module `runner`), and reads back
+//! the best plan ([`plan_file`]), the statistics of its log (module `output`) and the
 //! meaning of its exit code ([`exit_code`]). "No plan" answers are
 //! [`Outcome`]s; errors reported by Fast Downward, a missing planner or a crash are
 //! [`FdError`]s inside [`solver::Error::FastDownward`](crate::solver::Error::FastDownward).
@@ -38,9 +38,9 @@
 pub mod dialect;
 pub mod discovery;
 pub mod exit_code;
-pub mod output;
+mod output;
 pub mod plan_file;
-pub mod runner;
+mod runner;
 
 use std::ffi::OsString;
 use std::fmt;
@@ -142,20 +142,20 @@ impl From<FdError> for Error {
 /// What Fast Downward should search with.
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[non_exhaustive]
-pub enum SearchConfig {
+pub enum FdSearch {
     /// A named configuration of the driver (`--alias lama-first`, `seq-opt-lmcut`...).
     Alias(String),
     /// A search string (`--search "astar(lmcut())"`).
     Search(String),
 }
 
-impl Default for SearchConfig {
+impl Default for FdSearch {
     fn default() -> Self {
-        SearchConfig::Alias(DEFAULT_ALIAS.into())
+        FdSearch::Alias(DEFAULT_ALIAS.into())
     }
 }
 
-impl FromStr for SearchConfig {
+impl FromStr for FdSearch {
     type Err = FdError;
 
     /// A spec with parentheses is a search string; a bare name is an alias.
@@ -165,18 +165,18 @@ impl FromStr for SearchConfig {
             return Err(FdError::Config("empty search spec".into()));
         }
         Ok(if spec.contains('(') {
-            SearchConfig::Search(spec.into())
+            FdSearch::Search(spec.into())
         } else {
-            SearchConfig::Alias(spec.into())
+            FdSearch::Alias(spec.into())
         })
     }
 }
 
-impl fmt::Display for SearchConfig {
+impl fmt::Display for FdSearch {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            SearchConfig::Alias(a) => write!(f, "--alias {a}"),
-            SearchConfig::Search(s) => write!(f, "--search {s}"),
+            FdSearch::Alias(a) => write!(f, "--alias {a}"),
+            FdSearch::Search(s) => write!(f, "--search {s}"),
         }
     }
 }
@@ -191,7 +191,7 @@ enum Location {
 #[derive(Debug, Clone)]
 pub struct FastDownward {
     location: Location,
-    search: SearchConfig,
+    search: FdSearch,
     time_limit: Option<Duration>,
     memory_limit: Option<u64>,
     temp_root: Option<PathBuf>,
@@ -233,7 +233,7 @@ impl FastDownward {
     fn with_location(location: Location) -> Self {
         FastDownward {
             location,
-            search: SearchConfig::default(),
+            search: FdSearch::default(),
             time_limit: None,
             memory_limit: None,
             temp_root: None,
@@ -242,18 +242,18 @@ impl FastDownward {
 
     /// Searches with a driver alias (`lama-first`, the default; `seq-opt-lmcut`, ...).
     pub fn alias(mut self, name: impl Into<String>) -> Self {
-        self.search = SearchConfig::Alias(name.into());
+        self.search = FdSearch::Alias(name.into());
         self
     }
 
     /// Searches with a search string, passed as is (`astar(lmcut())`).
     pub fn search(mut self, search: impl Into<String>) -> Self {
-        self.search = SearchConfig::Search(search.into());
+        self.search = FdSearch::Search(search.into());
         self
     }
 
     /// Searches with a parsed configuration.
-    pub fn config(mut self, config: SearchConfig) -> Self {
+    pub fn config(mut self, config: FdSearch) -> Self {
         self.search = config;
         self
     }
@@ -278,7 +278,7 @@ impl FastDownward {
     }
 
     /// The configured search.
-    pub fn search_config(&self) -> &SearchConfig {
+    pub fn search_config(&self) -> &FdSearch {
         &self.search
     }
 
@@ -338,7 +338,7 @@ impl FastDownward {
         }
         args.push("--plan-file".into());
         args.push(dir.path().join(plan_file::PLAN_FILE_NAME).into_os_string());
-        if let SearchConfig::Alias(a) = &self.search {
+        if let FdSearch::Alias(a) = &self.search {
             args.push("--alias".into());
             args.push(a.into());
         }
@@ -354,8 +354,8 @@ impl FastDownward {
                 ..stats.clone()
             },
         };
-        let mut fd_run = FdRun {
-            report: finish(Outcome::Cancelled, &stats),
+        let not_started = |outcome: Outcome| FdRun {
+            report: finish(outcome, &Stats::default()),
             exit_code: None,
             exhausted: None,
             plans_found: 0,
@@ -364,18 +364,19 @@ impl FastDownward {
         };
         let cancel = budget.cancel.as_ref();
         if cancel.is_some_and(|c| c.is_cancelled()) {
-            return Ok(fd_run);
+            return Ok(not_started(Outcome::Cancelled));
         }
         if deadline.is_some_and(|d| Instant::now() >= d) {
-            fd_run.report = finish(Outcome::BudgetExhausted(Limit::Time), &stats);
-            return Ok(fd_run);
+            return Ok(not_started(Outcome::BudgetExhausted(Limit::Time)));
         }
 
         let finished = runner::run(&planner, &args, dir.path(), deadline, cancel)?;
         output::read_stats(&finished.stdout, &mut stats);
         let message = || output::error_message(&finished.stdout, &finished.stderr, MESSAGE_LINES);
-        let plans = plan_file::plan_paths(dir.path()).len();
-        let best = plan_file::best_plan(dir.path()).map_err(FdError::from)?;
+        let plans = plan_file::read_plans(dir.path()).map_err(FdError::from)?;
+        let mut fd_run = not_started(Outcome::Cancelled);
+        fd_run.plans_found = plans.len();
+        let best = plan_file::best(plans);
         let spelling = plan_file::Spelling::new(domain, problem);
         let solved = |p: plan_file::PlanFile| {
             Outcome::Solved(SolvedPlan {
@@ -383,7 +384,6 @@ impl FastDownward {
                 cost: p.cost.unwrap_or(0),
             })
         };
-        fd_run.plans_found = plans;
         let outcome = match finished.ended {
             Ended::Cancelled => Outcome::Cancelled,
             Ended::DeadlinePassed => {
@@ -458,14 +458,12 @@ impl FastDownward {
     /// The arguments after the task files: `--search S` for a search string.
     fn search_args(&self) -> Result<Vec<OsString>, FdError> {
         match &self.search {
-            SearchConfig::Alias(a) if a.trim().is_empty() => {
-                Err(FdError::Config("empty alias".into()))
-            }
-            SearchConfig::Search(s) if s.trim().is_empty() => {
+            FdSearch::Alias(a) if a.trim().is_empty() => Err(FdError::Config("empty alias".into())),
+            FdSearch::Search(s) if s.trim().is_empty() => {
                 Err(FdError::Config("empty search string".into()))
             }
-            SearchConfig::Alias(_) => Ok(Vec::new()),
-            SearchConfig::Search(s) => Ok(vec!["--search".into(), s.into()]),
+            FdSearch::Alias(_) => Ok(Vec::new()),
+            FdSearch::Search(s) => Ok(vec!["--search".into(), s.into()]),
         }
     }
 }
@@ -532,14 +530,14 @@ mod tests {
     #[test]
     fn specs_with_parentheses_are_search_strings() {
         assert_eq!(
-            "lama-first".parse::<SearchConfig>().unwrap(),
-            SearchConfig::Alias("lama-first".into())
+            "lama-first".parse::<FdSearch>().unwrap(),
+            FdSearch::Alias("lama-first".into())
         );
         assert_eq!(
-            " astar(lmcut()) ".parse::<SearchConfig>().unwrap(),
-            SearchConfig::Search("astar(lmcut())".into())
+            " astar(lmcut()) ".parse::<FdSearch>().unwrap(),
+            FdSearch::Search("astar(lmcut())".into())
         );
-        assert!("  ".parse::<SearchConfig>().is_err());
+        assert!("  ".parse::<FdSearch>().is_err());
     }
 
     #[test]
@@ -551,14 +549,11 @@ mod tests {
             .memory_limit(1 << 30);
         assert_eq!(
             fd.search_config(),
-            &SearchConfig::Search("astar(blind())".into())
+            &FdSearch::Search("astar(blind())".into())
         );
         assert_eq!(fd.time_limit, Some(Duration::from_secs(3)));
         assert_eq!(fd.memory_limit, Some(1 << 30));
-        assert_eq!(
-            FastDownward::new("x").search_config(),
-            &SearchConfig::default()
-        );
+        assert_eq!(FastDownward::new("x").search_config(), &FdSearch::default());
     }
 
     #[test]
