@@ -12,7 +12,8 @@
 //! ```
 //!
 //! Options: `--time-limit SECS` (default 20), `--filter TEXT` (domains containing it),
-//! `--no-fd` (native only), `--optimal`.
+//! `--no-fd` (native only), `--optimal`, `--optimal-time-limit SECS` (default: the time
+//! limit), `--optimal-only` (skip the satisficing comparison).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -151,8 +152,13 @@ fn main() {
             .and_then(|s| s.parse().ok())
             .unwrap_or(20.0),
     );
+    let opt_limit = opt("--optimal-time-limit")
+        .and_then(|s| s.parse().ok())
+        .map(Duration::from_secs_f64)
+        .unwrap_or(limit);
     let filter = opt("--filter");
-    let optimal = flag("--optimal");
+    let optimal_only = flag("--optimal-only");
+    let optimal = flag("--optimal") || optimal_only;
     let shared = std::env::var_os("ROBLM_SHARED")
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"));
@@ -186,17 +192,54 @@ fn main() {
             continue;
         }
         let (d, p) = (ipc.join(cols[1]), ipc.join(cols[2]));
-        let native = run_native(&d, &p, &lama, limit, &mut invalid);
-        let fd_run = fd.as_ref().map(|fd| run_fd(fd, &d, &p, limit));
-        let (native_opt, fd_opt) = if optimal {
+        let skipped = || Run {
+            solved: false,
+            cost: None,
+            secs: 0.0,
+        };
+        let (native, fd_run) = if optimal_only {
+            (skipped(), None)
+        } else {
             (
-                Some(run_native(&d, &p, &lmcut, limit, &mut invalid)),
-                fd.as_ref()
-                    .map(|fd| run_fd(&fd.clone().search("astar(lmcut())"), &d, &p, limit)),
+                run_native(&d, &p, &lama, limit, &mut invalid),
+                fd.as_ref().map(|fd| run_fd(fd, &d, &p, limit)),
             )
+        };
+        let (native_opt, fd_opt) = if optimal {
+            let a = run_native(&d, &p, &lmcut, opt_limit, &mut invalid);
+            let x = fd
+                .as_ref()
+                .map(|fd| run_fd(&fd.clone().search("astar(lmcut())"), &d, &p, opt_limit));
+            eprintln!(
+                "{:<28} {:<40} optimal native {:>6} {:>7.3}s  fd {:>6} {:>7.3}s{}",
+                cols[0],
+                cols[2],
+                a.cost.map(|c| c.to_string()).unwrap_or_else(|| "-".into()),
+                a.secs,
+                x.as_ref()
+                    .and_then(|x| x.cost)
+                    .map(|c| c.to_string())
+                    .unwrap_or_else(|| "-".into()),
+                x.as_ref().map_or(0.0, |x| x.secs),
+                match (&a.cost, x.as_ref().and_then(|x| x.cost)) {
+                    (Some(a), Some(b)) if *a != b => "  COST MISMATCH",
+                    _ => "",
+                }
+            );
+            (Some(a), x)
         } else {
             (None, None)
         };
+        if optimal_only {
+            rows.push(Row {
+                domain: cols[0].to_string(),
+                native,
+                fd: fd_run,
+                native_opt,
+                fd_opt,
+            });
+            continue;
+        }
         eprintln!(
             "{:<28} {:<40} native {} {:>7.3}s{}",
             cols[0],
@@ -241,6 +284,9 @@ fn main() {
     let (mut eq, mut both_opt) = (0, 0);
     let mut native_times = Vec::new();
     let mut fd_times = Vec::new();
+    // (FD time, native time) of every task both solve, for the fastest-tasks summary.
+    let mut both: Vec<(f64, f64)> = Vec::new();
+    let mut mismatches = Vec::new();
     for (dom, rs) in &by_domain {
         let n = rs.iter().filter(|r| r.native.solved).count();
         let f = rs
@@ -258,6 +304,7 @@ fn main() {
                     ratios.push(r.native.secs / fdr.secs.max(1e-9));
                     native_times.push(r.native.secs);
                     fd_times.push(fdr.secs);
+                    both.push((fdr.secs, r.native.secs));
                     if fdr.secs < 0.5 {
                         small.push(fdr.secs / r.native.secs.max(1e-6));
                     }
@@ -273,6 +320,8 @@ fn main() {
                     b += 1;
                     if a.cost == x.cost {
                         e += 1;
+                    } else {
+                        mismatches.push(format!("{dom}: native {:?}, FD {:?}", a.cost, x.cost));
                     }
                 }
             }
@@ -328,6 +377,28 @@ fn main() {
             .map(|v| format!("{v:.4}"))
             .unwrap_or_else(|| "-".into())
     );
+    both.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let k = both.len().div_ceil(10);
+    if k > 0 {
+        let fastest = &both[..k];
+        println!(
+            "FD's fastest {k} tasks both solve (FD {:.3}-{:.3} s): median speed-up native vs FD {}",
+            fastest[0].0,
+            fastest[k - 1].0,
+            median(fastest.iter().map(|(f, n)| f / n.max(1e-6)).collect())
+                .map(|v| format!("{v:.1}x"))
+                .unwrap_or_else(|| "-".into())
+        );
+    }
+    if optimal {
+        println!(
+            "A* + LM-cut (limit {} s): both solved {both_opt}, equal costs {eq}",
+            opt_limit.as_secs_f64()
+        );
+        for m in &mismatches {
+            println!("  cost mismatch {m}");
+        }
+    }
     println!("native plans rejected by the validator: {}", invalid.len());
     for p in &invalid {
         println!("  {p}");

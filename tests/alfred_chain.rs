@@ -87,9 +87,8 @@ fn expert_chains_of_every_task_type_reach_the_task_goal() {
         let verdict = roblm::validate::validate(e.domain(), &problem, &whole).unwrap();
         assert!(verdict.is_valid(), "{rel}: {verdict}");
     }
-    // Known gap: one of the seven chains misses its task goal (see the README).
     assert!(
-        missed.len() <= 1,
+        missed.is_empty(),
         "chains missing the task goal: {missed:?}"
     );
 }

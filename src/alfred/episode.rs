@@ -413,6 +413,14 @@ impl Episode {
             .cloned()
     }
 
+    /// The instance of `type_name` bound along the chain, if it is among `candidates`.
+    fn bound_among(&self, type_name: &str, candidates: &[String]) -> Option<String> {
+        self.bindings
+            .get(&type_name.to_ascii_lowercase())
+            .filter(|b| candidates.contains(b))
+            .cloned()
+    }
+
     /// Keeps the instances the agent did not place, unless that leaves none.
     fn prefer_unplaced(&self, mut c: Vec<String>) -> Vec<String> {
         if c.iter().any(|x| !self.placed.contains(x)) {
@@ -442,6 +450,13 @@ impl Episode {
         }
         let open: Vec<String> = all.iter().filter(|o| !done(o)).cloned().collect();
         let candidates = if open.is_empty() { all } else { open };
+        // Acting on an object (slice, toggle...) means the bound instance even when the
+        // agent placed it; only a new pickup avoids taking back what was placed.
+        if subgoal.action != SubgoalAction::PickupObject {
+            if let Some(b) = self.bound_among(t, &candidates) {
+                return Ok(b);
+            }
+        }
         self.choose(t, &self.prefer_unplaced(candidates))
             .ok_or_else(|| Error::TypeAbsent {
                 subgoal: subgoal.to_string(),
@@ -591,10 +606,18 @@ impl Episode {
                     .filter(|o| !held.iter().any(|h| h == o))
                     .map(str::to_string)
                     .collect();
-                let all = self.prefer_unplaced(all);
-                match self.bindings.get(&t.to_ascii_lowercase()) {
-                    Some(b) if all.contains(b) => vec![b.clone()],
-                    _ => all,
+                // As in `subject`: a pickup avoids what the agent placed, slicing and
+                // toggling mean the bound instance wherever it is.
+                let bound = self.bound_among(&t, &all);
+                match (next.action, bound) {
+                    (SubgoalAction::PickupObject, _) | (_, None) => {
+                        let all = self.prefer_unplaced(all);
+                        match self.bound_among(&t, &all) {
+                            Some(b) => vec![b],
+                            None => all,
+                        }
+                    }
+                    (_, Some(b)) => vec![b],
                 }
             }
             _ => return None,

@@ -136,7 +136,9 @@ impl<'a, O: Oracle> Evaluator<'a, O> {
         let Some((&v, rest)) = vs.split_first() else {
             return self.relaxed(body, binding);
         };
-        let dom = self.vars.domains[v as usize].clone();
+        // `vars` is a shared `&'a` borrow: copying it frees `self` for the recursion.
+        let vars = self.vars;
+        let dom = &vars.domains[v as usize];
         let mut result = !any;
         for &o in &dom.list {
             binding[v as usize] = o;
@@ -211,7 +213,9 @@ impl<'a, O: Oracle> Evaluator<'a, O> {
         let Some((&v, rest)) = vs.split_first() else {
             return self.build(body, binding);
         };
-        let dom = self.vars.domains[v as usize].clone();
+        // `vars` is a shared `&'a` borrow: copying it frees `self` for the recursion.
+        let vars = self.vars;
+        let dom = &vars.domains[v as usize];
         let mut parts = Vec::new();
         let mut short = None;
         for &o in &dom.list {

@@ -489,7 +489,7 @@ fn enumerate(vars: &[u32], table: &VarTable, binding: &mut Vec<u32>, f: &mut dyn
         f(binding);
         return;
     };
-    let dom = table.domains[v as usize].clone();
+    let dom = &table.domains[v as usize];
     for &o in &dom.list {
         binding[v as usize] = o;
         enumerate(rest, table, binding, f);
