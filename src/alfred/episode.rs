@@ -155,6 +155,17 @@ impl Episode {
         budget: &Budget,
     ) -> Result<SolveReport, Error> {
         let start = std::time::Instant::now();
+        let view = self.goal_view(goal)?;
+        let ground_s = start.elapsed().as_secs_f64();
+        let mut report = crate::search::solve(&view, config, budget)?;
+        report.stats.ground_s = ground_s;
+        report.stats.total_s = start.elapsed().as_secs_f64();
+        Ok(report)
+    }
+
+    /// The task from the current state to `goal`, as a view over the grounding (what
+    /// [`solve`](Self::solve) searches; any solver of ground tasks can search it).
+    pub fn goal_view(&self, goal: &Condition) -> Result<crate::task::Task, Error> {
         let task = self.grounded()?;
         let atoms: Vec<Atom> = self
             .facts
@@ -162,12 +173,7 @@ impl Episode {
             .filter(|f| !STATIC_PREDICATES.contains(&f.predicate.as_str()))
             .map(Fact::to_atom)
             .collect();
-        let view = task.with_initial_atoms(atoms.iter())?.with_goal(goal)?;
-        let ground_s = start.elapsed().as_secs_f64();
-        let mut report = crate::search::solve(&view, config, budget)?;
-        report.stats.ground_s = ground_s;
-        report.stats.total_s = start.elapsed().as_secs_f64();
-        Ok(report)
+        Ok(task.with_initial_atoms(atoms.iter())?.with_goal(goal)?)
     }
 
     /// The world.

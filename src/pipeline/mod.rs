@@ -24,6 +24,7 @@
 //! assert_eq!(PlannerOptions::default().candidates, 3);
 //! ```
 
+mod alfred_world;
 pub mod context;
 pub mod eval;
 mod pddl_world;
@@ -35,6 +36,7 @@ mod toy;
 pub mod trace;
 mod world;
 
+pub use alfred_world::AlfredWorld;
 pub use context::ContextSource;
 pub use pddl_world::{PddlGoal, PddlState, PddlWorld};
 pub use planner::{PlanBudget, PlanRequest, Planner, PlannerOptions};

@@ -1,5 +1,6 @@
 //! The [`Planner`]: proposals chained into one validated plan, with fallback.
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use log::{debug, info, warn};
@@ -10,8 +11,9 @@ use super::Error;
 use crate::pddl::ast::PlanStep;
 use crate::pddl::Problem;
 use crate::search::{Budget, CancelToken, Limit, Outcome};
-use crate::solver::SymbolicSolver;
+use crate::solver::{Error as SolverError, SymbolicSolver};
 use crate::subgoal::{ProposalRequest, Subgoal, SubgoalProposer};
+use crate::task::Task;
 
 /// How the planner behaves. The defaults suit ALFRED.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -117,6 +119,8 @@ pub struct Planner<P: ?Sized, S: ?Sized> {
     proposer: Box<P>,
     solver: Box<S>,
     options: PlannerOptions,
+    /// Set once the solver refused a ground view: later solves read problems.
+    views_unsupported: AtomicBool,
 }
 
 impl<P: SubgoalProposer, S: SymbolicSolver> Planner<P, S> {
@@ -168,6 +172,7 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
             proposer,
             solver,
             options: PlannerOptions::default(),
+            views_unsupported: AtomicBool::new(false),
         }
     }
 
@@ -324,9 +329,11 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                         break;
                     }
                 };
+                let view = self.view(world, state, Some(&goal), &mut timings);
                 match self.solve(
                     world,
                     &problem,
+                    view,
                     Some(subgoal),
                     i,
                     &request.budget,
@@ -430,9 +437,11 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                 let t = Instant::now();
                 let problem = world.task_problem(state);
                 timings.compile_s += t.elapsed().as_secs_f64();
+                let view = self.view(world, state, None, &mut timings);
                 let SolveEnd::Solved(last) = self.solve(
                     world,
                     &problem,
+                    view,
                     None,
                     kept,
                     &request.budget,
@@ -482,12 +491,31 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
         ))
     }
 
-    /// One solve under the request's budget; validates the plan against `problem`.
+    /// The world's ground view of a solve, unless the solver has shown it cannot use one.
+    fn view<W: World>(
+        &self,
+        world: &W,
+        state: &W::State,
+        goal: Option<&W::Goal>,
+        timings: &mut Timings,
+    ) -> Option<Task> {
+        if self.views_unsupported.load(Ordering::Relaxed) {
+            return None;
+        }
+        let t = Instant::now();
+        let view = world.ground_view(state, goal);
+        timings.compile_s += t.elapsed().as_secs_f64();
+        view
+    }
+
+    /// One solve under the request's budget (on the ground `view` when given and the
+    /// solver takes ground tasks, else on `problem`); validates the plan against `problem`.
     #[allow(clippy::too_many_arguments)]
     fn solve<W: World>(
         &self,
         world: &W,
         problem: &Problem,
+        view: Option<Task>,
         subgoal: Option<&Subgoal>,
         at: usize,
         budget: &PlanBudget,
@@ -505,13 +533,25 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
         solve_budget.expansions = budget.expansions_per_solve;
         solve_budget.cancel = budget.cancel.clone();
         let t = Instant::now();
-        let solved = self
-            .solver
-            .solve(world.domain(), problem, &solve_budget)
-            .map_err(|source| Error::Solver {
-                name: self.solver.name().to_string(),
-                source,
-            })?;
+        let on_view = match view {
+            Some(task) => match self.solver.solve_task(&task, &solve_budget) {
+                Err(SolverError::Unsupported(m)) => {
+                    debug!("{}: {m}; solving problems instead", self.solver.name());
+                    self.views_unsupported.store(true, Ordering::Relaxed);
+                    None
+                }
+                other => Some(other),
+            },
+            None => None,
+        };
+        let solved = match on_view {
+            Some(r) => r,
+            None => self.solver.solve(world.domain(), problem, &solve_budget),
+        }
+        .map_err(|source| Error::Solver {
+            name: self.solver.name().to_string(),
+            source,
+        })?;
         timings.solve_s += t.elapsed().as_secs_f64();
         let mut sub_plan = SubPlan {
             subgoal: subgoal.cloned(),

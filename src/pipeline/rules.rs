@@ -190,20 +190,17 @@ impl RuleProposer {
 
     /// The subgoals the rules write for `goal` among `types` (lower-case; empty = all ALFRED types).
     pub fn subgoals(&self, goal: &str, types: &[String]) -> Vec<Subgoal> {
-        let known = |t: &str| {
-            if types.is_empty() {
-                ALFRED_TYPES.contains(&t)
-            } else {
-                types.iter().any(|s| s == t)
-            }
-        };
+        // Every ALFRED type is recognised, so that a type the scene lacks reaches the
+        // world, which says so ("no sofa in this scene"); a synonym prefers the scene's.
+        let in_scene = |t: &str| types.is_empty() || types.iter().any(|s| s == t);
+        let known = |t: &str| ALFRED_TYPES.contains(&t) || types.iter().any(|s| s == t);
         let words: Vec<String> = goal
             .split(|c: char| !c.is_alphanumeric())
             .filter(|w| !w.is_empty())
             .map(str::to_lowercase)
             .collect();
         let has = |set: &[&str]| words.iter().any(|w| set.contains(&w.as_str()));
-        let mentioned = mentioned_types(&words, &known);
+        let mentioned = mentioned_types(&words, &known, &in_scene);
         let appliance = |t: &str| matches!(t, "sinkbasin" | "sink" | "microwave" | "fridge");
         let lamp = |t: &str| matches!(t, "desklamp" | "floorlamp");
         let knife = |t: &str| matches!(t, "knife" | "butterknife");
@@ -228,7 +225,7 @@ impl RuleProposer {
                 .iter()
                 .find(|t| lamp(t))
                 .map(String::as_str)
-                .or_else(|| ["desklamp", "floorlamp"].into_iter().find(|t| known(t)))
+                .or_else(|| ["desklamp", "floorlamp"].into_iter().find(|t| in_scene(t)))
                 .unwrap_or("desklamp");
             go(&mut out, object);
             act(&mut out, SubgoalAction::PickupObject, &[object]);
@@ -252,7 +249,7 @@ impl RuleProposer {
                 .iter()
                 .find(|t| knife(t))
                 .map(String::as_str)
-                .or_else(|| ["knife", "butterknife"].into_iter().find(|t| known(t)))
+                .or_else(|| ["knife", "butterknife"].into_iter().find(|t| in_scene(t)))
                 .unwrap_or("knife");
             go(&mut out, k);
             act(&mut out, SubgoalAction::PickupObject, &[k]);
@@ -306,7 +303,11 @@ impl RuleProposer {
 }
 
 /// The types a sentence names, in order of mention, without repeats.
-fn mentioned_types(words: &[String], known: &dyn Fn(&str) -> bool) -> Vec<String> {
+fn mentioned_types(
+    words: &[String],
+    known: &dyn Fn(&str) -> bool,
+    in_scene: &dyn Fn(&str) -> bool,
+) -> Vec<String> {
     let mut found: Vec<String> = Vec::new();
     let mut i = 0;
     while i < words.len() {
@@ -327,7 +328,11 @@ fn mentioned_types(words: &[String], known: &dyn Fn(&str) -> bool) -> Vec<String
                 let syn = SYNONYMS
                     .iter()
                     .find(|(w, _)| candidates.iter().any(|c| c == w))
-                    .and_then(|(_, ts)| ts.iter().find(|t| known(t)));
+                    .and_then(|(_, ts)| {
+                        ts.iter()
+                            .find(|t| in_scene(t) && known(t))
+                            .or_else(|| ts.iter().find(|t| known(t)))
+                    });
                 if let Some(t) = syn {
                     matched = Some((t.to_string(), 1));
                 }
@@ -446,6 +451,7 @@ mod tests {
             ..Default::default()
         };
         assert!(RuleProposer::new().propose(&request).unwrap().is_empty());
-        assert_eq!(text("sit on the sofa", &["apple"]), "");
+        // A type the scene lacks is still named, so the world can say it is absent.
+        assert!(text("sit on the sofa", &["apple"]).starts_with("0.GotoLocation(sofa)"));
     }
 }

@@ -11,6 +11,7 @@ use std::str::FromStr;
 use crate::pddl::ast::PlanStep;
 use crate::pddl::{Domain, Problem};
 use crate::subgoal::Subgoal;
+use crate::task::Task;
 
 /// Which scene text the proposer reads beside the goal (the paper's contexts).
 #[derive(
@@ -138,6 +139,15 @@ pub trait World {
 
     /// The problem from `state` to the task goal (`(and)` when the goal is unknown).
     fn task_problem(&self, state: &Self::State) -> Problem;
+
+    /// The ground task of the problem `compile` (or, with `goal` `None`, `task_problem`)
+    /// gives from `state`, when the world can build it without grounding again (a goal
+    /// view over one grounding). Solvers of ground tasks then search it; `None` (the
+    /// default) lets every solver read the problem.
+    fn ground_view(&self, state: &Self::State, goal: Option<&Self::Goal>) -> Option<Task> {
+        let _ = (state, goal);
+        None
+    }
 
     /// The chain state after `plan` runs from `state`; `goal` is the compiled subgoal
     /// the plan reaches (`None` for a fallback plan), so the world can bind the instances

@@ -6,9 +6,11 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+use roblm::alfred::{Library, Trajectory};
 use roblm::pipeline::rules::RuleProposer;
 use roblm::pipeline::{
-    ContextMode, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner, PlannerOptions, World,
+    AlfredWorld, ContextMode, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner,
+    PlannerOptions, World,
 };
 use roblm::scene::from_pddl::{decode_location, scene_from_problem};
 use roblm::scene::{Knowledge, Scene};
@@ -161,13 +163,54 @@ fn run_inner(args: &PlanArgs) -> Result<u8, Failure> {
     }
     let mode = context_mode(args.context.as_deref(), &args.model)?;
     if args.traj.is_some() {
-        return Err((
-            exit::UNSUPPORTED,
-            "planning on ALFRED trajectories needs the ALFRED world, not in this build; use --domain/--problem".into(),
-        ));
+        return run_traj(args, mode);
     }
-    let _ = &args.layouts;
     run_problem(args, mode)
+}
+
+/// `--traj T --layouts L`: the rebuilt ALFRED world; `--task-goal` adds its task goal.
+fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
+    let bad = |m: String| (exit::BAD_INPUT, m);
+    let (Some(traj), Some(layouts)) = (&args.traj, &args.layouts) else {
+        return Err(bad("--traj needs --layouts DIR".into()));
+    };
+    let trajectory = Trajectory::load(traj).map_err(|e| bad(e.to_string()))?;
+    let goal = match &args.goal {
+        Some(g) => g.clone(),
+        None => trajectory
+            .turk_annotations
+            .anns
+            .first()
+            .map(|a| a.task_desc.trim().to_string())
+            .filter(|g| !g.is_empty())
+            .ok_or_else(|| bad(format!("{}: no annotation; give --goal", traj.display())))?,
+    };
+    let mut library = Library::new(layouts);
+    let world = library
+        .world_of(traj, &trajectory)
+        .map_err(|e| bad(e.to_string()))?;
+    let world = AlfredWorld::new(world)
+        .map_err(|e| bad(e.to_string()))?
+        .with_task_goal(args.task_goal);
+    let report = plan_in(&world, args, goal, mode)?;
+    let extra = json!({
+        "floor_plan": world.episode().world().floor_plan,
+        "task_type": trajectory.task_type.as_str(),
+        "locations": world.locations_json(&report.steps),
+    });
+    finish(
+        args,
+        &report,
+        mode,
+        || {
+            world
+                .robot_json(&report.steps)
+                .as_array()
+                .cloned()
+                .unwrap_or_default()
+        },
+        extra,
+    )
 }
 
 /// `--domain D --problem P [--scene S.json]`: the problem's goal is the task goal.
@@ -212,7 +255,17 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
             })
             .collect()
     };
-    finish(args, &report, mode, actions)
+    let mut locations = serde_json::Map::new();
+    for a in report.steps.iter().flat_map(|s| &s.args) {
+        if let Some(g) = decode_location(a.as_str()) {
+            locations.insert(
+                a.original().to_string(),
+                json!({"x": g.x as f64 * 0.25, "z": g.z as f64 * 0.25, "rotation": g.yaw(), "horizon": g.horizon}),
+            );
+        }
+    }
+    let extra = json!({ "locations": locations });
+    finish(args, &report, mode, actions, extra)
 }
 
 fn plan_in<W: World>(
@@ -242,21 +295,24 @@ fn finish(
     report: &PlanReport,
     mode: ContextMode,
     actions: impl Fn() -> Vec<serde_json::Value>,
+    extra: serde_json::Value,
 ) -> Result<u8, Failure> {
     if args.json {
-        println!("{}", robot_json(report, actions()));
+        let mut out = robot_json(report, actions());
+        if let (Some(o), serde_json::Value::Object(e)) = (out.as_object_mut(), extra) {
+            o.extend(e);
+        }
+        println!("{out}");
     } else {
         print!("{}", text(report, mode));
     }
     if report.achieved() {
         Ok(exit::SUCCESS)
     } else {
-        if !args.json {
-            eprintln!(
-                "not achieved: {}",
-                report.failure_reason().unwrap_or_default()
-            );
-        }
+        eprintln!(
+            "not achieved: {}",
+            report.failure_reason().unwrap_or_default()
+        );
         Ok(exit::NEGATIVE)
     }
 }

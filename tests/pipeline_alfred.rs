@@ -1,0 +1,219 @@
+//! The planner on rebuilt ALFRED trajectories: the shipped demo kitchen (always) and a few
+//! `valid_seen` trajectories (with `../shared`). Every plan is re-checked by the validator
+//! against the trajectory's task problem; `roblm plan --traj` reports as documented.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use roblm::alfred::{Library, Trajectory};
+use roblm::pddl::ast::PlanStep;
+use roblm::pddl::Plan;
+use roblm::pipeline::rules::RuleProposer;
+use roblm::pipeline::{AlfredWorld, ContextMode, PlanRequest, Planner, World};
+use roblm::search::SearchConfig;
+use roblm::solver::native::NativeSolver;
+use roblm::subgoal::{Proposal, ProposalRequest, ProposerError, Subgoal};
+use roblm::SubgoalProposer;
+
+const DEMO: &str = "domains/household/scenes/demo/pick_clean_then_place_in_recep-Apple-None-DiningTable-90/trial_demo_kitchen/traj_data.json";
+const DEMO_LAYOUTS: &str = "domains/household/scenes/layouts";
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn world(traj: &Path, layouts: &Path, task_goal: bool) -> AlfredWorld {
+    let w = Library::new(layouts).world(traj).unwrap();
+    AlfredWorld::new(w).unwrap().with_task_goal(task_goal)
+}
+
+/// The expert plan as the only candidate.
+struct Expert(Vec<Subgoal>);
+
+impl SubgoalProposer for Expert {
+    fn name(&self) -> &str {
+        "expert"
+    }
+    fn propose(&self, _: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError> {
+        Ok(vec![Proposal {
+            subgoals: self.0.clone(),
+            score: 0.0,
+            text: String::new(),
+        }])
+    }
+}
+
+fn assert_valid(world: &AlfredWorld, steps: &[PlanStep]) {
+    let problem = world.task_problem(&world.initial_state());
+    let plan = Plan {
+        steps: steps.to_vec(),
+    };
+    let verdict = roblm::validate::validate(world.domain(), &problem, &plan).unwrap();
+    assert!(verdict.is_valid(), "{verdict}");
+}
+
+fn native() -> NativeSolver {
+    NativeSolver::new(SearchConfig::default())
+}
+
+#[test]
+fn the_demo_kitchen_request_is_planned_and_validated() {
+    let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS), true);
+    let planner = Planner::new(RuleProposer::new(), native());
+    let request = PlanRequest::new("Put a washed apple on the table.").context(ContextMode::Graph);
+    let r = planner.plan(&w, &request).unwrap();
+    assert!(r.achieved_without_fallback(), "{:?}", r.failure_reason());
+    assert_eq!(r.subgoals.len(), 6);
+    assert!(!r.context.is_empty());
+    assert_valid(&w, &r.steps);
+    // The robot's view: ALFRED actions with AI2-THOR ids and poses.
+    let actions = w.robot_json(&r.steps);
+    let actions = actions.as_array().unwrap();
+    assert_eq!(actions.len(), r.steps.len());
+    let pickup = actions
+        .iter()
+        .find(|a| a["action"] == "PickupObject")
+        .unwrap();
+    assert!(pickup["object_id"].as_str().unwrap().starts_with("Apple|"));
+    assert!(pickup["pose"]["x"].is_number() && pickup["pose"]["horizon"].is_number());
+    assert!(w.locations_json(&r.steps).as_object().unwrap().len() >= 2);
+}
+
+#[test]
+fn an_absent_type_is_refused_with_the_reason() {
+    let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS), false);
+    let planner = Planner::new(RuleProposer::new(), native());
+    let r = planner
+        .plan(&w, &PlanRequest::new("put the apple on the sofa"))
+        .unwrap();
+    assert!(!r.achieved());
+    assert!(r.steps.is_empty());
+    let reason = r.failure_reason().unwrap();
+    assert!(reason.ends_with("no sofa in this scene"), "{reason}");
+}
+
+#[test]
+fn a_wrong_proposal_falls_back_to_the_task_goal() {
+    let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS), true);
+    let wrong = roblm::subgoal::parse_plan(
+        "0.GotoLocation(apple) 1.PickupObject(apple) 2.GotoLocation(diningtable) 3.PutObject(apple,diningtable)",
+    )
+    .unwrap();
+    let planner = Planner::new(Expert(wrong), native());
+    let r = planner.plan(&w, &PlanRequest::new("x")).unwrap();
+    // Placed but not washed: the chained plan misses the task goal, the fallback reaches it.
+    assert!(r.achieved());
+    assert!(!r.achieved_without_fallback());
+    assert_valid(&w, &r.steps);
+}
+
+#[test]
+fn plan_cli_on_the_demo_trajectory() {
+    let bin = env!("CARGO_BIN_EXE_roblm");
+    let out = Command::new(bin)
+        .current_dir(root())
+        .args([
+            "plan",
+            "--model",
+            "rules",
+            "--traj",
+            DEMO,
+            "--layouts",
+            DEMO_LAYOUTS,
+        ])
+        .args([
+            "--goal",
+            "Put a washed apple on the table.",
+            "--task-goal",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["achieved"], true);
+    assert!(v["actions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|a| a["action"] == "CleanObject"
+            && a["receptacle_id"]
+                .as_str()
+                .is_some_and(|r| r.contains("Sink"))));
+    assert!(v["locations"]
+        .as_object()
+        .unwrap()
+        .values()
+        .all(|p| p["rotation"].is_number()));
+
+    let out = Command::new(bin)
+        .current_dir(root())
+        .args([
+            "plan",
+            "--model",
+            "rules",
+            "--traj",
+            DEMO,
+            "--layouts",
+            DEMO_LAYOUTS,
+        ])
+        .args(["--goal", "put the apple on the sofa"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no sofa in this scene"));
+
+    let out = Command::new(bin)
+        .current_dir(root())
+        .args([
+            "plan",
+            "--model",
+            "rules",
+            "--traj",
+            "nonexistent.json",
+            "--layouts",
+            DEMO_LAYOUTS,
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn expert_chains_on_valid_seen_reach_the_task_goal() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let split = shared.join("alfred/json_2.1.0/valid_seen");
+    let layouts = shared.join("alfred/layouts");
+    let files = roblm::alfred::dataset::trajectory_files(&split, None).unwrap();
+    let mut lib = Library::new(&layouts);
+    let mut achieved = 0;
+    let picked: Vec<&PathBuf> = files.iter().step_by(files.len() / 4).take(4).collect();
+    for file in &picked {
+        let t = Trajectory::load(file).unwrap();
+        let Ok(expert) = t.expert_subgoals(file) else {
+            continue;
+        };
+        let w = lib.world_of(file, &t).unwrap();
+        let w = AlfredWorld::new(w).unwrap().with_task_goal(true);
+        let planner = Planner::new(Expert(expert), native());
+        let r = planner.plan(&w, &PlanRequest::new("expert")).unwrap();
+        if r.achieved() {
+            assert_valid(&w, &r.steps);
+        }
+        achieved += usize::from(r.achieved_without_fallback());
+    }
+    assert!(
+        achieved + 1 >= picked.len(),
+        "{achieved} of {}",
+        picked.len()
+    );
+}
