@@ -124,8 +124,23 @@ pub fn plot_reports(path: &Path, reports: &[EvalReport]) -> Result<(), Error> {
         .collect();
     groups.sort();
     groups.dedup();
+    // Reports are told apart by context, and by model and target when those differ.
+    let differ = |f: fn(&EvalReport) -> &str| reports.iter().any(|r| f(r) != f(&reports[0]));
+    let (models, targets) = (differ(|r| &r.model), differ(|r| &r.target));
     let mut series = Vec::new();
     for r in reports {
+        let mut label = r.context.clone();
+        if models {
+            let short = r
+                .model
+                .rsplit('/')
+                .find(|s| !s.is_empty())
+                .unwrap_or(&r.model);
+            label = format!("{short} {label}");
+        }
+        if targets {
+            label = format!("{label} ({})", r.target);
+        }
         let metrics: [(&str, Metric); 3] = [
             ("action", |g| g.action_accuracy),
             ("argument", |g| g.argument_accuracy),
@@ -133,7 +148,7 @@ pub fn plot_reports(path: &Path, reports: &[EvalReport]) -> Result<(), Error> {
         ];
         for (name, get) in metrics {
             series.push(Series {
-                name: format!("{} {name}", r.context),
+                name: format!("{label} {name}"),
                 values: groups
                     .iter()
                     .map(|g| r.by_task_type.get(g).map_or(0.0, get))

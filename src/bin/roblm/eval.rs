@@ -1,13 +1,197 @@
-//! `roblm eval`.
+//! `roblm eval`: evaluates the planner on an ALFRED split and prints the paper's metrics
+//! as markdown tables (or, with `--json`, one JSON object); `--plot` draws the accuracies
+//! per task type as grouped SVG bars. Progress goes to stderr. Exit 0 with the report, 2
+//! on bad input, 3 when the model needs the `lm` feature, 4 when a solver fails.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use roblm::pipeline::eval::{evaluate_split, EvalOptions, EvalReport};
+use roblm::pipeline::plot::plot_reports;
+use roblm::pipeline::{Planner, PlannerOptions};
+use roblm::search::SearchConfig;
+use roblm::solver::fast_downward::FastDownward;
+use roblm::solver::native::NativeSolver;
+use roblm::SymbolicSolver;
 
 use crate::exit;
+use crate::plan::{context_mode, load_proposer, make_solver, Failure, SolverChoice};
 
 /// Evaluate the planner on an ALFRED split.
+///
+/// Every annotation of every trajectory (or of `--limit` trajectories spread over the
+/// split) is one sample: its goal sentence is planned for in the rebuilt world, which
+/// requires the trajectory's task goal. The baselines solve each trajectory's whole task
+/// goal once.
 #[derive(Debug, clap::Args)]
-pub struct EvalArgs {}
+pub struct EvalArgs {
+    /// Model folder (config.json, model.safetensors, tokenizer.json), or `rules`.
+    #[arg(long, value_name = "DIR")]
+    pub model: String,
+    /// The split folder (`.../json_2.1.0/valid_seen`).
+    #[arg(long, value_name = "SPLIT_DIR")]
+    pub split: PathBuf,
+    /// Floor-plan layouts.
+    #[arg(long, value_name = "DIR")]
+    pub layouts: PathBuf,
+    /// The context the model reads: none, scene, graph or full (default: the model's own).
+    #[arg(long, value_name = "MODE")]
+    pub context: Option<String>,
+    /// The context's target from `pddl_params` instead of the goal sentence.
+    #[arg(long)]
+    pub oracle_target: bool,
+    /// The solver for the subgoals.
+    #[arg(long, value_enum, default_value = "native")]
+    pub solver: SolverChoice,
+    /// Whole-task baselines, comma-separated: native, fast-downward, or none (default:
+    /// native, and fast-downward when it is installed).
+    #[arg(long, value_name = "LIST")]
+    pub baselines: Option<String>,
+    /// At most N trajectories, spread evenly over the split (all their annotations).
+    #[arg(long, value_name = "N")]
+    pub limit: Option<usize>,
+    /// Candidate subgoal sequences to try per sample.
+    #[arg(long, default_value_t = 3, value_name = "N")]
+    pub candidates: usize,
+    /// Time limit for each sample's planning request, in seconds.
+    #[arg(long, default_value_t = 60.0, value_name = "SECS")]
+    pub time_limit: f64,
+    /// Time limit for each solve (subgoal, fallback, baseline), in seconds.
+    #[arg(long, default_value_t = 30.0, value_name = "SECS")]
+    pub solve_time_limit: f64,
+    /// Print the report as one JSON object instead of markdown.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write the JSON report to this file.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+    /// Draw accuracies per task type as grouped bars into this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Earlier JSON reports (`--out`) to draw beside this one (repeatable).
+    #[arg(long, value_name = "FILE.json", requires = "plot")]
+    pub plot_with: Vec<PathBuf>,
+    /// No progress lines on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
 
 /// Runs `eval`.
-pub fn run(_args: EvalArgs) -> u8 {
-    eprintln!("error: eval is not available in this build");
-    exit::UNSUPPORTED
+pub fn run(args: EvalArgs) -> u8 {
+    match run_inner(&args) {
+        Ok(code) => code,
+        Err((code, message)) => {
+            eprintln!("error: {message}");
+            code
+        }
+    }
+}
+
+fn seconds(name: &str, s: f64) -> Result<Duration, Failure> {
+    Duration::try_from_secs_f64(s).map_err(|e| (exit::BAD_INPUT, format!("{name}: {e}")))
+}
+
+fn baselines(arg: Option<&str>) -> Result<Vec<Box<dyn SymbolicSolver>>, Failure> {
+    let Some(list) = arg else {
+        let mut out: Vec<Box<dyn SymbolicSolver>> =
+            vec![Box::new(NativeSolver::new(SearchConfig::default()))];
+        match FastDownward::discover() {
+            Ok(fd) => out.push(Box::new(fd)),
+            Err(e) => eprintln!("note: no fast-downward baseline ({e})"),
+        }
+        return Ok(out);
+    };
+    let mut out = Vec::new();
+    for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        match name {
+            "none" => {}
+            "native" => out.push(make_solver(SolverChoice::Native)?),
+            "fast-downward" => out.push(make_solver(SolverChoice::FastDownward)?),
+            other => {
+                return Err((
+                    exit::BAD_INPUT,
+                    format!("--baselines: unknown solver `{other}` (native, fast-downward, none)"),
+                ))
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn read_report(path: &PathBuf) -> Result<EvalReport, Failure> {
+    let bad = |m: String| (exit::BAD_INPUT, format!("{}: {m}", path.display()));
+    let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
+    serde_json::from_str(&text).map_err(|e| bad(e.to_string()))
+}
+
+fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
+    let bad = |m: String| (exit::BAD_INPUT, m);
+    if !args.split.is_dir() {
+        return Err(bad(format!(
+            "--split {}: no such folder",
+            args.split.display()
+        )));
+    }
+    if !args.layouts.is_dir() {
+        return Err(bad(format!(
+            "--layouts {}: no such folder",
+            args.layouts.display()
+        )));
+    }
+    let earlier = args
+        .plot_with
+        .iter()
+        .map(read_report)
+        .collect::<Result<Vec<_>, _>>()?;
+    let mode = context_mode(args.context.as_deref(), &args.model)?;
+    let proposer = load_proposer(&args.model)?;
+    let solver = make_solver(args.solver)?;
+    let baselines = baselines(args.baselines.as_deref())?;
+    let planner = Planner::from_boxes(proposer, solver).with_options(PlannerOptions {
+        candidates: args.candidates.max(1),
+        ..Default::default()
+    });
+    let options = EvalOptions {
+        context: mode,
+        oracle_target: args.oracle_target,
+        limit: args.limit,
+        sample_time: Some(seconds("--time-limit", args.time_limit)?),
+        solve_time: Some(seconds("--solve-time-limit", args.solve_time_limit)?),
+        cancel: None,
+    };
+    let refs: Vec<&dyn SymbolicSolver> = baselines.iter().map(|b| b.as_ref()).collect();
+    let quiet = args.quiet;
+    let mut progress = |p: &roblm::pipeline::eval::Progress| {
+        if !quiet {
+            eprintln!("{p}");
+        }
+    };
+    let mut report = evaluate_split(
+        &args.split,
+        &args.layouts,
+        &planner,
+        &refs,
+        &options,
+        &mut progress,
+    )
+    .map_err(|e| match e {
+        roblm::pipeline::Error::Eval(m) => (exit::BAD_INPUT, m),
+        other => (exit::EXTERNAL, other.to_string()),
+    })?;
+    report.model = args.model.clone();
+    if let Some(path) = &args.out {
+        let text = serde_json::to_string_pretty(&report.to_json()).unwrap_or_default();
+        std::fs::write(path, text + "\n").map_err(|e| bad(format!("{}: {e}", path.display())))?;
+    }
+    if let Some(path) = &args.plot {
+        let mut all = earlier;
+        all.push(report.clone());
+        plot_reports(path, &all).map_err(|e| bad(e.to_string()))?;
+    }
+    if args.json {
+        println!("{}", report.to_json());
+    } else {
+        print!("{}", report.to_markdown());
+    }
+    Ok(exit::SUCCESS)
 }

@@ -1,0 +1,291 @@
+//! Running an evaluation over an ALFRED split: every annotation of every (chosen)
+//! trajectory is planned for with its goal sentence in the rebuilt world, the trajectory's
+//! task goal required; the whole task goal is solved once per trajectory by each baseline
+//! solver; the outcomes become an [`EvalReport`].
+//!
+//! Each trajectory's world is grounded once and its subgoals are searched as goal views
+//! over that grounding when the planner's solver takes ground tasks (the native one), so
+//! the pipeline's time includes one grounding per trajectory; the baselines solve the
+//! whole task problem from text, grounding included, as a solver called on the task would.
+//!
+//! ```no_run
+//! use std::path::Path;
+//! use roblm::pipeline::eval::{evaluate_split, EvalOptions};
+//! use roblm::pipeline::rules::RuleProposer;
+//! use roblm::pipeline::Planner;
+//! use roblm::search::SearchConfig;
+//! use roblm::solver::NativeSolver;
+//! let planner = Planner::new(RuleProposer::new(), NativeSolver::new(SearchConfig::default()));
+//! let baseline = NativeSolver::new(SearchConfig::default());
+//! let options = EvalOptions { limit: Some(10), ..Default::default() };
+//! let report = evaluate_split(
+//!     Path::new("../shared/alfred/json_2.1.0/valid_seen"),
+//!     Path::new("../shared/alfred/layouts"),
+//!     &planner,
+//!     &[&baseline],
+//!     &options,
+//!     &mut |p| eprintln!("{p}"),
+//! )
+//! .unwrap();
+//! println!("{}", report.to_markdown());
+//! ```
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use super::report::{BaselineRun, EvalReport, SampleOutcome};
+use crate::alfred::dataset::trajectory_files;
+use crate::alfred::{Library, Trajectory};
+use crate::pddl::Plan;
+use crate::pipeline::{
+    AlfredWorld, ContextMode, Error, PlanBudget, PlanRequest, Planner, World as _,
+};
+use crate::search::{Budget, CancelToken, Outcome};
+use crate::solver::SymbolicSolver;
+use crate::subgoal::SubgoalProposer;
+
+/// What to evaluate and under which limits.
+#[derive(Debug, Clone, Default)]
+pub struct EvalOptions {
+    /// The context the proposer reads.
+    pub context: ContextMode,
+    /// The context's target from `pddl_params` (the paper's setting) instead of the goal
+    /// sentence.
+    pub oracle_target: bool,
+    /// At most this many trajectories, spread evenly over the split (every annotation
+    /// of each); all when `None`.
+    pub limit: Option<usize>,
+    /// Time limit for each sample's whole planning request.
+    pub sample_time: Option<Duration>,
+    /// Time limit for each solve (a subgoal, the fallback, a baseline).
+    pub solve_time: Option<Duration>,
+    /// Stops the run between samples (and every search) when cancelled.
+    pub cancel: Option<CancelToken>,
+}
+
+/// One step of progress, for a caller's display.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Progress {
+    /// Trajectories done.
+    pub done: usize,
+    /// Trajectories to do.
+    pub total: usize,
+    /// Samples evaluated so far.
+    pub samples: usize,
+    /// Of those, achieved.
+    pub achieved: usize,
+    /// Samples skipped so far.
+    pub skipped: usize,
+    /// Seconds since the start.
+    pub elapsed_s: f64,
+    /// The trajectory just done.
+    pub file: PathBuf,
+}
+
+impl fmt::Display for Progress {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "[{}/{}] {} samples, {} achieved, {} skipped, {:.0} s",
+            self.done, self.total, self.samples, self.achieved, self.skipped, self.elapsed_s
+        )
+    }
+}
+
+/// The trajectories an evaluation visits: every one, or `limit` spread evenly (so every
+/// task type is represented; the split is sorted by task folder).
+pub fn choose_files(files: Vec<PathBuf>, limit: Option<usize>) -> Vec<PathBuf> {
+    match limit {
+        Some(n) if n < files.len() => {
+            let total = files.len();
+            (0..n)
+                .filter_map(|i| files.get(i * total / n).cloned())
+                .collect()
+        }
+        _ => files,
+    }
+}
+
+/// Evaluates `planner` on the split folder `split` (`<split>/<task>/<trial>/traj_data.json`)
+/// with the floor-plan layouts in `layouts`; `baselines` solve each trajectory's whole
+/// task goal. `progress` is called after each trajectory.
+///
+/// `Err` for an unreadable split or a broken proposer or solver; trajectories that cannot
+/// be used (unusable expert plan, rebuild failure) are counted as skipped.
+pub fn evaluate_split<P, S>(
+    split: &Path,
+    layouts: &Path,
+    planner: &Planner<P, S>,
+    baselines: &[&dyn SymbolicSolver],
+    options: &EvalOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<EvalReport, Error>
+where
+    P: SubgoalProposer + ?Sized,
+    S: SymbolicSolver + ?Sized,
+{
+    let start = Instant::now();
+    let files = trajectory_files(split, None).map_err(|e| Error::Eval(e.to_string()))?;
+    let files = choose_files(files, options.limit);
+    let mut library = Library::new(layouts);
+    let mut outcomes = Vec::new();
+    let mut skipped = 0;
+    let mut achieved = 0;
+    for (k, file) in files.iter().enumerate() {
+        if options.cancel.as_ref().is_some_and(|c| c.is_cancelled()) {
+            break;
+        }
+        match evaluate_trajectory(file, &mut library, planner, baselines, options)? {
+            Ok(mut samples) => {
+                achieved += samples.iter().filter(|s| s.achieved).count();
+                outcomes.append(&mut samples);
+            }
+            Err((n, why)) => {
+                log::warn!("{}: skipped: {why}", file.display());
+                skipped += n;
+            }
+        }
+        progress(&Progress {
+            done: k + 1,
+            total: files.len(),
+            samples: outcomes.len(),
+            achieved,
+            skipped,
+            elapsed_s: start.elapsed().as_secs_f64(),
+            file: file.clone(),
+        });
+    }
+    let mut report = EvalReport::from_outcomes(&outcomes, skipped);
+    report.model = planner.proposer().name().to_string();
+    report.context = options.context.to_string();
+    report.solver = planner.solver().name().to_string();
+    report.target = if options.oracle_target {
+        "oracle".into()
+    } else {
+        "extracted".into()
+    };
+    report.split = split.display().to_string();
+    Ok(report)
+}
+
+/// A skipped trajectory: how many samples, and why.
+type Skip = (usize, String);
+
+fn evaluate_trajectory<P, S>(
+    file: &Path,
+    library: &mut Library,
+    planner: &Planner<P, S>,
+    baselines: &[&dyn SymbolicSolver],
+    options: &EvalOptions,
+) -> Result<Result<Vec<SampleOutcome>, Skip>, Error>
+where
+    P: SubgoalProposer + ?Sized,
+    S: SymbolicSolver + ?Sized,
+{
+    let trajectory = match Trajectory::load(file) {
+        Ok(t) => t,
+        Err(e) => return Ok(Err((1, e.to_string()))),
+    };
+    let n = trajectory.turk_annotations.anns.len().max(1);
+    let samples = match trajectory.samples(file) {
+        Ok(s) => s,
+        Err(issue) => return Ok(Err((n, issue.to_string()))),
+    };
+    let world = match library.world_of(file, &trajectory) {
+        Ok(w) => w,
+        Err(e) => return Ok(Err((n, e.to_string()))),
+    };
+    let target = options
+        .oracle_target
+        .then(|| trajectory.pddl_params.object_target.clone())
+        .filter(|t| !t.is_empty());
+    let world = match AlfredWorld::new(world) {
+        Ok(w) => w.with_task_goal(true).with_target(target),
+        Err(e) => return Ok(Err((n, e.to_string()))),
+    };
+
+    let runs = run_baselines(&world, baselines, options);
+    let mut out = Vec::with_capacity(samples.len());
+    for sample in samples {
+        if options.cancel.as_ref().is_some_and(|c| c.is_cancelled()) {
+            break;
+        }
+        let mut budget = PlanBudget::unlimited();
+        budget.total = options.sample_time;
+        budget.per_solve = options.solve_time;
+        budget.cancel = options.cancel.clone();
+        let request = PlanRequest::new(sample.goal.clone())
+            .context(options.context)
+            .budget(budget);
+        let report = planner.plan(&world, &request)?;
+        if report.achieved() {
+            // Every plan counted as a success is re-checked from the initial state.
+            let problem = world.task_problem(&world.initial_state());
+            if let Err(refusal) = world.check_plan(&problem, &report.steps) {
+                return Err(Error::Eval(format!(
+                    "{}: the planner returned an invalid plan: {refusal}",
+                    file.display()
+                )));
+            }
+        }
+        let mut outcome =
+            SampleOutcome::from_plan(sample.task_type.as_str(), sample.subgoals, &report);
+        outcome.baselines = runs.clone();
+        out.push(outcome);
+    }
+    Ok(Ok(out))
+}
+
+/// Each baseline on the whole task goal from the initial state, validated.
+fn run_baselines(
+    world: &AlfredWorld,
+    baselines: &[&dyn SymbolicSolver],
+    options: &EvalOptions,
+) -> Vec<BaselineRun> {
+    let problem = world.task_goal_problem();
+    let mut runs = Vec::with_capacity(baselines.len());
+    for solver in baselines {
+        let mut budget = Budget::unlimited();
+        budget.time = options.solve_time;
+        budget.cancel = options.cancel.clone();
+        let t = Instant::now();
+        let solved = solver.solve(world.domain(), &problem, &budget);
+        let seconds = t.elapsed().as_secs_f64();
+        let ok = match solved.map(|r| r.outcome) {
+            Err(e) => {
+                // A failure of the solver on one task counts against it; it does not
+                // stop the evaluation.
+                log::warn!("baseline {} failed: {e}", solver.name());
+                false
+            }
+            Ok(Outcome::Solved(plan)) => {
+                let plan = Plan { steps: plan.steps };
+                crate::validate::validate(world.domain(), &problem, &plan)
+                    .map(|r| r.is_valid())
+                    .unwrap_or(false)
+            }
+            _ => false,
+        };
+        runs.push(BaselineRun {
+            solver: solver.name().to_string(),
+            solved: ok,
+            seconds,
+        });
+    }
+    runs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_limit_spreads_over_the_split() {
+        let files: Vec<PathBuf> = (0..10).map(|i| PathBuf::from(format!("{i}"))).collect();
+        let picked = choose_files(files.clone(), Some(3));
+        assert_eq!(picked, ["0", "3", "6"].map(PathBuf::from));
+        assert_eq!(choose_files(files.clone(), None).len(), 10);
+        assert_eq!(choose_files(files, Some(20)).len(), 10);
+    }
+}

@@ -1,0 +1,201 @@
+//! `roblm eval` and `pipeline::eval::evaluate_split`: on the shipped demo split (always)
+//! and on a few `valid_seen` trajectories (with `../shared`). Every plan counted as a
+//! success has been re-checked by the validator inside the evaluation.
+
+mod common;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use roblm::pipeline::eval::{evaluate_split, EvalOptions};
+use roblm::pipeline::rules::RuleProposer;
+use roblm::pipeline::{ContextMode, Planner};
+use roblm::search::SearchConfig;
+use roblm::solver::native::NativeSolver;
+use roblm::SymbolicSolver;
+
+const KEYS: [&str; 10] = [
+    "samples",
+    "action_accuracy",
+    "argument_accuracy",
+    "full_plan_accuracy",
+    "task_success",
+    "task_success_no_fallback",
+    "plans_per_s",
+    "by_task_type",
+    "by_subgoal",
+    "baselines",
+];
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn demo_split() -> PathBuf {
+    root().join("domains/household/scenes/demo")
+}
+
+fn demo_layouts() -> PathBuf {
+    root().join("domains/household/scenes/layouts")
+}
+
+#[test]
+fn the_demo_split_is_evaluated_with_every_metric() {
+    let planner = Planner::new(
+        RuleProposer::new(),
+        NativeSolver::new(SearchConfig::default()),
+    );
+    let baseline = NativeSolver::new(SearchConfig::default());
+    let options = EvalOptions {
+        context: ContextMode::Graph,
+        ..Default::default()
+    };
+    let mut calls = 0;
+    let report = evaluate_split(
+        &demo_split(),
+        &demo_layouts(),
+        &planner,
+        &[&baseline as &dyn SymbolicSolver],
+        &options,
+        &mut |_| calls += 1,
+    )
+    .unwrap();
+    assert_eq!(calls, 1);
+    assert!(report.samples >= 1);
+    assert_eq!(report.task_success, 1.0);
+    assert_eq!(report.context, "graph");
+    assert_eq!(report.target, "extracted");
+    let t = &report.by_task_type["pick_clean_then_place_in_recep"];
+    assert_eq!(t.samples, report.samples);
+    assert!(report.by_subgoal.contains_key("CleanObject"));
+    assert_eq!(report.baselines["native"].success, 1.0);
+    assert!(report.baselines["native"].plans_per_s > 0.0);
+    assert!(report.plans_per_s > 0.0);
+    let j = report.to_json();
+    for k in KEYS {
+        assert!(j.get(k).is_some(), "missing {k}");
+    }
+}
+
+#[test]
+fn eval_cli_prints_markdown_json_and_a_plot() {
+    let bin = env!("CARGO_BIN_EXE_roblm");
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("acc.svg");
+    let json = dir.path().join("report.json");
+    let out = Command::new(bin)
+        .args(["eval", "--model", "rules", "--baselines", "native", "-q"])
+        .arg("--split")
+        .arg(demo_split())
+        .arg("--layouts")
+        .arg(demo_layouts())
+        .arg("--plot")
+        .arg(&svg)
+        .arg("--out")
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let md = String::from_utf8_lossy(&out.stdout);
+    assert!(md.contains("| **all** |"), "{md}");
+    assert!(md.contains("native on the whole task"));
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+
+    // --json, and the earlier report drawn beside it.
+    let out = Command::new(bin)
+        .args([
+            "eval",
+            "--model",
+            "rules",
+            "--baselines",
+            "none",
+            "--json",
+            "-q",
+        ])
+        .args(["--context", "none", "--oracle-target"])
+        .arg("--split")
+        .arg(demo_split())
+        .arg("--layouts")
+        .arg(demo_layouts())
+        .arg("--plot")
+        .arg(&svg)
+        .arg("--plot-with")
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in KEYS {
+        assert!(v.get(k).is_some(), "missing {k}");
+    }
+    assert_eq!(v["target"], "oracle");
+    assert!(v["baselines"].as_object().unwrap().is_empty());
+
+    // Bad input.
+    let out = Command::new(bin)
+        .args([
+            "eval",
+            "--model",
+            "rules",
+            "--split",
+            "/nonexistent",
+            "--layouts",
+            ".",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = Command::new(bin)
+        .args([
+            "eval",
+            "--model",
+            "rules",
+            "--baselines",
+            "ff",
+            "--layouts",
+            ".",
+        ])
+        .arg("--split")
+        .arg(demo_split())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn a_few_valid_seen_trajectories() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let planner = Planner::new(
+        RuleProposer::new(),
+        NativeSolver::new(SearchConfig::default()),
+    );
+    let options = EvalOptions {
+        context: ContextMode::None,
+        limit: Some(3),
+        ..Default::default()
+    };
+    let report = evaluate_split(
+        &shared.join("alfred/json_2.1.0/valid_seen"),
+        &shared.join("alfred/layouts"),
+        &planner,
+        &[],
+        &options,
+        &mut |_| {},
+    )
+    .unwrap();
+    assert!(report.samples + report.skipped >= 3);
+    assert!(
+        report.by_task_type.len() >= 2,
+        "{:?}",
+        report.by_task_type.keys()
+    );
+    // With the fallback to the task goal, the rule proposer's requests are achieved.
+    assert!(report.task_success >= 0.6, "{}", report.task_success);
+}
