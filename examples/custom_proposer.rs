@@ -1,0 +1,146 @@
+//! A custom [`SubgoalProposer`] plugged into the same planner: a "recipe book" that maps
+//! verbs of the request to fixed subgoal templates over the types it names. The careful
+//! book's first candidate reaches the task goal; the careless one forgets to wash, so the
+//! chained plan misses the task goal and the planner falls back to solving it directly.
+//! Every plan is re-checked by the validator either way.
+//!
+//! ```sh
+//! cargo run --example custom_proposer ["REQUEST"]
+//! ```
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use roblm::alfred::Library;
+use roblm::pipeline::{AlfredWorld, PlanRequest, Planner, PlannerOptions};
+use roblm::search::SearchConfig;
+use roblm::solver::NativeSolver;
+use roblm::subgoal::{parse_plan, Proposal, ProposalRequest, ProposerError, SubgoalProposer};
+
+const KITCHEN: &str = "domains/household/scenes/demo/pick_clean_then_place_in_recep-Apple-None-DiningTable-90/trial_demo_kitchen/traj_data.json";
+const LAYOUTS: &str = "domains/household/scenes/layouts";
+
+const WASH: &str = "GotoLocation({o}) PickupObject({o}) GotoLocation(sinkbasin) CleanObject({o}) GotoLocation({r}) PutObject({o},{r})";
+const HEAT: &str = "GotoLocation({o}) PickupObject({o}) GotoLocation(microwave) HeatObject({o}) GotoLocation({r}) PutObject({o},{r})";
+const CARRY: &str = "GotoLocation({o}) PickupObject({o}) GotoLocation({r}) PutObject({o},{r})";
+
+/// Subgoal templates chosen by the verbs of the request, over the first and last scene
+/// types it names (`{o}` the object, `{r}` the destination).
+struct RecipeBook {
+    /// Forgets to wash: proposes only carrying for a washing request (a wrong plan).
+    careless: bool,
+}
+
+impl SubgoalProposer for RecipeBook {
+    fn name(&self) -> &str {
+        "recipe-book"
+    }
+
+    fn propose(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError> {
+        let words: Vec<String> = request
+            .goal
+            .split(|c: char| !c.is_alphanumeric())
+            .map(str::to_lowercase)
+            .filter(|w| !w.is_empty())
+            .collect();
+        let has = |set: &[&str]| words.iter().any(|w| set.contains(&w.as_str()));
+        let named: Vec<&String> = words
+            .iter()
+            .filter(|w| request.scene_types.contains(w))
+            .collect();
+        let Some(object) = named.first() else {
+            return Ok(Vec::new());
+        };
+        let destination = match named.last() {
+            Some(d) if d != object => d.as_str(),
+            _ if has(&["table"]) => "diningtable",
+            _ => "countertop",
+        };
+        let templates: Vec<&str> = if has(&["wash", "washed", "clean", "rinse", "rinsed"]) {
+            if self.careless {
+                vec![CARRY]
+            } else {
+                vec![WASH, CARRY]
+            }
+        } else if has(&["heat", "heated", "warm", "hot"]) {
+            vec![HEAT, CARRY]
+        } else {
+            vec![CARRY]
+        };
+        Ok(templates
+            .into_iter()
+            .take(request.max_candidates.max(1))
+            .enumerate()
+            .map(|(k, t)| {
+                // The plan text format: `0.GotoLocation(apple) 1.PickupObject(apple) ...`.
+                let text = t
+                    .replace("{o}", object)
+                    .replace("{r}", destination)
+                    .split_whitespace()
+                    .enumerate()
+                    .map(|(i, step)| format!("{i}.{step}"))
+                    .collect::<Vec<_>>()
+                    .join(" ");
+                Proposal {
+                    // An unparseable text is an empty proposal, which the planner skips.
+                    subgoals: parse_plan(&text).unwrap_or_default(),
+                    score: -(k as f64),
+                    text,
+                }
+            })
+            .collect())
+    }
+}
+
+fn main() -> ExitCode {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let request = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "Put a washed apple on the table.".to_string());
+    let world = match Library::new(&root.join(LAYOUTS))
+        .world(&root.join(KITCHEN))
+        .map_err(|e| e.to_string())
+        .and_then(|w| AlfredWorld::new(w).map_err(|e| e.to_string()))
+    {
+        Ok(w) => w.with_task_goal(true),
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let mut code = ExitCode::SUCCESS;
+    for (title, careless) in [("careful", false), ("careless", true)] {
+        let planner = Planner::new(
+            RecipeBook { careless },
+            NativeSolver::new(SearchConfig::default()),
+        )
+        .with_options(PlannerOptions {
+            candidates: 2,
+            ..Default::default()
+        });
+        let report = match planner.plan(&world, &PlanRequest::new(&request)) {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(4);
+            }
+        };
+        println!("== {title}");
+        for p in &report.proposals {
+            println!("  proposal: {}", p.text);
+        }
+        match report.failure_reason() {
+            None => println!(
+                "  achieved by {}: {} actions, cost {}",
+                report.path.describe(),
+                report.steps.len(),
+                report.cost
+            ),
+            Some(why) => {
+                println!("  not achieved: {why}");
+                code = ExitCode::from(1);
+            }
+        }
+    }
+    code
+}
