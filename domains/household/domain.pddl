@@ -3,7 +3,14 @@
 ;; Same types, predicates and action semantics as ALFRED's extended task domain, so
 ;; problems written for that domain load against this one. Differences, all additive:
 ;; the type names used in preconditions are declared as constants, parameters of
-;; `distance` are typed, and `:typing` is declared.
+;; `distance` are typed, `:typing` is declared, and two preconditions that every
+;; reachable state satisfies are stated (an object in a receptacle is reached from that
+;; receptacle's location: `receptacleAtLocation` in the two actions that read
+;; `inReceptacle` next to `objectAtLocation`). They change no plan; they keep the
+;; grounding from pairing every receptacle with every location.
+;;
+;; The invariant holds in every problem this crate writes (an object placed in a
+;; receptacle gets the receptacle's location) and every action keeps it.
 ;;
 ;; Locations are interaction poses on a 0.25 m grid; `(distance ?from ?to)` is the number
 ;; of grid steps on the shortest path between them, and `totalCost` sums the action costs.
@@ -81,6 +88,7 @@
     :precondition (and (atLocation ?a ?l)
                        (objectAtLocation ?o ?l)
                        (inReceptacle ?o ?r)
+                       (receptacleAtLocation ?r ?l)
                        (not (holdsAny ?a)))
     :effect (and (forall (?re - receptacle) (not (inReceptacle ?o ?re)))
                  (not (objectAtLocation ?o ?l))
@@ -124,7 +132,8 @@
                        (objectType ?o ?ot)
                        (holds ?a ?o)
                        (not (holdsAnyReceptacleObject ?a))
-                       (inReceptacle ?outerO ?outerR))
+                       (inReceptacle ?outerO ?outerR)
+                       (receptacleAtLocation ?outerR ?l))
     :effect (and (inReceptacleObject ?o ?outerO)
                  (inReceptacle ?o ?outerR)
                  (not (holds ?a ?o))

@@ -25,8 +25,11 @@ use crate::search::{Budget, Outcome, SearchConfig};
 pub struct CheckOptions {
     /// The native search to run (on goal views over one grounding per trajectory).
     pub search: SearchConfig,
-    /// Check at most this many trajectories (the first, by path).
+    /// Check at most this many trajectories (the first, by path, after `every`).
     pub limit: Option<usize>,
+    /// Check only every N-th trajectory by path (a sample spread over all task types
+    /// and floor plans, since paths sort by task type).
+    pub every: Option<usize>,
     /// The budget of each solve.
     pub budget: Budget,
     /// How many example files to keep per failure cause.
@@ -269,6 +272,9 @@ pub fn check_split(
 ) -> Result<CheckReport, Error> {
     let start = Instant::now();
     let mut files: Vec<PathBuf> = trajectory_files(split, None)?;
+    if let Some(k) = options.every.filter(|&k| k > 1) {
+        files = files.into_iter().step_by(k).collect();
+    }
     if let Some(n) = options.limit {
         files.truncate(n);
     }

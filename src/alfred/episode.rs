@@ -427,6 +427,13 @@ impl Episode {
             .cloned()
     }
 
+    /// The bound instance of `type_name` among `candidates` when the agent sliced it: a
+    /// pickup after slicing means the slice, wherever the sliced object was put.
+    fn sliced_bound(&self, type_name: &str, candidates: &[String]) -> Option<String> {
+        self.bound_among(type_name, candidates)
+            .filter(|b| self.flag("isSliced", b))
+    }
+
     /// Keeps the instances the agent did not place, unless that leaves none.
     fn prefer_unplaced(&self, mut c: Vec<String>) -> Vec<String> {
         if c.iter().any(|x| !self.placed.contains(x)) {
@@ -453,6 +460,11 @@ impl Episode {
         let held = self.held();
         if let Some(h) = held.iter().find(|h| all.contains(h)) {
             return Ok(h.clone());
+        }
+        if subgoal.action == SubgoalAction::PickupObject {
+            if let Some(b) = self.sliced_bound(t, &all) {
+                return Ok(b);
+            }
         }
         let open: Vec<String> = all.iter().filter(|o| !done(o)).cloned().collect();
         let candidates = if open.is_empty() { all } else { open };
@@ -616,6 +628,9 @@ impl Episode {
                 // toggling mean the bound instance wherever it is.
                 let bound = self.bound_among(&t, &all);
                 match (next.action, bound) {
+                    (SubgoalAction::PickupObject, _) if self.sliced_bound(&t, &all).is_some() => {
+                        self.sliced_bound(&t, &all).into_iter().collect()
+                    }
                     (SubgoalAction::PickupObject, _) | (_, None) => {
                         let all = self.prefer_unplaced(all);
                         match self.bound_among(&t, &all) {

@@ -52,6 +52,9 @@ enum AlfredCommand {
         /// Check only the first N trajectories (by path).
         #[arg(long)]
         limit: Option<usize>,
+        /// Check only every N-th trajectory (by path): a sample over all task types.
+        #[arg(long)]
+        every: Option<usize>,
         /// The native search for each goal (`roblm solve --help` lists the syntax).
         #[arg(long, default_value = "lazy_greedy([ff()], preferred=[ff()])")]
         search: String,
@@ -81,6 +84,7 @@ pub fn run(args: AlfredArgs) -> u8 {
             layouts,
             json,
             limit,
+            every,
             search,
             time_limit,
             examples,
@@ -90,6 +94,7 @@ pub fn run(args: AlfredArgs) -> u8 {
             layouts,
             json,
             limit,
+            every,
             search,
             time_limit,
             examples,
@@ -155,6 +160,7 @@ struct CheckArgs {
     layouts: PathBuf,
     json: bool,
     limit: Option<usize>,
+    every: Option<usize>,
     search: String,
     time_limit: f64,
     examples: usize,
@@ -180,6 +186,7 @@ fn check(a: CheckArgs) -> u8 {
     let options = CheckOptions {
         search,
         limit: a.limit,
+        every: a.every,
         budget: Budget::unlimited().with_time(Duration::from_secs_f64(a.time_limit)),
         examples: a.examples,
         skip_solve: a.skip_solve,

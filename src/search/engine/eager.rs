@@ -75,6 +75,10 @@ pub fn search(
                 let pref_backup = std::mem::take(&mut cx.preferred);
                 let alive = cx.evaluate(&succ, &mut hs, false);
                 cx.preferred = pref_backup;
+                // One expansion can evaluate many successors.
+                if let Some(o) = cx.interrupted() {
+                    return Ok(cx.finish(o));
+                }
                 if !alive {
                     cx.nodes[s].status = Status::DeadEnd;
                     hvals.extend(std::iter::repeat_n(u64::MAX, ne));

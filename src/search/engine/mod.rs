@@ -116,7 +116,6 @@ pub(crate) struct Context<'t> {
     pub stats: Stats,
     pub preferred: Vec<OpId>,
     pref_mark: Vec<bool>,
-    ticks: u32,
     cost_type: CostType,
     /// Memory of the caller's open list, for the budget.
     open_bytes: usize,
@@ -163,7 +162,6 @@ impl<'t> Context<'t> {
             stats: Stats::default(),
             preferred: Vec::new(),
             pref_mark: vec![false; task.operators().len()],
-            ticks: 0,
             cost_type: config.cost_type,
             open_bytes: 0,
             values: Vec::new(),
@@ -234,26 +232,18 @@ impl<'t> Context<'t> {
         self.cost_type.adjust(self.task.operator(op).cost)
     }
 
-    /// Checks the budget (time and cancellation every few calls); `Some` when exhausted.
+    /// Checks the budget; `Some` when exhausted. Called once per expansion: reading the
+    /// clock costs tens of nanoseconds, far less than an expansion, and checking every
+    /// time keeps an expensive heuristic (LM-cut on a large task) from overrunning the
+    /// limit by many evaluations.
     pub(crate) fn check_budget(&mut self) -> Option<Outcome> {
         if let Some(n) = self.budget.expansions {
             if self.stats.expanded >= n {
                 return Some(Outcome::BudgetExhausted(Limit::Expansions));
             }
         }
-        self.ticks += 1;
-        if self.ticks % 64 != 0 {
-            return None;
-        }
-        if let Some(c) = &self.budget.cancel {
-            if c.is_cancelled() {
-                return Some(Outcome::Cancelled);
-            }
-        }
-        if let Some(t) = self.budget.time {
-            if self.start.elapsed() >= t {
-                return Some(Outcome::BudgetExhausted(Limit::Time));
-            }
+        if let Some(o) = self.interrupted() {
+            return Some(o);
         }
         if let Some(m) = self.budget.memory_bytes {
             let used = self.registry.bytes()
@@ -264,6 +254,22 @@ impl<'t> Context<'t> {
             }
         }
         None
+    }
+
+    /// Cancellation or the time limit; cheap enough to call after every evaluation.
+    pub(crate) fn interrupted(&self) -> Option<Outcome> {
+        if self
+            .budget
+            .cancel
+            .as_ref()
+            .is_some_and(|c| c.is_cancelled())
+        {
+            return Some(Outcome::Cancelled);
+        }
+        match self.budget.time {
+            Some(t) if self.start.elapsed() >= t => Some(Outcome::BudgetExhausted(Limit::Time)),
+            _ => None,
+        }
     }
 
     pub(crate) fn set_open_bytes(&mut self, b: usize) {
