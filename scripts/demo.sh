@@ -4,36 +4,59 @@
 #
 #   bash scripts/demo.sh ["REQUEST" [MODEL]]
 #
-# MODEL is `rules` (the rule-based proposer, default: no libtorch needed) or a model
-# folder such as models/gpt2-none (then libtorch is set up and roblm is built with the
-# `lm` feature).
+# The default request is the kitchen's own task, whose goal is then also required.
+# MODEL is a model folder such as models/gpt2-graph (roblm is then built with the `lm`
+# feature; libtorch is set up if it is missing), `rules` (the rule-based proposer, no
+# libtorch), or `auto` (default): a shipped GPT-2 model when libtorch is already in
+# .venv, else `rules`.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
-request="${1:-Put a washed apple on the table.}"
-model="${2:-rules}"
+default_request="Put a washed apple on the table."
+request="${1:-$default_request}"
+model="${2:-auto}"
 scene="domains/household/scenes/demo/pick_clean_then_place_in_recep-Apple-None-DiningTable-90/trial_demo_kitchen/traj_data.json"
 layouts="domains/household/scenes/layouts"
-domain="domains/household/domain.pddl"
 out="target/demo"
 mkdir -p "$out"
 
+if [ "$model" = "auto" ]; then
+    model="rules"
+    if [ -x .venv/bin/python ] && .venv/bin/python -c "import torch" >/dev/null 2>&1; then
+        for m in models/gpt2-graph models/gpt2-none; do
+            if [ -f "$m/model.safetensors" ]; then
+                model="$m"
+                break
+            fi
+        done
+    fi
+fi
+
+# The shipped kitchen's own task is the default request: then its task goal is checked too
+# (and is the fallback's goal when the proposals miss it).
+extra=()
+if [ "$request" = "$default_request" ]; then
+    extra=(--task-goal)
+fi
+
 if [ "$model" = "rules" ]; then
     cargo build --release --bin roblm
+    context=(--context graph)
 else
     bash scripts/setup_libtorch.sh
     # shellcheck source=/dev/null
     . scripts/env.sh
     cargo build --release --features lm --bin roblm
+    context=()
 fi
 roblm=./target/release/roblm
-echo "== the demo kitchen as a PDDL problem"
+echo "== the demo kitchen as a PDDL problem: $out/kitchen.pddl"
 "$roblm" alfred convert "$scene" --layouts "$layouts" --out "$out/kitchen.pddl"
 echo "== roblm plan: \"$request\" with $model"
 set +e
-"$roblm" plan --model "$model" --domain "$domain" --problem "$out/kitchen.pddl" --goal "$request"
+"$roblm" plan --model "$model" --traj "$scene" --layouts "$layouts" --goal "$request" "${context[@]}" "${extra[@]}"
 code=$?
 set -e
 echo "== the same plan as robot actions (--json)"
-"$roblm" plan --model "$model" --domain "$domain" --problem "$out/kitchen.pddl" --goal "$request" --json || true
+"$roblm" plan --model "$model" --traj "$scene" --layouts "$layouts" --goal "$request" "${context[@]}" "${extra[@]}" --json || true
 exit "$code"

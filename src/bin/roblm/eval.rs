@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use roblm::pipeline::eval::{evaluate_split, EvalOptions, EvalReport};
 use roblm::pipeline::plot::plot_reports;
-use roblm::pipeline::{Planner, PlannerOptions};
+use roblm::pipeline::{ContextSource, Planner, PlannerOptions};
 use roblm::search::SearchConfig;
 use roblm::solver::fast_downward::FastDownward;
 use roblm::solver::native::NativeSolver;
@@ -26,14 +26,14 @@ use crate::plan::{context_mode, load_proposer, make_solver, Failure, SolverChoic
 #[derive(Debug, clap::Args)]
 pub struct EvalArgs {
     /// Model folder (config.json, model.safetensors, tokenizer.json), or `rules`.
-    #[arg(long, value_name = "DIR")]
-    pub model: String,
+    #[arg(long, value_name = "DIR", required_unless_present = "plot_only")]
+    pub model: Option<String>,
     /// The split folder (`.../json_2.1.0/valid_seen`).
-    #[arg(long, value_name = "SPLIT_DIR")]
-    pub split: PathBuf,
+    #[arg(long, value_name = "SPLIT_DIR", required_unless_present = "plot_only")]
+    pub split: Option<PathBuf>,
     /// Floor-plan layouts.
-    #[arg(long, value_name = "DIR")]
-    pub layouts: PathBuf,
+    #[arg(long, value_name = "DIR", required_unless_present = "plot_only")]
+    pub layouts: Option<PathBuf>,
     /// The context the model reads: none, scene, graph or full (default: the model's own).
     #[arg(long, value_name = "MODE")]
     pub context: Option<String>,
@@ -71,6 +71,12 @@ pub struct EvalArgs {
     /// Earlier JSON reports (`--out`) to draw beside this one (repeatable).
     #[arg(long, value_name = "FILE.json", requires = "plot")]
     pub plot_with: Vec<PathBuf>,
+    /// Only draw the `--plot-with` reports into `--plot`; evaluate nothing.
+    #[arg(long, requires = "plot")]
+    pub plot_only: bool,
+    /// GPT-2 decoding: beams per sample (1: greedy decoding, one candidate).
+    #[arg(long, default_value_t = 4, value_name = "N")]
+    pub beams: usize,
     /// No progress lines on stderr.
     #[arg(long, short)]
     pub quiet: bool,
@@ -118,6 +124,54 @@ fn baselines(arg: Option<&str>) -> Result<Vec<Box<dyn SymbolicSolver>>, Failure>
     Ok(out)
 }
 
+/// The proposer of `--model`, a GPT-2 decoding with `beams` beams (greedy for 1).
+#[cfg(feature = "lm")]
+fn proposer(model: &str, beams: usize) -> Result<Box<dyn roblm::SubgoalProposer>, Failure> {
+    use roblm::lm::{Decoding, Gpt2Proposer, ProposerOptions};
+    let dir = std::path::Path::new(model);
+    if model == "rules" || !dir.is_dir() {
+        return load_proposer(model);
+    }
+    let mut options = ProposerOptions::default();
+    if beams <= 1 {
+        options.decoding = Decoding::Greedy;
+    } else if let Decoding::Beam { beams: b, .. } = &mut options.decoding {
+        *b = beams;
+    }
+    let p = Gpt2Proposer::load(dir, options)
+        .map_err(|e| (exit::BAD_INPUT, format!("--model {model}: {e}")))?;
+    Ok(Box::new(p))
+}
+
+#[cfg(not(feature = "lm"))]
+fn proposer(model: &str, _beams: usize) -> Result<Box<dyn roblm::SubgoalProposer>, Failure> {
+    load_proposer(model)
+}
+
+/// How a model folder's training contexts were written (`roblm.json`'s
+/// `context_source`: `condensed`, `depth`, `knowledge`), else the default style.
+pub fn context_source(model: &str) -> Result<ContextSource, Failure> {
+    let path = std::path::Path::new(model).join("roblm.json");
+    let mut source = ContextSource::default();
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(source);
+    };
+    let bad = |m: String| (exit::BAD_INPUT, format!("{}: {m}", path.display()));
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    if let Some(c) = v.get("context_source") {
+        if let Some(b) = c.get("condensed").and_then(|x| x.as_bool()) {
+            source.condensed = b;
+        }
+        if let Some(d) = c.get("depth").and_then(|x| x.as_u64()) {
+            source.depth = d as usize;
+        }
+        if let Some(k) = c.get("knowledge").and_then(|x| x.as_bool()) {
+            source.knowledge = k;
+        }
+    }
+    Ok(source)
+}
+
 fn read_report(path: &PathBuf) -> Result<EvalReport, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, format!("{}: {m}", path.display()));
     let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
@@ -126,25 +180,33 @@ fn read_report(path: &PathBuf) -> Result<EvalReport, Failure> {
 
 fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
-    if !args.split.is_dir() {
-        return Err(bad(format!(
-            "--split {}: no such folder",
-            args.split.display()
-        )));
-    }
-    if !args.layouts.is_dir() {
-        return Err(bad(format!(
-            "--layouts {}: no such folder",
-            args.layouts.display()
-        )));
-    }
     let earlier = args
         .plot_with
         .iter()
         .map(read_report)
         .collect::<Result<Vec<_>, _>>()?;
-    let mode = context_mode(args.context.as_deref(), &args.model)?;
-    let proposer = load_proposer(&args.model)?;
+    if args.plot_only {
+        let Some(path) = &args.plot else {
+            return Err(bad("--plot-only needs --plot FILE.svg".into()));
+        };
+        plot_reports(path, &earlier).map_err(|e| bad(e.to_string()))?;
+        return Ok(exit::SUCCESS);
+    }
+    let (Some(model), Some(split), Some(layouts)) = (&args.model, &args.split, &args.layouts)
+    else {
+        return Err(bad("give --model, --split and --layouts".into()));
+    };
+    if !split.is_dir() {
+        return Err(bad(format!("--split {}: no such folder", split.display())));
+    }
+    if !layouts.is_dir() {
+        return Err(bad(format!(
+            "--layouts {}: no such folder",
+            layouts.display()
+        )));
+    }
+    let mode = context_mode(args.context.as_deref(), model)?;
+    let proposer = proposer(model, args.beams)?;
     let solver = make_solver(args.solver)?;
     let baselines = baselines(args.baselines.as_deref())?;
     let planner = Planner::from_boxes(proposer, solver).with_options(PlannerOptions {
@@ -158,6 +220,7 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         sample_time: Some(seconds("--time-limit", args.time_limit)?),
         solve_time: Some(seconds("--solve-time-limit", args.solve_time_limit)?),
         cancel: None,
+        context_source: context_source(model)?,
     };
     let refs: Vec<&dyn SymbolicSolver> = baselines.iter().map(|b| b.as_ref()).collect();
     let quiet = args.quiet;
@@ -166,19 +229,12 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
             eprintln!("{p}");
         }
     };
-    let mut report = evaluate_split(
-        &args.split,
-        &args.layouts,
-        &planner,
-        &refs,
-        &options,
-        &mut progress,
-    )
-    .map_err(|e| match e {
-        roblm::pipeline::Error::Eval(m) => (exit::BAD_INPUT, m),
-        other => (exit::EXTERNAL, other.to_string()),
-    })?;
-    report.model = args.model.clone();
+    let mut report = evaluate_split(split, layouts, &planner, &refs, &options, &mut progress)
+        .map_err(|e| match e {
+            roblm::pipeline::Error::Eval(m) => (exit::BAD_INPUT, m),
+            other => (exit::EXTERNAL, other.to_string()),
+        })?;
+    report.model = model.clone();
     if let Some(path) = &args.out {
         let text = serde_json::to_string_pretty(&report.to_json()).unwrap_or_default();
         std::fs::write(path, text + "\n").map_err(|e| bad(format!("{}: {e}", path.display())))?;

@@ -191,7 +191,8 @@ fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
         .map_err(|e| bad(e.to_string()))?;
     let world = AlfredWorld::new(world)
         .map_err(|e| bad(e.to_string()))?
-        .with_task_goal(args.task_goal);
+        .with_task_goal(args.task_goal)
+        .with_context(crate::eval::context_source(&args.model)?);
     let report = plan_in(&world, args, goal, mode)?;
     let extra = json!({
         "floor_plan": world.episode().world().floor_plan,

@@ -39,7 +39,7 @@ use crate::alfred::dataset::trajectory_files;
 use crate::alfred::{Library, Trajectory};
 use crate::pddl::Plan;
 use crate::pipeline::{
-    AlfredWorld, ContextMode, Error, PlanBudget, PlanRequest, Planner, World as _,
+    AlfredWorld, ContextMode, ContextSource, Error, PlanBudget, PlanRequest, Planner, World as _,
 };
 use crate::search::{Budget, CancelToken, Outcome};
 use crate::solver::SymbolicSolver;
@@ -62,6 +62,8 @@ pub struct EvalOptions {
     pub solve_time: Option<Duration>,
     /// Stops the run between samples (and every search) when cancelled.
     pub cancel: Option<CancelToken>,
+    /// How contexts are written (the style the model was trained on).
+    pub context_source: ContextSource,
 }
 
 /// One step of progress, for a caller's display.
@@ -201,7 +203,10 @@ where
         .then(|| trajectory.pddl_params.object_target.clone())
         .filter(|t| !t.is_empty());
     let world = match AlfredWorld::new(world) {
-        Ok(w) => w.with_task_goal(true).with_target(target),
+        Ok(w) => w
+            .with_task_goal(true)
+            .with_target(target)
+            .with_context(options.context_source.clone()),
         Err(e) => return Ok(Err((n, e.to_string()))),
     };
 
