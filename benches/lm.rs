@@ -38,13 +38,13 @@ fn ours(config: &Gpt2Config, repeats: usize) -> f64 {
     };
     let generator = Generator::new(&model, None);
     generator
-        .generate(&[prompt.clone()], &options)
+        .generate(std::slice::from_ref(&prompt), &options)
         .expect("warm-up");
     let seconds: Vec<f64> = (0..repeats)
         .map(|_| {
             let start = Instant::now();
             let out = generator
-                .generate(&[prompt.clone()], &options)
+                .generate(std::slice::from_ref(&prompt), &options)
                 .expect("generate");
             assert_eq!(out[0][0].ids.len(), NEW);
             start.elapsed().as_secs_f64()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The GPT-2 test suite (feature `lm`): sets up libtorch and Hugging Face transformers
-# (the reference) in .venv, then lints and tests with the feature on.
+# (the reference) in .venv, then lints and tests with the feature on. scripts/test.sh
+# runs it after the default-feature suite.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -9,4 +10,8 @@ bash scripts/setup_transformers.sh
 # shellcheck source=/dev/null
 . scripts/env.sh
 cargo clippy --all-targets --features lm -- -D warnings
-cargo test --features lm --no-fail-fast
+# The targets the feature changes: the library's unit tests, the lm integration tests and
+# the lm doc examples (the rest already ran without the feature in scripts/test.sh).
+cargo test --features lm --no-fail-fast --lib \
+    --test lm_cli --test lm_proposer --test lm_reference --test lm_train
+cargo test --features lm --no-fail-fast --doc -- lm::

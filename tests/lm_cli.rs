@@ -173,6 +173,12 @@ fn train_writes_a_model_that_generates() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    let card: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("roblm.json")).unwrap())
+            .unwrap();
+    assert_eq!(card["context"], "none");
+    assert_eq!(card["max_prompt_tokens"], 128 - 96);
+    // Contexts rebuild the worlds: they need the layouts.
     let bad = roblm()
         .args(["train", "--split"])
         .arg(common::data("lm/alfred_mini"))
@@ -181,7 +187,17 @@ fn train_writes_a_model_that_generates() {
         .args(["--context", "graph"])
         .output()
         .unwrap();
-    assert_eq!(bad.status.code(), Some(3));
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--layouts"));
+    let bad = roblm()
+        .args(["train", "--split"])
+        .arg(common::data("lm/alfred_mini"))
+        .arg("--out")
+        .arg(&out_dir)
+        .args(["--context", "scenes"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
     let bad = roblm()
         .args(["train", "--split", "/nonexistent", "--out"])
         .arg(&out_dir)
@@ -189,4 +205,126 @@ fn train_writes_a_model_that_generates() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
     std::fs::remove_dir_all(&out_dir).unwrap();
+}
+
+/// `--context graph`: the contexts are the planner's (`ContextSource::context` on the
+/// rebuilt world), recorded in `roblm.json` with the conversion counts, and `Gpt2Proposer`
+/// reads the prompt limit back.
+#[cfg(feature = "lm")]
+#[test]
+fn train_with_the_graph_context_records_how_prompts_are_written() {
+    use roblm::alfred::Library;
+    use roblm::lm::sample::{alfred_trajectory_files, read_alfred_record};
+    use roblm::pipeline::{ContextMode, ContextSource, ModelContext};
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let layouts = shared.join("alfred/layouts");
+    // A few valid_seen trajectories beside the whole train split (their floor-plan maps
+    // come from train, as for the real split).
+    let root = std::env::temp_dir().join(format!("roblm-cli-graph-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let split = root.join("valid_seen");
+    let shared_valid = shared.join("alfred/json_2.1.0/valid_seen");
+    for file in alfred_trajectory_files(&shared_valid)
+        .unwrap()
+        .iter()
+        .step_by(60)
+    {
+        let trial = file.parent().unwrap();
+        let dir = split
+            .join(trial.parent().unwrap().file_name().unwrap())
+            .join(trial.file_name().unwrap());
+        std::fs::create_dir_all(&dir).unwrap();
+        std::os::unix::fs::symlink(file, dir.join("traj_data.json")).unwrap();
+    }
+    std::os::unix::fs::symlink(shared.join("alfred/json_2.1.0/train"), root.join("train")).unwrap();
+    let out_dir = root.join("model");
+    let out = roblm()
+        .args(["train", "--split"])
+        .arg(&split)
+        .arg("--layouts")
+        .arg(&layouts)
+        .arg("--out")
+        .arg(&out_dir)
+        .args([
+            "--context",
+            "graph",
+            "--condensed",
+            "--missing-target",
+            "skip",
+            "--preset",
+            "tiny",
+            "--vocab-size",
+            "400",
+            "--epochs",
+            "1",
+            "--batch-size",
+            "4",
+            "--max-prompt-tokens",
+            "60",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("prompts cut to 60 tokens"), "{stderr}");
+    let card_text = std::fs::read_to_string(out_dir.join("roblm.json")).unwrap();
+    let card: serde_json::Value = serde_json::from_str(&card_text).unwrap();
+    assert_eq!(card["missing_target"], "skip");
+    assert_eq!(card["max_prompt_tokens"], 60);
+    let conversion = &card["conversion"]["train"];
+    let files = alfred_trajectory_files(&split).unwrap();
+    assert_eq!(conversion["trajectories"], files.len());
+    // Every goal is a sample, or counted as skipped, or its trajectory counted as failed.
+    let goals: usize = files
+        .iter()
+        .filter_map(|f| read_alfred_record(f).unwrap())
+        .map(|r| r.goals.len())
+        .sum();
+    let samples = conversion["samples"].as_u64().unwrap() as usize;
+    let skipped = conversion["skipped"].as_u64().unwrap() as usize;
+    assert!(samples > 0, "{card_text}");
+    assert!(samples + skipped <= goals, "{card_text}");
+    if conversion["failed"] == 0 {
+        assert_eq!(samples + skipped, goals, "{card_text}");
+    }
+    // The recorded context is what `plan` and the evaluation read back.
+    let recorded = ModelContext::load(&out_dir).unwrap().unwrap();
+    let source = ContextSource {
+        condensed: true,
+        ..Default::default()
+    };
+    assert_eq!(recorded.context, ContextMode::Graph);
+    assert_eq!(recorded.context_source, source);
+    // The same text the planner writes for the first trajectory's first goal.
+    let mut library = Library::new(&layouts);
+    let world = library.world(&files[0]).unwrap();
+    let record = read_alfred_record(&files[0]).unwrap().unwrap();
+    if let Ok(c) = source.context(&world.scene(), &record.goals[0], ContextMode::Graph, None) {
+        assert!(!c.text.is_empty());
+        let tok = roblm::lm::PlanTokenizer::load(out_dir.join("tokenizer.json")).unwrap();
+        let (ids, _) =
+            roblm::lm::sample::encode_prompt(&tok, &record.goals[0], &c.text, Some(60)).unwrap();
+        assert!(ids.len() <= 60);
+        assert!(ids.contains(&tok.sep_id()));
+    }
+    let proposer = roblm::lm::Gpt2Proposer::load(
+        &out_dir,
+        roblm::lm::ProposerOptions {
+            device: Some(tch::Device::Cpu),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let request = roblm::subgoal::ProposalRequest {
+        goal: record.goals[0].clone(),
+        context: "fnk sink ".repeat(200),
+        max_candidates: 1,
+        ..Default::default()
+    };
+    // A context far longer than the model's positions is cut as in training, not an error.
+    proposer.propose_lm(&request).unwrap();
+    std::fs::remove_dir_all(&root).unwrap();
 }

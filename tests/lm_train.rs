@@ -152,7 +152,7 @@ fn fine_tuning_a_hugging_face_checkpoint_grows_the_vocabulary() {
     let mut model = Gpt2::load_for_vocab(&dir, extra.vocab_size() as i64, Device::Cpu).unwrap();
     assert_eq!(model.config().vocab_size, extra.vocab_size() as i64);
     let ids = tch::Tensor::from_slice(&[5i64, 9, 30]).view([1, 3]);
-    let _ = tch::no_grad(|| {
+    tch::no_grad(|| {
         let a = base.forward(&ids, false).unwrap();
         let b = model
             .forward(&ids, false)

@@ -546,6 +546,13 @@ impl Gpt2 {
         self.lm_head(&last)
     }
 
+    /// The final hidden states `[B, T, n_embd]` of a batch of equal-length sequences
+    /// `[B, T]` (no cache), before the LM head: training applies the head only where
+    /// there are targets.
+    pub fn hidden_states(&self, input_ids: &Tensor, train: bool) -> Result<Tensor, Error> {
+        self.hidden(input_ids, None, None, train)
+    }
+
     /// Logits from hidden states (the LM head tied to the token embedding).
     pub fn lm_head(&self, hidden: &Tensor) -> Result<Tensor, Error> {
         Ok(hidden.f_linear::<Tensor>(&self.wte, None)?)

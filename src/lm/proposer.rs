@@ -15,7 +15,7 @@ use crate::subgoal::{
 
 use super::generate::{Decoding, GenerateOptions, Generator};
 use super::model::Gpt2;
-use super::sample::prompt_text;
+use super::sample::encode_prompt;
 use super::tokenizer::PlanTokenizer;
 use super::Error;
 
@@ -30,6 +30,11 @@ pub struct ProposerOptions {
     pub constrained: bool,
     /// Where to run (`None`: CUDA when available, else CPU).
     pub device: Option<tch::Device>,
+    /// Longest prompt in tokens; a longer context is cut as in training (see
+    /// [`encode_prompt`]). `None`: the model folder's `roblm.json` `max_prompt_tokens`
+    /// when [`Gpt2Proposer::load`] finds one, else the positions left after
+    /// `max_new_tokens`.
+    pub max_prompt_tokens: Option<usize>,
 }
 
 impl Default for ProposerOptions {
@@ -42,6 +47,7 @@ impl Default for ProposerOptions {
             max_new_tokens: 96,
             constrained: true,
             device: None,
+            max_prompt_tokens: None,
         }
     }
 }
@@ -91,9 +97,13 @@ impl Gpt2Proposer {
         })
     }
 
-    /// Loads a model folder (`config.json`, `model.safetensors`, `tokenizer.json`).
-    pub fn load(dir: impl AsRef<Path>, options: ProposerOptions) -> Result<Self, Error> {
+    /// Loads a model folder (`config.json`, `model.safetensors`, `tokenizer.json`, and the
+    /// prompt limit of its `roblm.json` when there is one).
+    pub fn load(dir: impl AsRef<Path>, mut options: ProposerOptions) -> Result<Self, Error> {
         let dir = dir.as_ref();
+        if options.max_prompt_tokens.is_none() {
+            options.max_prompt_tokens = recorded_prompt_limit(dir)?;
+        }
         let device = options.device.unwrap_or_else(super::default_device);
         let model = Gpt2::load(dir, device)?;
         let tokenizer = PlanTokenizer::load(dir.join("tokenizer.json"))?;
@@ -120,9 +130,20 @@ impl Gpt2Proposer {
     /// Ranked proposals, with the library's error type.
     pub fn propose_lm(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, Error> {
         let wanted = request.max_candidates.max(1);
-        let prompt = self
-            .tokenizer
-            .encode(&prompt_text(&request.goal, &request.context))?;
+        let limit = self.options.max_prompt_tokens.unwrap_or_else(|| {
+            (self.model.config().n_positions as usize)
+                .saturating_sub(self.options.max_new_tokens)
+                .max(2)
+        });
+        let (prompt, cut) = encode_prompt(
+            &self.tokenizer,
+            &request.goal,
+            &request.context,
+            Some(limit),
+        )?;
+        if cut {
+            log::debug!("prompt cut to {limit} tokens");
+        }
         let decoding = match &self.options.decoding {
             Decoding::Beam {
                 beams,
@@ -176,6 +197,23 @@ impl Gpt2Proposer {
         proposals.truncate(wanted);
         Ok(proposals)
     }
+}
+
+/// `max_prompt_tokens` of a model folder's `roblm.json` (written by `roblm train`).
+fn recorded_prompt_limit(dir: &Path) -> Result<Option<usize>, Error> {
+    let path = dir.join("roblm.json");
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Json {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    Ok(value
+        .get("max_prompt_tokens")
+        .and_then(|v| v.as_u64())
+        .map(|v| v as usize))
 }
 
 impl SubgoalProposer for Gpt2Proposer {

@@ -84,6 +84,45 @@ pub fn prompt_text(goal: &str, context: &str) -> String {
     }
 }
 
+/// The prompt's token ids, `goal [<SEP> context] <BOS>`, in at most `max_tokens` ids when
+/// given. A longer prompt loses the end of its context (the goal, `<SEP>` and `<BOS>`
+/// stay); when even the goal does not fit, the context goes and the goal is cut. Training
+/// and [`Gpt2Proposer`](super::Gpt2Proposer) both encode prompts here, so a model sees at
+/// planning time the prompts it was trained on. Returns the ids and whether anything was cut.
+pub fn encode_prompt(
+    tokenizer: &PlanTokenizer,
+    goal: &str,
+    context: &str,
+    max_tokens: Option<usize>,
+) -> Result<(Vec<u32>, bool), Error> {
+    let mut ids = tokenizer.encode(&prompt_text(goal, context))?;
+    let Some(max) = max_tokens else {
+        return Ok((ids, false));
+    };
+    if ids.len() <= max {
+        return Ok((ids, false));
+    }
+    if max < 2 {
+        return Err(Error::Invalid(format!(
+            "a prompt needs at least 2 positions, {max} allowed"
+        )));
+    }
+    let excess = ids.len() - max;
+    let bos = ids.len() - 1;
+    match ids.iter().position(|&t| t == tokenizer.sep_id()) {
+        // Enough context to drop: cut its end, keep `<BOS>`.
+        Some(sep) if bos - (sep + 1) >= excess => {
+            ids.drain(bos - excess..bos);
+        }
+        sep => {
+            let goal_end = sep.unwrap_or(bos);
+            ids.truncate(goal_end.min(max - 1));
+            ids.push(tokenizer.bos_id());
+        }
+    }
+    Ok((ids, true))
+}
+
 impl TrainingSample {
     /// The full text, `prompt plan <EOS>`.
     pub fn text(&self) -> String {
@@ -96,10 +135,21 @@ impl TrainingSample {
 
     /// Token ids, with where the plan starts.
     pub fn encode(&self, tokenizer: &PlanTokenizer) -> Result<EncodedSample, Error> {
-        let mut ids = tokenizer.encode(&prompt_text(&self.goal, &self.context))?;
+        Ok(self.encode_within(tokenizer, None)?.0)
+    }
+
+    /// Token ids with the prompt in at most `max_prompt_tokens` (see [`encode_prompt`]);
+    /// also whether the prompt was cut.
+    pub fn encode_within(
+        &self,
+        tokenizer: &PlanTokenizer,
+        max_prompt_tokens: Option<usize>,
+    ) -> Result<(EncodedSample, bool), Error> {
+        let (mut ids, cut) =
+            encode_prompt(tokenizer, &self.goal, &self.context, max_prompt_tokens)?;
         let plan_start = ids.len();
         ids.extend(tokenizer.encode(&format!("{} {EOS}", format_plan(&self.plan)))?);
-        Ok(EncodedSample { ids, plan_start })
+        Ok((EncodedSample { ids, plan_start }, cut))
     }
 }
 
@@ -268,6 +318,31 @@ pub fn alfred_none_samples(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_prompts_lose_the_end_of_their_context() {
+        let texts = ["cool a mug <SEP> fnk sink dnj mug <BOS> 0.GotoLocation(fridge) <EOS>"; 20];
+        let tok = PlanTokenizer::train(texts.iter(), 300, &[]).unwrap();
+        let context = "fnk sink dnj mug ".repeat(30);
+        let (full, cut) = encode_prompt(&tok, "cool a mug", &context, None).unwrap();
+        assert!(!cut);
+        let (ids, cut) = encode_prompt(&tok, "cool a mug", &context, Some(20)).unwrap();
+        assert!(cut);
+        assert_eq!(ids.len(), 20);
+        // Goal, <SEP> and the context's beginning kept, <BOS> last.
+        assert_eq!(&ids[..19], &full[..19]);
+        assert_eq!(ids[19], tok.bos_id());
+        // Short prompts are untouched; a goal longer than the limit is cut, its context gone.
+        let (short, cut) = encode_prompt(&tok, "cool a mug", "sink", Some(20)).unwrap();
+        assert!(!cut && short.len() < 20);
+        let long_goal = "cool a mug ".repeat(20);
+        let (ids, cut) = encode_prompt(&tok, &long_goal, &context, Some(8)).unwrap();
+        assert!(cut);
+        assert_eq!(ids.len(), 8);
+        assert!(!ids.contains(&tok.sep_id()));
+        assert_eq!(ids[7], tok.bos_id());
+        assert!(encode_prompt(&tok, &long_goal, "", Some(1)).is_err());
+    }
 
     #[test]
     fn reads_a_record_and_skips_noop() {

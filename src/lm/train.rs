@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
-use tch::{Kind, Tensor};
+use tch::Tensor;
 
 use super::generate::SplitMix64;
 use super::model::{save_tensors, Gpt2};
@@ -83,8 +83,11 @@ pub struct TrainReport {
     /// Full epochs completed.
     pub epochs_completed: usize,
     /// Mean training loss of each completed epoch (per plan token).
+    #[serde(with = "nan_as_null")]
     pub train_losses: Vec<f64>,
-    /// Validation loss after each completed epoch (per plan token).
+    /// Validation loss after each completed epoch (per plan token; NaN, `null` in JSON,
+    /// without validation samples).
+    #[serde(with = "nan_as_null")]
     pub valid_losses: Vec<f64>,
     /// Training tokens (inputs, padding excluded) per second.
     pub tokens_per_second: f64,
@@ -108,10 +111,33 @@ struct TrainerState {
     seconds: f64,
     epoch_loss_sum: f64,
     epoch_loss_tokens: f64,
+    #[serde(with = "nan_as_null")]
     train_losses: Vec<f64>,
+    #[serde(with = "nan_as_null")]
     valid_losses: Vec<f64>,
     /// Guards against resuming on other data.
     data_fingerprint: u64,
+}
+
+/// Losses in JSON: NaN (no samples) is written `null` and read back as NaN, since JSON
+/// has no NaN.
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(values: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        values
+            .iter()
+            .map(|v| v.is_finite().then_some(*v))
+            .collect::<Vec<Option<f64>>>()
+            .serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        Ok(Vec::<Option<f64>>::deserialize(d)?
+            .into_iter()
+            .map(|v| v.unwrap_or(f64::NAN))
+            .collect())
+    }
 }
 
 /// AdamW with decoupled weight decay on the matrices, state savable as safetensors.
@@ -182,30 +208,27 @@ impl AdamW {
         let bc1 = 1.0 - b1.powi(self.t as i32);
         let bc2 = 1.0 - b2.powi(self.t as i32);
         let eps = 1e-8;
+        // In place where libtorch allows it: a step of a small model is mostly op overhead.
         for i in 0..self.params.len() {
-            let g = self.params[i].grad();
+            let mut g = self.params[i].grad();
             if !g.defined() {
                 continue;
             }
-            let g = if grad_scale != 1.0 {
-                g.f_mul_scalar(grad_scale)?
-            } else {
-                g
-            };
-            let m = &mut self.m[i];
-            *m = m.f_mul_scalar(b1)?.f_add(&g.f_mul_scalar(1.0 - b1)?)?;
-            let v = &mut self.v[i];
-            *v = v
-                .f_mul_scalar(b2)?
-                .f_add(&g.f_square()?.f_mul_scalar(1.0 - b2)?)?;
-            let update = self.m[i]
-                .f_div_scalar(bc1)?
-                .f_div(&self.v[i].f_div_scalar(bc2)?.f_sqrt()?.f_add_scalar(eps)?)?;
+            if grad_scale != 1.0 {
+                let _ = g.f_mul_scalar_(grad_scale)?;
+            }
+            // m <- b1 m + (1 - b1) g;  v <- b2 v + (1 - b2) g^2.
+            let _ = self.m[i].f_lerp_(&g, 1.0 - b1)?;
+            let _ = self.v[i].f_lerp_(&g.f_square()?, 1.0 - b2)?;
+            let mut denom = self.v[i].f_div_scalar(bc2)?;
+            let _ = denom.f_sqrt_()?.f_add_scalar_(eps)?;
+            let mut update = self.m[i].f_div(&denom)?;
+            let _ = update.f_mul_scalar_(lr / bc1)?;
             let p = &mut self.params[i];
             if self.decay[i] && options.weight_decay > 0.0 {
                 let _ = p.f_mul_scalar_(1.0 - lr * options.weight_decay)?;
             }
-            let _ = p.f_sub_(&update.f_mul_scalar(lr)?)?;
+            let _ = p.f_sub_(&update)?;
         }
         Ok(())
     }
@@ -245,26 +268,37 @@ impl AdamW {
     }
 }
 
-/// A padded batch: inputs `[B, L]`, targets `[B, L]` (-100 outside the plan), real tokens.
+/// A padded batch: inputs `[B, L]`, and the targets only where there are some (the plan
+/// tokens): their flat positions in `[B * L]` and their ids.
 struct Batch {
     inputs: Tensor,
-    targets: Tensor,
+    target_positions: Tensor,
+    target_ids: Tensor,
+    /// Input tokens, padding excluded.
     tokens: u64,
+    /// Targets.
+    targets: usize,
 }
 
 fn make_batch(samples: &[&EncodedSample], device: tch::Device) -> Result<Batch, Error> {
-    let len = samples.iter().map(|s| s.ids.len() - 1).max().unwrap_or(0);
+    let len = samples
+        .iter()
+        .map(|s| s.ids.len().saturating_sub(1))
+        .max()
+        .unwrap_or(0);
     let b = samples.len();
     let mut inputs = vec![0i64; b * len];
-    let mut targets = vec![-100i64; b * len];
+    let mut positions = Vec::new();
+    let mut ids = Vec::new();
     let mut tokens = 0u64;
     for (row, s) in samples.iter().enumerate() {
-        let n = s.ids.len() - 1;
+        let n = s.ids.len().saturating_sub(1);
         tokens += n as u64;
         for i in 0..n {
             inputs[row * len + i] = s.ids[i] as i64;
             if i + 1 >= s.plan_start {
-                targets[row * len + i] = s.ids[i + 1] as i64;
+                positions.push((row * len + i) as i64);
+                ids.push(s.ids[i + 1] as i64);
             }
         }
     }
@@ -273,10 +307,10 @@ fn make_batch(samples: &[&EncodedSample], device: tch::Device) -> Result<Batch, 
         inputs: Tensor::from_slice(&inputs)
             .f_view(shape)?
             .f_to_device(device)?,
-        targets: Tensor::from_slice(&targets)
-            .f_view(shape)?
-            .f_to_device(device)?,
+        target_positions: Tensor::from_slice(&positions).f_to_device(device)?,
+        target_ids: Tensor::from_slice(&ids).f_to_device(device)?,
         tokens,
+        targets: ids.len(),
     })
 }
 
@@ -447,6 +481,7 @@ impl Trainer {
         let base_tokens = state.tokens;
         let mut stopped = false;
         let mut last_save = Instant::now();
+        let mut last_log = Instant::now();
         'epochs: while state.epoch < o.epochs {
             let batches = bucketed_batches(
                 &train,
@@ -501,10 +536,16 @@ impl Trainer {
                 let tps =
                     (state.tokens - base_tokens) as f64 / start.elapsed().as_secs_f64().max(1e-9);
                 bar.set_position(state.step as u64);
-                bar.set_message(format!(
+                let status = format!(
                     "epoch {} loss {loss_value:.3} lr {lr:.2e} {tps:.0} tok/s",
                     state.epoch + 1
-                ));
+                );
+                // Without a terminal the bar is hidden: a log line now and then instead.
+                if bar.is_hidden() && last_log.elapsed() > Duration::from_secs(30) {
+                    log::info!("step {}/{total_steps}: {status}", state.step);
+                    last_log = Instant::now();
+                }
+                bar.set_message(status);
                 if o.checkpoint_every > 0
                     && state.step % o.checkpoint_every == 0
                     && last_save.elapsed() > Duration::from_secs(5)
@@ -580,24 +621,23 @@ impl Trainer {
     }
 }
 
-/// Cross-entropy over the plan targets; returns the loss and the number of targets.
+/// Cross-entropy over the plan targets; returns the loss and the number of targets. The
+/// LM head (the largest matrix of a small model) runs only at the target positions.
 fn batch_loss(
     model: &Gpt2,
     batch: &Batch,
     train: bool,
     reduction: tch::Reduction,
 ) -> Result<(Tensor, f64), Error> {
-    let logits = model.forward(&batch.inputs, train)?;
-    let vocab = logits.size().last().copied().unwrap_or(0);
-    let targets = batch.targets.f_view([-1])?;
-    let n = targets
-        .f_ne(-100)?
-        .f_sum(Kind::Float)?
-        .f_double_value(&[])?;
-    let loss = logits
-        .f_view([-1, vocab])?
-        .f_cross_entropy_loss::<Tensor>(&targets, None, reduction, -100, 0.0)?;
-    Ok((loss, n))
+    let hidden = model.hidden_states(&batch.inputs, train)?;
+    let width = hidden.size().last().copied().unwrap_or(0);
+    let at_targets = hidden
+        .f_reshape([-1, width])?
+        .f_index_select(0, &batch.target_positions)?;
+    let logits = model.lm_head(&at_targets)?;
+    let loss =
+        logits.f_cross_entropy_loss::<Tensor>(&batch.target_ids, None, reduction, -100, 0.0)?;
+    Ok((loss, batch.targets as f64))
 }
 
 #[cfg(test)]

@@ -35,7 +35,7 @@ mod toy;
 pub mod trace;
 mod world;
 
-pub use context::ContextSource;
+pub use context::{ContextSource, ModelContext};
 pub use pddl_world::{PddlGoal, PddlState, PddlWorld};
 pub use planner::{PlanBudget, PlanRequest, Planner, PlannerOptions};
 pub use trace::{Attempt, AttemptFailure, PlanPath, PlanReport, PlanStatus, SubPlan, Timings};
@@ -76,4 +76,12 @@ pub enum Error {
     /// Evaluation input was unusable.
     #[error("evaluation: {0}")]
     Eval(String),
+    /// A model folder's `roblm.json` is unreadable.
+    #[error("{path}: {message}")]
+    ModelFolder {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
 }

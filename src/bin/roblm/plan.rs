@@ -8,7 +8,8 @@ use std::time::Duration;
 
 use roblm::pipeline::rules::RuleProposer;
 use roblm::pipeline::{
-    ContextMode, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner, PlannerOptions, World,
+    ContextMode, ContextSource, ModelContext, PddlWorld, PlanBudget, PlanReport, PlanRequest,
+    Planner, PlannerOptions, World,
 };
 use roblm::scene::from_pddl::{decode_location, scene_from_problem};
 use roblm::scene::{Knowledge, Scene};
@@ -116,11 +117,26 @@ fn load_model(dir: &Path) -> Result<Box<dyn SubgoalProposer>, Failure> {
     ))
 }
 
-/// The context a model folder was trained with (`training.json`'s `context`), if recorded.
+/// The context a model folder was trained with (its `roblm.json`, else `training.json`'s
+/// `context`), if recorded.
 pub fn model_context(model: &str) -> Option<ContextMode> {
+    if let Ok(Some(m)) = ModelContext::load(Path::new(model)) {
+        return Some(m.context);
+    }
     let text = std::fs::read_to_string(Path::new(model).join("training.json")).ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
     v.get("context")?.as_str()?.parse().ok()
+}
+
+/// How the model folder's training contexts were written (`roblm.json`), else the default;
+/// a malformed `roblm.json` is bad input.
+pub fn model_context_source(model: &str) -> Result<ContextSource, Failure> {
+    if model == "rules" {
+        return Ok(ContextSource::default());
+    }
+    ModelContext::load(Path::new(model))
+        .map(|m| m.map(|m| m.context_source).unwrap_or_default())
+        .map_err(|e| (exit::BAD_INPUT, format!("--model: {e}")))
 }
 
 /// `--context`, else the model's, else none.
@@ -195,7 +211,9 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
         }
         None => scene_from_problem(&problem, Knowledge::builtin(), &p.display().to_string()).ok(),
     };
-    let world = PddlWorld::new(domain, problem, scene).map_err(|e| bad(e.to_string()))?;
+    let world = PddlWorld::new(domain, problem, scene)
+        .map_err(|e| bad(e.to_string()))?
+        .with_context(model_context_source(&args.model)?);
     let report = plan_in(&world, args, goal, mode)?;
     let actions = || {
         report
