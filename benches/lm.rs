@@ -5,7 +5,8 @@
 //!
 //! - greedy generation of 48 tokens after a 64-token prompt, key/value cache on both
 //!   sides, tokens/s, for the 124M `gpt2` config and the shipped `alfred-small` config;
-//! - training tokens/s of the shipped config.
+//! - training tokens/s of the shipped config, with 1 and 2 libtorch threads, and where a
+//!   step's time goes.
 //!
 //! Set `ROBLM_BENCH_REPEATS` (default 5) to change the repetitions; medians are reported.
 
@@ -14,7 +15,7 @@ use std::time::Instant;
 
 use roblm::lm::generate::{Decoding, GenerateOptions, Generator};
 use roblm::lm::sample::EncodedSample;
-use roblm::lm::{Gpt2, Gpt2Config, PlanTokenizer, TrainOptions, Trainer};
+use roblm::lm::{Gpt2, Gpt2Config, PlanTokenizer, TrainOptions, TrainReport, Trainer};
 
 const PROMPT: usize = 64;
 const NEW: usize = 48;
@@ -84,18 +85,18 @@ fn hugging_face(config: &Gpt2Config, repeats: usize) -> Option<f64> {
     value["tokens_per_second"].as_f64()
 }
 
-fn training_tokens_per_second(config: &Gpt2Config) -> (f64, usize) {
+/// Training throughput on synthetic samples of `prompt` prompt tokens and 30-50 plan tokens.
+fn training_tokens_per_second(config: &Gpt2Config, prompt: usize) -> TrainReport {
     tch::manual_seed(0);
     let mut model = Gpt2::new(config, tch::Device::Cpu).expect("model");
-    // Typical ALFRED none-context samples: ~14 goal tokens, ~40 plan tokens.
     let samples: Vec<EncodedSample> = (0..2048u32)
         .map(|i| {
-            let len = 44 + (i % 20) as usize;
+            let len = prompt + 30 + (i % 20) as usize;
             EncodedSample {
                 ids: (0..len as u32)
                     .map(|j| (i * 31 + j * 17) % config.vocab_size as u32)
                     .collect(),
-                plan_start: 14,
+                plan_start: prompt,
             }
         })
         .collect();
@@ -105,7 +106,7 @@ fn training_tokens_per_second(config: &Gpt2Config) -> (f64, usize) {
     let options = TrainOptions {
         epochs: 1,
         batch_size: 32,
-        time_limit: Some(std::time::Duration::from_secs(30)),
+        time_limit: Some(std::time::Duration::from_secs(20)),
         checkpoint_every: 0,
         resume: false,
         progress: false,
@@ -115,7 +116,7 @@ fn training_tokens_per_second(config: &Gpt2Config) -> (f64, usize) {
         .train(&mut model, &tokenizer, &samples, &[])
         .expect("train");
     let _ = std::fs::remove_dir_all(&dir);
-    (report.tokens_per_second, report.steps)
+    report
 }
 
 fn main() {
@@ -147,6 +148,24 @@ fn main() {
         );
     }
     let config = Gpt2Config::alfred_small(2048);
-    let (tps, steps) = training_tokens_per_second(&config);
-    println!("training alfred-small (batch 32, ~54 tokens): {tps:.0} tokens/s over {steps} steps");
+    println!();
+    println!("| training alfred-small, batch 32 | libtorch threads | tokens/s | steps | forward s | backward s | optimizer s | batching s |");
+    println!("|---|---|---|---|---|---|---|---|");
+    let default_threads = tch::get_num_threads();
+    // None-context samples (~14 prompt tokens) and graph-context ones (~128).
+    for (name, prompt) in [
+        ("none-like, ~54 tokens", 14),
+        ("graph-like, ~168 tokens", 128),
+    ] {
+        for threads in [1, 2] {
+            tch::set_num_threads(threads);
+            let r = training_tokens_per_second(&config, prompt);
+            let p = &r.phases;
+            println!(
+                "| {name} | {threads} | {:.0} | {} | {:.1} | {:.1} | {:.1} | {:.2} |",
+                r.tokens_per_second, r.steps, p.forward, p.backward, p.optimizer, p.batching
+            );
+        }
+    }
+    tch::set_num_threads(default_threads);
 }

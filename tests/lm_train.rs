@@ -78,6 +78,9 @@ fn loss_falls_and_outputs_load_back() {
         report.valid_losses
     );
     assert!(report.tokens_per_second > 0.0);
+    assert_eq!(report.final_valid_loss, report.valid_losses[7]);
+    assert!(report.phases.forward > 0.0 && report.phases.backward > 0.0);
+    assert!(report.phases.validation > 0.0);
     for f in [
         "config.json",
         "model.safetensors",

@@ -42,7 +42,7 @@ pub use model::{Gpt2, KvCache};
 pub use proposer::{Gpt2Proposer, ProposerOptions};
 pub use sample::{ContextKind, TrainingSample};
 pub use tokenizer::PlanTokenizer;
-pub use train::{TrainOptions, TrainReport, Trainer};
+pub use train::{PhaseSeconds, TrainOptions, TrainReport, Trainer};
 
 /// Errors of the language model.
 #[derive(Debug, thiserror::Error)]

@@ -199,8 +199,8 @@ impl Gpt2Proposer {
     }
 }
 
-/// `max_prompt_tokens` of a model folder's `roblm.json` (written by `roblm train`).
-fn recorded_prompt_limit(dir: &Path) -> Result<Option<usize>, Error> {
+/// `max_prompt_tokens` of a model folder's `roblm.json` (written by `roblm train`), if any.
+pub fn recorded_prompt_limit(dir: &Path) -> Result<Option<usize>, Error> {
     let path = dir.join("roblm.json");
     if !path.is_file() {
         return Ok(None);

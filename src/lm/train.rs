@@ -99,6 +99,28 @@ pub struct TrainReport {
     pub parameters: i64,
     /// Training and validation samples.
     pub samples: (usize, usize),
+    /// Validation loss of the final model (the last epoch's, or computed at the stop when a
+    /// limit ended the run mid-epoch; NaN, `null` in JSON, without validation samples).
+    #[serde(default, with = "nan_as_null::one")]
+    pub final_valid_loss: f64,
+    /// Where this run's time went.
+    #[serde(default)]
+    pub phases: PhaseSeconds,
+}
+
+/// Seconds a training run spent in each phase (this run only, after a resume).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct PhaseSeconds {
+    /// Padding samples into batches and copying them into tensors.
+    pub batching: f64,
+    /// The forward pass and the loss.
+    pub forward: f64,
+    /// Back-propagation.
+    pub backward: f64,
+    /// Gradient clipping and the AdamW update.
+    pub optimizer: f64,
+    /// Validation after each epoch.
+    pub validation: f64,
 }
 
 /// The trainer's resumable state, `checkpoint/trainer_state.json`.
@@ -137,6 +159,19 @@ mod nan_as_null {
             .into_iter()
             .map(|v| v.unwrap_or(f64::NAN))
             .collect())
+    }
+
+    /// The same for one value.
+    pub mod one {
+        use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+        pub fn serialize<S: Serializer>(value: &f64, s: S) -> Result<S::Ok, S::Error> {
+            value.is_finite().then_some(*value).serialize(s)
+        }
+
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+            Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+        }
     }
 }
 
@@ -482,6 +517,7 @@ impl Trainer {
         let mut stopped = false;
         let mut last_save = Instant::now();
         let mut last_log = Instant::now();
+        let mut phases = PhaseSeconds::default();
         'epochs: while state.epoch < o.epochs {
             let batches = bucketed_batches(
                 &train,
@@ -502,6 +538,7 @@ impl Trainer {
                 }
                 let refs: Vec<&EncodedSample> =
                     batches[state.batch].iter().map(|&i| &train[i]).collect();
+                let t0 = Instant::now();
                 let batch = make_batch(&refs, model.device())?;
                 // Dropout is seeded per step, so a resumed run draws what a straight one would.
                 tch::manual_seed(
@@ -510,8 +547,11 @@ impl Trainer {
                         .wrapping_add(state.step as u64)) as i64,
                 );
                 optimizer.zero_grad();
+                let t1 = Instant::now();
                 let (loss, n) = batch_loss(model, &batch, true, tch::Reduction::Mean)?;
+                let t2 = Instant::now();
                 loss.f_backward()?;
+                let t3 = Instant::now();
                 let norm = optimizer.grad_norm()?;
                 let scale = if norm > o.max_grad_norm {
                     o.max_grad_norm / (norm + 1e-6)
@@ -520,6 +560,11 @@ impl Trainer {
                 };
                 let lr = self.lr_at(state.step, total_steps);
                 optimizer.step(lr, o, scale)?;
+                let t4 = Instant::now();
+                phases.batching += (t1 - t0).as_secs_f64();
+                phases.forward += (t2 - t1).as_secs_f64();
+                phases.backward += (t3 - t2).as_secs_f64();
+                phases.optimizer += (t4 - t3).as_secs_f64();
                 let loss_value = loss.f_double_value(&[])?;
                 if !loss_value.is_finite() {
                     return Err(Error::Invalid(format!(
@@ -555,11 +600,13 @@ impl Trainer {
                 }
             }
             let train_loss = state.epoch_loss_sum / state.epoch_loss_tokens.max(1.0);
+            let t = Instant::now();
             let valid_loss = if valid.is_empty() {
                 f64::NAN
             } else {
                 self.evaluate(model, &valid)?
             };
+            phases.validation += t.elapsed().as_secs_f64();
             state.train_losses.push(train_loss);
             state.valid_losses.push(valid_loss);
             bar.println(format!(
@@ -578,9 +625,19 @@ impl Trainer {
             last_save = Instant::now();
         }
         bar.finish_and_clear();
+        let mut final_valid_loss = state.valid_losses.last().copied().unwrap_or(f64::NAN);
         if stopped {
             log::info!("time or step limit reached at step {}", state.step);
             self.save_checkpoint(model, tokenizer, &optimizer, &state)?;
+            if !valid.is_empty() && state.batch > 0 {
+                let t = Instant::now();
+                final_valid_loss = self.evaluate(model, &valid)?;
+                phases.validation += t.elapsed().as_secs_f64();
+                log::info!(
+                    "validation loss at step {}: {final_valid_loss:.4}",
+                    state.step
+                );
+            }
         }
         let seconds = base_seconds + start.elapsed().as_secs_f64();
         let report = TrainReport {
@@ -594,6 +651,8 @@ impl Trainer {
             stopped_early: stopped,
             parameters: model.num_parameters(),
             samples: (train.len(), valid.len()),
+            final_valid_loss,
+            phases,
         };
         model.save(&self.out_dir)?;
         tokenizer.save(self.out_dir.join("tokenizer.json"))?;

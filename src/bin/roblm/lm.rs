@@ -92,7 +92,8 @@ mod imp {
 mod imp {
     use super::*;
     use roblm::lm::generate::{Decoding, GenerateOptions, Generator};
-    use roblm::lm::sample::prompt_text;
+    use roblm::lm::proposer::recorded_prompt_limit;
+    use roblm::lm::sample::encode_prompt;
     use roblm::lm::{Gpt2, PlanTokenizer};
     use roblm::subgoal::PlanGrammar;
 
@@ -141,15 +142,21 @@ mod imp {
     fn generate(args: GenerateArgs) -> Result<(), roblm::lm::Error> {
         let (model, tokenizer) = load(&args.model)?;
         let format = tokenizer.knows_sample_format();
-        let text = if format && !args.raw && !args.prompt.contains("<BOS>") {
-            match args.prompt.split_once("<SEP>") {
-                Some((goal, context)) => prompt_text(goal, context),
-                None => prompt_text(&args.prompt, ""),
-            }
+        let prompt = if format && !args.raw && !args.prompt.contains("<BOS>") {
+            let (goal, context) = args
+                .prompt
+                .split_once("<SEP>")
+                .unwrap_or((&args.prompt, ""));
+            // Cut as in training and in the proposer.
+            let limit = recorded_prompt_limit(&args.model)?.unwrap_or_else(|| {
+                (model.config().n_positions as usize)
+                    .saturating_sub(args.max_new_tokens)
+                    .max(2)
+            });
+            encode_prompt(&tokenizer, goal, context, Some(limit))?.0
         } else {
-            args.prompt.clone()
+            tokenizer.encode(&args.prompt)?
         };
-        let prompt = tokenizer.encode(&text)?;
         let eos = if format {
             Some(tokenizer.eos_id())
         } else {

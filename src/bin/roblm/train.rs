@@ -82,6 +82,10 @@ pub struct TrainArgs {
     /// when planning); default: the model's positions less 96 for the plan.
     #[arg(long, value_name = "N")]
     max_prompt_tokens: Option<usize>,
+    /// Add the 64 condensed Graph2NL triples (`ami` .. `hnl`) as special tokens, so each
+    /// relation of a `--condensed` context is one token.
+    #[arg(long)]
+    graph_tokens: bool,
     /// Extra special tokens (e.g. Graph2NL symbols), comma-separated.
     #[arg(long, value_name = "TOKENS", value_delimiter = ',')]
     special_tokens: Vec<String>,
@@ -358,6 +362,10 @@ mod imp {
         if let Some(n) = args.threads {
             tch::set_num_threads(n.max(1));
         }
+        let mut specials = args.special_tokens.clone();
+        if args.graph_tokens {
+            specials.extend(roblm::graph2nl::relations::triple_tokens());
+        }
         let mut stats = serde_json::Map::new();
         let mut read =
             |dir: &Path, name: &str| -> Result<Vec<(AlfredRecord, Vec<TrainingSample>)>, Failure> {
@@ -405,11 +413,9 @@ mod imp {
         let (mut model, tokenizer, default_lr) = match &args.init {
             Some(dir) => {
                 let mut tokenizer = PlanTokenizer::load(dir.join("tokenizer.json"))?;
-                if !args.special_tokens.is_empty() {
-                    tokenizer = PlanTokenizer::from_tokenizer(
-                        tokenizer.inner().clone(),
-                        &args.special_tokens,
-                    )?;
+                if !specials.is_empty() {
+                    tokenizer =
+                        PlanTokenizer::from_tokenizer(tokenizer.inner().clone(), &specials)?;
                 }
                 let model = Gpt2::load_for_vocab(dir, tokenizer.vocab_size() as i64, device)?;
                 (model, tokenizer, 5e-5)
@@ -425,7 +431,7 @@ mod imp {
                 let tokenizer = PlanTokenizer::train(
                     train_samples.iter().map(|s| s.text()),
                     args.vocab_size,
-                    &args.special_tokens,
+                    &specials,
                 )?;
                 let vocab = tokenizer.vocab_size() as i64;
                 let config = match &args.config {
