@@ -419,6 +419,21 @@ impl Episode {
             .cloned()
     }
 
+    /// The instance of `type_name` bound along the chain, if it is among `candidates`.
+    fn bound_among(&self, type_name: &str, candidates: &[String]) -> Option<String> {
+        self.bindings
+            .get(&type_name.to_ascii_lowercase())
+            .filter(|b| candidates.contains(b))
+            .cloned()
+    }
+
+    /// The bound instance of `type_name` among `candidates` when the agent sliced it: a
+    /// pickup after slicing means the slice, wherever the sliced object was put.
+    fn sliced_bound(&self, type_name: &str, candidates: &[String]) -> Option<String> {
+        self.bound_among(type_name, candidates)
+            .filter(|b| self.flag("isSliced", b))
+    }
+
     /// Keeps the instances the agent did not place, unless that leaves none.
     fn prefer_unplaced(&self, mut c: Vec<String>) -> Vec<String> {
         if c.iter().any(|x| !self.placed.contains(x)) {
@@ -446,8 +461,20 @@ impl Episode {
         if let Some(h) = held.iter().find(|h| all.contains(h)) {
             return Ok(h.clone());
         }
+        if subgoal.action == SubgoalAction::PickupObject {
+            if let Some(b) = self.sliced_bound(t, &all) {
+                return Ok(b);
+            }
+        }
         let open: Vec<String> = all.iter().filter(|o| !done(o)).cloned().collect();
         let candidates = if open.is_empty() { all } else { open };
+        // Acting on an object (slice, toggle...) means the bound instance even when the
+        // agent placed it; only a new pickup avoids taking back what was placed.
+        if subgoal.action != SubgoalAction::PickupObject {
+            if let Some(b) = self.bound_among(t, &candidates) {
+                return Ok(b);
+            }
+        }
         self.choose(t, &self.prefer_unplaced(candidates))
             .ok_or_else(|| Error::TypeAbsent {
                 subgoal: subgoal.to_string(),
@@ -597,10 +624,21 @@ impl Episode {
                     .filter(|o| !held.iter().any(|h| h == o))
                     .map(str::to_string)
                     .collect();
-                let all = self.prefer_unplaced(all);
-                match self.bindings.get(&t.to_ascii_lowercase()) {
-                    Some(b) if all.contains(b) => vec![b.clone()],
-                    _ => all,
+                // As in `subject`: a pickup avoids what the agent placed, slicing and
+                // toggling mean the bound instance wherever it is.
+                let bound = self.bound_among(&t, &all);
+                match (next.action, bound) {
+                    (SubgoalAction::PickupObject, _) if self.sliced_bound(&t, &all).is_some() => {
+                        self.sliced_bound(&t, &all).into_iter().collect()
+                    }
+                    (SubgoalAction::PickupObject, _) | (_, None) => {
+                        let all = self.prefer_unplaced(all);
+                        match self.bound_among(&t, &all) {
+                            Some(b) => vec![b],
+                            None => all,
+                        }
+                    }
+                    (_, Some(b)) => vec![b],
                 }
             }
             _ => return None,

@@ -9,8 +9,8 @@ use std::time::Duration;
 use roblm::alfred::{Library, Trajectory};
 use roblm::pipeline::rules::RuleProposer;
 use roblm::pipeline::{
-    AlfredWorld, ContextMode, ContextSource, ModelContext, PddlWorld, PlanBudget, PlanReport,
-    PlanRequest, Planner, PlannerOptions, World,
+    AlfredWorld, ContextMode, ModelContext, PddlWorld, PlanBudget, PlanReport, PlanRequest,
+    Planner, PlannerOptions, World,
 };
 use roblm::scene::from_pddl::{decode_location, scene_from_problem};
 use roblm::scene::{Knowledge, Scene};
@@ -129,17 +129,6 @@ pub fn model_context(model: &str) -> Option<ContextMode> {
     v.get("context")?.as_str()?.parse().ok()
 }
 
-/// How the model folder's training contexts were written (`roblm.json`), else the default;
-/// a malformed `roblm.json` is bad input.
-pub fn model_context_source(model: &str) -> Result<ContextSource, Failure> {
-    if model == "rules" {
-        return Ok(ContextSource::default());
-    }
-    ModelContext::load(Path::new(model))
-        .map(|m| m.map(|m| m.context_source).unwrap_or_default())
-        .map_err(|e| (exit::BAD_INPUT, format!("--model: {e}")))
-}
-
 /// `--context`, else the model's, else none.
 pub fn context_mode(arg: Option<&str>, model: &str) -> Result<ContextMode, Failure> {
     match arg {
@@ -207,7 +196,7 @@ fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     let world = AlfredWorld::new(world)
         .map_err(|e| bad(e.to_string()))?
         .with_task_goal(args.task_goal)
-        .with_context(model_context_source(&args.model)?);
+        .with_context(crate::eval::context_source(&args.model)?);
     let report = plan_in(&world, args, goal, mode)?;
     let extra = json!({
         "floor_plan": world.episode().world().floor_plan,
@@ -256,7 +245,7 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     };
     let world = PddlWorld::new(domain, problem, scene)
         .map_err(|e| bad(e.to_string()))?
-        .with_context(model_context_source(&args.model)?);
+        .with_context(crate::eval::context_source(&args.model)?);
     let report = plan_in(&world, args, goal, mode)?;
     let actions = || {
         report

@@ -50,9 +50,6 @@ use crate::subgoal::SubgoalProposer;
 pub struct EvalOptions {
     /// The context the proposer reads.
     pub context: ContextMode,
-    /// How its text is written (a trained model's own, see
-    /// [`ModelContext`](crate::pipeline::ModelContext)).
-    pub context_source: ContextSource,
     /// The context's target from `pddl_params` (the paper's setting) instead of the goal
     /// sentence.
     pub oracle_target: bool,
@@ -65,6 +62,8 @@ pub struct EvalOptions {
     pub solve_time: Option<Duration>,
     /// Stops the run between samples (and every search) when cancelled.
     pub cancel: Option<CancelToken>,
+    /// How contexts are written (the style the model was trained on).
+    pub context_source: ContextSource,
 }
 
 /// One step of progress, for a caller's display.
