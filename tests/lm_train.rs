@@ -78,6 +78,9 @@ fn loss_falls_and_outputs_load_back() {
         report.valid_losses
     );
     assert!(report.tokens_per_second > 0.0);
+    assert_eq!(report.final_valid_loss, report.valid_losses[7]);
+    assert!(report.phases.forward > 0.0 && report.phases.backward > 0.0);
+    assert!(report.phases.validation > 0.0);
     for f in [
         "config.json",
         "model.safetensors",
@@ -152,7 +155,7 @@ fn fine_tuning_a_hugging_face_checkpoint_grows_the_vocabulary() {
     let mut model = Gpt2::load_for_vocab(&dir, extra.vocab_size() as i64, Device::Cpu).unwrap();
     assert_eq!(model.config().vocab_size, extra.vocab_size() as i64);
     let ids = tch::Tensor::from_slice(&[5i64, 9, 30]).view([1, 3]);
-    let _ = tch::no_grad(|| {
+    tch::no_grad(|| {
         let a = base.forward(&ids, false).unwrap();
         let b = model
             .forward(&ids, false)

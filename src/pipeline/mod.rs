@@ -37,7 +37,7 @@ pub mod trace;
 mod world;
 
 pub use alfred_world::AlfredWorld;
-pub use context::ContextSource;
+pub use context::{ContextSource, ModelContext};
 pub use pddl_world::{PddlGoal, PddlState, PddlWorld};
 pub use planner::{PlanBudget, PlanRequest, Planner, PlannerOptions};
 pub use trace::{Attempt, AttemptFailure, PlanPath, PlanReport, PlanStatus, SubPlan, Timings};
@@ -78,4 +78,12 @@ pub enum Error {
     /// Evaluation input was unusable.
     #[error("evaluation: {0}")]
     Eval(String),
+    /// A model folder's `roblm.json` is unreadable.
+    #[error("{path}: {message}")]
+    ModelFolder {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
 }

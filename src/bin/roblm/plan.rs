@@ -9,8 +9,8 @@ use std::time::Duration;
 use roblm::alfred::{Library, Trajectory};
 use roblm::pipeline::rules::RuleProposer;
 use roblm::pipeline::{
-    AlfredWorld, ContextMode, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner,
-    PlannerOptions, World,
+    AlfredWorld, ContextMode, ModelContext, PddlWorld, PlanBudget, PlanReport, PlanRequest,
+    Planner, PlannerOptions, World,
 };
 use roblm::scene::from_pddl::{decode_location, scene_from_problem};
 use roblm::scene::{Knowledge, Scene};
@@ -118,8 +118,12 @@ fn load_model(dir: &Path) -> Result<Box<dyn SubgoalProposer>, Failure> {
     ))
 }
 
-/// The context a model folder was trained with (`training.json`'s `context`), if recorded.
+/// The context a model folder was trained with (its `roblm.json`, else `training.json`'s
+/// `context`), if recorded.
 pub fn model_context(model: &str) -> Option<ContextMode> {
+    if let Ok(Some(m)) = ModelContext::load(Path::new(model)) {
+        return Some(m.context);
+    }
     let text = std::fs::read_to_string(Path::new(model).join("training.json")).ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
     v.get("context")?.as_str()?.parse().ok()
@@ -239,7 +243,9 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
         }
         None => scene_from_problem(&problem, Knowledge::builtin(), &p.display().to_string()).ok(),
     };
-    let world = PddlWorld::new(domain, problem, scene).map_err(|e| bad(e.to_string()))?;
+    let world = PddlWorld::new(domain, problem, scene)
+        .map_err(|e| bad(e.to_string()))?
+        .with_context(crate::eval::context_source(&args.model)?);
     let report = plan_in(&world, args, goal, mode)?;
     let actions = || {
         report
