@@ -1,7 +1,9 @@
 //! The native solver against Fast Downward on the IPC tasks of `../shared/benchmarks/ipc`.
 //!
-//! For every task: the native solver (parse, ground, lazy greedy search with h^FF and
-//! preferred operators) and Fast Downward `--alias lama-first` (translate and search, a
+//! For every task: the native solver (parse, ground, and by default lazy greedy search
+//! alternating h^FF and h^add, both on unit costs, each with its preferred operators, boost
+//! 1000: LAMA's dual-queue scheme with h^add where LAMA has its landmark count; see
+//! [`NATIVE_SEARCH`]) and Fast Downward `--alias lama-first` (translate and search, a
 //! fresh process per task), each under the same time limit; with `--optimal`, also both
 //! with `astar(lmcut())` to compare plan costs. Every native plan is re-checked by the
 //! validator. Prints one table row per domain and a summary.
@@ -11,7 +13,9 @@
 //! cargo bench --bench solver_ipc -- --time-limit 20 --optimal
 //! ```
 //!
-//! Options: `--time-limit SECS` (default 20), `--filter TEXT` (domains containing it),
+//! Options: `--time-limit SECS` (default 20), `--native-search SPEC` (an FD-style search
+//! string for the native side, default [`NATIVE_SEARCH`]; `lama-like` is
+//! `SearchConfig::lama_like()`), `--filter TEXT` (domains containing it),
 //! `--no-fd` (native only), `--optimal`, `--optimal-time-limit SECS` (default: the time
 //! limit), `--optimal-only` (skip the satisficing comparison).
 
@@ -23,6 +27,11 @@ use roblm::pddl::{parse_domain, parse_problem};
 use roblm::search::{Budget, SearchConfig};
 use roblm::solver::{FastDownward, NativeSolver, SymbolicSolver};
 use roblm::validate::Validator;
+
+/// The native side's default search.
+const NATIVE_SEARCH: &str =
+    "lazy_greedy([ff(transform=adapt_costs(one)), add(transform=adapt_costs(one))], \
+     preferred=[ff(transform=adapt_costs(one)), add(transform=adapt_costs(one))], boost=1000)";
 
 struct Run {
     solved: bool,
@@ -178,7 +187,19 @@ fn main() {
             }
         }
     };
-    let lama = SearchConfig::lama_like();
+    let native_spec = opt("--native-search").unwrap_or_else(|| NATIVE_SEARCH.to_string());
+    let lama = if native_spec == "lama-like" {
+        SearchConfig::lama_like()
+    } else {
+        match SearchConfig::parse(&native_spec) {
+            Ok(config) => config,
+            Err(e) => {
+                eprintln!("--native-search: {e}");
+                std::process::exit(2);
+            }
+        }
+    };
+    eprintln!("native search: {native_spec}");
     let lmcut = SearchConfig::parse("astar(lmcut())").unwrap_or_else(|_| SearchConfig::lama_like());
     let mut rows = Vec::new();
     let mut invalid = Vec::new();
@@ -269,7 +290,7 @@ fn main() {
         by_domain.entry(&r.domain).or_default().push(r);
     }
     println!(
-        "\nIPC tasks, time limit {} s; native = lazy greedy h^FF + preferred operators (in process); \
+        "\nIPC tasks, time limit {} s; native = `{native_spec}` (in process); \
          FD = Fast Downward --alias lama-first (translate + search, one process per task)\n",
         limit.as_secs_f64()
     );
