@@ -5,16 +5,16 @@
 #   bash scripts/demo.sh ["REQUEST" [MODEL]]
 #
 # The default request is the kitchen's own task, whose goal is then also required.
-# MODEL is a model folder such as models/gpt2-graph (roblm is then built with the `lm`
-# feature; libtorch is set up if it is missing), `rules` (the rule-based proposer, no
-# libtorch), or `auto` (default): a shipped GPT-2 model when libtorch is already in
-# .venv, else `rules`.
+# MODEL is a model folder, by default the shipped models/gpt2-graph (roblm is then built
+# with the `lm` feature; libtorch is set up in .venv if it is missing), `rules` (the
+# rule-based proposer, no libtorch), or `auto`: a shipped GPT-2 model when libtorch is
+# already in .venv, else `rules`.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 default_request="Put a washed apple on the table."
 request="${1:-$default_request}"
-model="${2:-auto}"
+model="${2:-models/gpt2-graph}"
 scene="domains/household/scenes/demo/pick_clean_then_place_in_recep-Apple-None-DiningTable-90/trial_demo_kitchen/traj_data.json"
 layouts="domains/household/scenes/layouts"
 out="target/demo"
