@@ -14,8 +14,7 @@ use roblm::pipeline::rules::RuleProposer;
 use roblm::pipeline::{AlfredWorld, ContextMode, PlanRequest, Planner, World};
 use roblm::search::SearchConfig;
 use roblm::solver::native::NativeSolver;
-use roblm::subgoal::{Proposal, ProposalRequest, ProposerError, Subgoal};
-use roblm::SubgoalProposer;
+use roblm::subgoal::FixedProposer;
 
 const DEMO: &str = "domains/household/scenes/demo/pick_clean_then_place_in_recep-Apple-None-DiningTable-90/trial_demo_kitchen/traj_data.json";
 const DEMO_LAYOUTS: &str = "domains/household/scenes/layouts";
@@ -27,22 +26,6 @@ fn root() -> PathBuf {
 fn world(traj: &Path, layouts: &Path, task_goal: bool) -> AlfredWorld {
     let w = Library::new(layouts).world(traj).unwrap();
     AlfredWorld::new(w).unwrap().with_task_goal(task_goal)
-}
-
-/// The expert plan as the only candidate.
-struct Expert(Vec<Subgoal>);
-
-impl SubgoalProposer for Expert {
-    fn name(&self) -> &str {
-        "expert"
-    }
-    fn propose(&self, _: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError> {
-        Ok(vec![Proposal {
-            subgoals: self.0.clone(),
-            score: 0.0,
-            text: String::new(),
-        }])
-    }
 }
 
 fn assert_valid(world: &AlfredWorld, steps: &[PlanStep]) {
@@ -101,7 +84,7 @@ fn a_wrong_proposal_falls_back_to_the_task_goal() {
         "0.GotoLocation(apple) 1.PickupObject(apple) 2.GotoLocation(diningtable) 3.PutObject(apple,diningtable)",
     )
     .unwrap();
-    let planner = Planner::new(Expert(wrong), native());
+    let planner = Planner::new(FixedProposer::single(wrong), native());
     let r = planner.plan(&w, &PlanRequest::new("x")).unwrap();
     // Placed but not washed: the chained plan misses the task goal, the fallback reaches it.
     assert!(r.achieved());
@@ -204,7 +187,7 @@ fn expert_chains_on_valid_seen_reach_the_task_goal() {
         };
         let w = lib.world_of(file, &t).unwrap();
         let w = AlfredWorld::new(w).unwrap().with_task_goal(true);
-        let planner = Planner::new(Expert(expert), native());
+        let planner = Planner::new(FixedProposer::single(expert), native());
         let r = planner.plan(&w, &PlanRequest::new("expert")).unwrap();
         if r.achieved() {
             assert_valid(&w, &r.steps);

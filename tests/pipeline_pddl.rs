@@ -12,8 +12,7 @@ use roblm::pipeline::rules::RuleProposer;
 use roblm::pipeline::{PddlWorld, PlanPath, PlanRequest, Planner, World};
 use roblm::search::SearchConfig;
 use roblm::solver::native::NativeSolver;
-use roblm::subgoal::{Proposal, ProposalRequest, ProposerError, Subgoal, SubgoalAction};
-use roblm::SubgoalProposer;
+use roblm::subgoal::{FixedProposer, Subgoal, SubgoalAction};
 
 fn files() -> Option<(PathBuf, PathBuf)> {
     let dir = common::shared_dir()?.join("benchmarks/alfred");
@@ -28,25 +27,6 @@ fn world() -> Option<PddlWorld> {
     let domain = parse_domain_file(&d).unwrap();
     let problem = parse_problem_file(&p).unwrap();
     Some(PddlWorld::new(domain, problem, None).unwrap())
-}
-
-struct Fixed(Vec<Vec<Subgoal>>);
-
-impl SubgoalProposer for Fixed {
-    fn name(&self) -> &str {
-        "fixed"
-    }
-    fn propose(&self, _: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError> {
-        Ok(self
-            .0
-            .iter()
-            .map(|s| Proposal {
-                subgoals: s.clone(),
-                score: 0.0,
-                text: String::new(),
-            })
-            .collect())
-    }
 }
 
 fn assert_valid(world: &PddlWorld, steps: &[roblm::pddl::ast::PlanStep]) {
@@ -70,7 +50,7 @@ fn expert_subgoals_chain_into_a_valid_plan() {
         Subgoal::new(SubgoalAction::PutObject, &["egg", "microwave"]),
     ];
     let planner = Planner::new(
-        Fixed(vec![expert]),
+        FixedProposer::new(vec![expert]),
         NativeSolver::new(SearchConfig::default()),
     );
     let report = planner
@@ -96,7 +76,7 @@ fn an_absent_type_falls_back_to_the_task_goal() {
         Subgoal::new(SubgoalAction::PutObject, &["egg", "sofa"]),
     ];
     let planner = Planner::new(
-        Fixed(vec![wrong]),
+        FixedProposer::new(vec![wrong]),
         NativeSolver::new(SearchConfig::default()),
     );
     let report = planner.plan(&world, &PlanRequest::new("x")).unwrap();

@@ -16,9 +16,7 @@ use roblm::pipeline::{
 };
 use roblm::search::SearchConfig;
 use roblm::solver::native::NativeSolver;
-use roblm::subgoal::{
-    parse_plan, Proposal, ProposalRequest, ProposerError, Subgoal, SubgoalAction, SubgoalProposer,
-};
+use roblm::subgoal::{parse_plan, FixedProposer, Subgoal, SubgoalAction};
 
 /// Receptacle types: (type, openable).
 const RECEPTACLES: [(&str, bool); 7] = [
@@ -238,26 +236,6 @@ const NAMES: [&str; 14] = [
     "Apple)",
 ];
 
-/// Returns fixed candidates (texts parsed as a model's output would be, or subgoals).
-struct Scripted(Vec<Vec<Subgoal>>);
-
-impl SubgoalProposer for Scripted {
-    fn name(&self) -> &str {
-        "scripted"
-    }
-    fn propose(&self, _: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError> {
-        Ok(self
-            .0
-            .iter()
-            .map(|s| Proposal {
-                subgoals: s.clone(),
-                score: 0.0,
-                text: String::new(),
-            })
-            .collect())
-    }
-}
-
 /// Random subgoal text: grammar fragments with random actions, names and separators,
 /// or arbitrary characters. Parsed like a model's output; unparseable text is empty.
 fn subgoal_text() -> impl Strategy<Value = String> {
@@ -354,7 +332,7 @@ proptest! {
     ) {
         let w = world(&s);
         let candidates = texts.iter().map(|t| parse_plan(t).unwrap_or_default()).collect();
-        let planner = Planner::new(Scripted(candidates), native());
+        let planner = Planner::new(FixedProposer::new(candidates), native());
         let r = planner
             .plan(&w, &PlanRequest::new("anything").budget(budget()))
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
@@ -367,7 +345,7 @@ proptest! {
         candidates in prop::collection::vec(adversarial(), 1..4),
     ) {
         let w = world(&s);
-        let planner = Planner::new(Scripted(candidates), native());
+        let planner = Planner::new(FixedProposer::new(candidates), native());
         let r = planner
             .plan(&w, &PlanRequest::new("anything").budget(budget()))
             .map_err(|e| TestCaseError::fail(e.to_string()))?;

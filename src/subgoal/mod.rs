@@ -146,8 +146,10 @@ pub trait SubgoalProposer: Send {
     fn propose(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError>;
 }
 
+mod fixed;
 mod parse;
 mod prefix;
 
+pub use fixed::FixedProposer;
 pub use parse::{format_plan, parse_plan, PlanParseError};
 pub use prefix::{PlanGrammar, PrefixState};
