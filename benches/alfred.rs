@@ -3,7 +3,8 @@
 //!
 //! Run: `cargo bench --bench alfred` (needs `../shared`; prints a skip message without it).
 
-use std::path::PathBuf;
+mod common;
+use common::shared;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -16,18 +17,6 @@ const TRAJECTORIES: [&str; 3] = [
     "valid_seen/pick_two_obj_and_place-AlarmClock-None-Dresser-305/trial_T20190907_165826_194855/traj_data.json",
     "valid_seen/look_at_obj_in_light-AlarmClock-None-DeskLamp-323/trial_T20190909_044715_250790/traj_data.json",
 ];
-
-fn shared() -> Option<PathBuf> {
-    let dir = std::env::var_os("ROBLM_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"));
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("skipped: {} is absent (set ROBLM_SHARED)", dir.display());
-        None
-    }
-}
 
 fn bench(c: &mut Criterion) {
     let Some(shared) = shared() else { return };

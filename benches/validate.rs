@@ -4,23 +4,14 @@
 //!
 //! `cargo bench --bench validate`
 
+mod common;
+use common::shared;
+
 use std::path::PathBuf;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use roblm::pddl::{parse_domain_file, parse_plan_file, parse_problem_file};
 use roblm::validate::Validator;
-
-fn shared() -> Option<PathBuf> {
-    let dir = std::env::var_os("ROBLM_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"));
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("skipped: {} is absent (set ROBLM_SHARED)", dir.display());
-        None
-    }
-}
 
 fn bench(c: &mut Criterion) {
     let Some(shared) = shared() else {

@@ -39,35 +39,7 @@ enum AlfredCommand {
     },
     /// Check a split: conversion, task goals solvable by the native solver, expert
     /// subgoal chains reaching the task goal, placement agreement; failures by cause.
-    Check {
-        /// The split folder (`json_2.1.0/valid_seen`).
-        #[arg(long)]
-        split: PathBuf,
-        /// The layouts folder.
-        #[arg(long)]
-        layouts: PathBuf,
-        /// Print one JSON object instead of a table.
-        #[arg(long)]
-        json: bool,
-        /// Check only the first N trajectories (by path).
-        #[arg(long)]
-        limit: Option<usize>,
-        /// Check only every N-th trajectory (by path): a sample over all task types.
-        #[arg(long)]
-        every: Option<usize>,
-        /// The native search for each goal (`roblm solve --help` lists the syntax).
-        #[arg(long, default_value = "lazy_greedy([ff()], preferred=[ff()])")]
-        search: String,
-        /// Seconds allowed for each solve.
-        #[arg(long, default_value_t = 10.0)]
-        time_limit: f64,
-        /// Example files kept per failure cause.
-        #[arg(long, default_value_t = 3)]
-        examples: usize,
-        /// Only convert and measure placement agreement; solve nothing.
-        #[arg(long)]
-        skip_solve: bool,
-    },
+    Check(CheckArgs),
 }
 
 /// Runs `alfred`.
@@ -79,27 +51,7 @@ pub fn run(args: AlfredArgs) -> u8 {
             out,
             domain_out,
         } => convert(traj_data_json, layouts, out, domain_out),
-        AlfredCommand::Check {
-            split,
-            layouts,
-            json,
-            limit,
-            every,
-            search,
-            time_limit,
-            examples,
-            skip_solve,
-        } => check(CheckArgs {
-            split,
-            layouts,
-            json,
-            limit,
-            every,
-            search,
-            time_limit,
-            examples,
-            skip_solve,
-        }),
+        AlfredCommand::Check(a) => check(a),
     }
 }
 
@@ -155,15 +107,35 @@ fn convert(
     exit::SUCCESS
 }
 
-struct CheckArgs {
+/// Options of `alfred check`.
+#[derive(Debug, clap::Args)]
+pub struct CheckArgs {
+    /// The split folder (`json_2.1.0/valid_seen`).
+    #[arg(long)]
     split: PathBuf,
+    /// The layouts folder.
+    #[arg(long)]
     layouts: PathBuf,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
     json: bool,
+    /// Check only the first N trajectories (by path).
+    #[arg(long)]
     limit: Option<usize>,
+    /// Check only every N-th trajectory (by path): a sample over all task types.
+    #[arg(long)]
     every: Option<usize>,
+    /// The native search for each goal (`roblm solve --help` lists the syntax).
+    #[arg(long, default_value = "lazy_greedy([ff()], preferred=[ff()])")]
     search: String,
+    /// Seconds allowed for each solve.
+    #[arg(long, default_value_t = 10.0)]
     time_limit: f64,
+    /// Example files kept per failure cause.
+    #[arg(long, default_value_t = 3)]
     examples: usize,
+    /// Only convert and measure placement agreement; solve nothing.
+    #[arg(long)]
     skip_solve: bool,
 }
 
