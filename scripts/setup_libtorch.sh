@@ -50,6 +50,7 @@ PY
     exit 0
 fi
 echo "setup_libtorch: installing torch==$torch_version and its CUDA runtime libraries into .venv" >&2
-"$py" -m pip install --quiet --no-deps "torch==$torch_version" "${cuda_libs[@]}"
+# --no-cache-dir: the wheels are 3.5 GB; a cached copy would double what they take on disk.
+"$py" -m pip install --quiet --no-cache-dir --no-deps "torch==$torch_version" "${cuda_libs[@]}"
 "$py" -m pip install --quiet "${python_deps[@]}"
 "$py" -c "import torch; print('setup_libtorch: torch', torch.__version__, 'at', torch.__file__)" >&2

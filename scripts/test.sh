@@ -5,10 +5,17 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
+# One build of each test binary per run: incremental caches would only take disk space.
+export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
+echo "test.sh: disk before set-up: $(df -h --output=avail . | tail -1 | tr -d ' ') free" >&2
 bash scripts/setup_venv.sh
 bash scripts/setup_fast_downward.sh >/dev/null
 cargo fmt --all -- --check
 cargo clippy --all-targets -- -D warnings
 cargo test --no-fail-fast
+# The GPT-2 suite rebuilds the crate with feature `lm`; the default-feature build of the
+# crate and its test binaries is not needed again, so it makes room first.
+cargo clean --quiet -p roblm
+echo "test.sh: disk before the GPT-2 suite: $(df -h --output=avail . | tail -1 | tr -d ' ') free" >&2
 # The GPT-2 suite: feature `lm`, with libtorch and `transformers` set up in .venv.
 bash scripts/test_lm.sh
