@@ -83,8 +83,11 @@ fn eval_cli_prints_markdown_json_and_a_plot() {
     let dir = tempfile::tempdir().unwrap();
     let svg = dir.path().join("acc.svg");
     let json = dir.path().join("report.json");
+    let samples = dir.path().join("samples.jsonl");
     let out = Command::new(bin)
         .args(["eval", "--model", "rules", "--baselines", "native", "-q"])
+        .arg("--samples")
+        .arg(&samples)
         .arg("--split")
         .arg(demo_split())
         .arg("--layouts")
@@ -105,6 +108,35 @@ fn eval_cli_prints_markdown_json_and_a_plot() {
     assert!(md.contains("| **all** |"), "{md}");
     assert!(md.contains("native on the whole task"));
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+
+    // One JSON line per sample, as many as the report counts; no partial file left.
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&samples)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len() as u64, report["samples"].as_u64().unwrap());
+    assert!(!dir.path().join("samples.jsonl.part").exists());
+    let achieved = lines.iter().filter(|l| l["achieved"] == true).count() as f64;
+    let success = report["task_success"].as_f64().unwrap();
+    assert!((achieved / lines.len() as f64 - success).abs() < 1e-9);
+    for line in &lines {
+        assert!(
+            line["goal"].as_str().is_some_and(|g| !g.is_empty()),
+            "{line}"
+        );
+        assert!(line["expert"].as_str().unwrap().starts_with("0."), "{line}");
+        assert!(line["file"].as_str().unwrap().ends_with("traj_data.json"));
+        let path = line["path"].as_str().unwrap();
+        assert!(path.starts_with("proposal ") || path == "fallback" || path == "none");
+        // A candidate that missed says why; a sample reached by its first candidate has
+        // no misses.
+        if path == "proposal 0" {
+            assert!(line["misses"].as_array().unwrap().is_empty(), "{line}");
+        }
+    }
 
     // --json, and the earlier report drawn beside it.
     let out = Command::new(bin)

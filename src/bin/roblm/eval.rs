@@ -65,6 +65,11 @@ pub struct EvalArgs {
     /// Also write the JSON report to this file.
     #[arg(long, value_name = "FILE.json")]
     pub out: Option<PathBuf>,
+    /// Also write one JSON line per sample to this file: goal, expert and candidate plans,
+    /// why candidates missed, how it ended. It grows as `FILE.part` during the run and
+    /// takes its name when the run ends.
+    #[arg(long, value_name = "FILE.jsonl")]
+    pub samples: Option<PathBuf>,
     /// Draw accuracies per task type as grouped bars into this SVG file.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
@@ -80,6 +85,50 @@ pub struct EvalArgs {
     /// No progress lines on stderr.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// The per-sample log of `--samples`: JSON lines into `FILE.part`, renamed to `FILE` at
+/// the end so a finished file is never a partial one.
+struct SampleLog {
+    part: PathBuf,
+    path: PathBuf,
+    out: std::io::BufWriter<std::fs::File>,
+}
+
+impl SampleLog {
+    fn create(path: &std::path::Path) -> Result<Self, Failure> {
+        let mut part = path.as_os_str().to_owned();
+        part.push(".part");
+        let part = PathBuf::from(part);
+        let file = std::fs::File::create(&part).map_err(|e| {
+            (
+                exit::BAD_INPUT,
+                format!("--samples {}: {e}", part.display()),
+            )
+        })?;
+        Ok(SampleLog {
+            part,
+            path: path.to_path_buf(),
+            out: std::io::BufWriter::new(file),
+        })
+    }
+
+    fn write(&mut self, outcomes: &[roblm::pipeline::eval::SampleOutcome]) -> Result<(), String> {
+        use std::io::Write as _;
+        for outcome in outcomes {
+            writeln!(self.out, "{}", outcome.to_json())
+                .map_err(|e| format!("--samples {}: {e}", self.part.display()))?;
+        }
+        self.out
+            .flush()
+            .map_err(|e| format!("--samples {}: {e}", self.part.display()))
+    }
+
+    fn finish(self) -> Result<(), String> {
+        let SampleLog { part, path, out } = self;
+        drop(out);
+        std::fs::rename(&part, &path).map_err(|e| format!("--samples {}: {e}", path.display()))
+    }
 }
 
 /// Runs `eval`.
@@ -224,9 +273,16 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
     };
     let refs: Vec<&dyn SymbolicSolver> = baselines.iter().map(|b| b.as_ref()).collect();
     let quiet = args.quiet;
+    let mut sample_log = args.samples.as_deref().map(SampleLog::create).transpose()?;
+    let mut log_error = None;
     let mut progress = |p: &roblm::pipeline::eval::Progress| {
         if !quiet {
             eprintln!("{p}");
+        }
+        if let Some(log) = sample_log.as_mut() {
+            if let Err(e) = log.write(&p.outcomes) {
+                log_error.get_or_insert(e);
+            }
         }
     };
     let mut report = evaluate_split(split, layouts, &planner, &refs, &options, &mut progress)
@@ -234,6 +290,12 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
             roblm::pipeline::Error::Eval(m) => (exit::BAD_INPUT, m),
             other => (exit::EXTERNAL, other.to_string()),
         })?;
+    if let Some(e) = log_error {
+        return Err(bad(e));
+    }
+    if let Some(log) = sample_log {
+        log.finish().map_err(bad)?;
+    }
     report.model = model.clone();
     if let Some(path) = &args.out {
         let text = serde_json::to_string_pretty(&report.to_json()).unwrap_or_default();

@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use serde::{Deserialize, Serialize};
 
 use super::metrics::{Accuracy, Rate};
-use crate::pipeline::trace::{AttemptFailure, PlanReport};
+use crate::pipeline::trace::{AttemptFailure, PlanPath, PlanReport};
 use crate::subgoal::{Subgoal, SubgoalAction};
 
 /// A whole-task baseline's result on one sample.
@@ -41,6 +41,43 @@ pub struct SampleOutcome {
     pub seconds: f64,
     /// The baselines on the same sample.
     pub baselines: Vec<BaselineRun>,
+    /// The goal sentence.
+    pub goal: String,
+    /// The trajectory file the sample comes from (set by the evaluation).
+    pub file: String,
+    /// Every candidate the proposer returned, best first, as plan text.
+    pub candidates: Vec<String>,
+    /// Why each tried candidate missed the task goal, in the order tried.
+    pub misses: Vec<String>,
+    /// How the plan was reached: `proposal K`, `fallback`, or `none`.
+    pub path: String,
+}
+
+impl SampleOutcome {
+    /// The sample as one JSON object (for a per-sample log): goal, task type, file, the
+    /// expert's and the candidates' subgoals, why candidates missed, how it ended.
+    pub fn to_json(&self) -> serde_json::Value {
+        let plan = |subgoals: &[Subgoal]| {
+            subgoals
+                .iter()
+                .enumerate()
+                .map(|(i, s)| format!("{i}.{s}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        serde_json::json!({
+            "file": self.file,
+            "task_type": self.task_type,
+            "goal": self.goal,
+            "expert": plan(&self.expert),
+            "candidates": self.candidates,
+            "misses": self.misses,
+            "achieved": self.achieved,
+            "achieved_without_fallback": self.achieved_without_fallback,
+            "path": self.path,
+            "seconds": self.seconds,
+        })
+    }
 }
 
 impl SampleOutcome {
@@ -75,7 +112,31 @@ impl SampleOutcome {
             subgoals,
             seconds: report.timings.total_s,
             baselines: Vec::new(),
+            goal: report.goal.clone(),
+            file: String::new(),
+            candidates: report.proposals.iter().map(|p| p.text.clone()).collect(),
+            misses: report
+                .attempts
+                .iter()
+                .filter_map(|a| {
+                    let why = a.failure.as_ref()?.describe(&a.proposal.subgoals);
+                    Some(format!("candidate {}: {}", a.index, shorten(&why, 240)))
+                })
+                .collect(),
+            path: match report.path {
+                PlanPath::Proposal(k) => format!("proposal {k}"),
+                PlanPath::Fallback { .. } => "fallback".to_string(),
+                PlanPath::None => "none".to_string(),
+            },
         }
+    }
+}
+
+/// `text` cut to at most `max` characters (a missed goal formula can run to pages).
+fn shorten(text: &str, max: usize) -> String {
+    match text.char_indices().nth(max) {
+        Some((end, _)) => format!("{}...", &text[..end]),
+        None => text.to_string(),
     }
 }
 

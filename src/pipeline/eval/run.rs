@@ -83,6 +83,8 @@ pub struct Progress {
     pub elapsed_s: f64,
     /// The trajectory just done.
     pub file: PathBuf,
+    /// Its samples' outcomes (empty when it was skipped).
+    pub outcomes: Vec<SampleOutcome>,
 }
 
 impl fmt::Display for Progress {
@@ -138,16 +140,18 @@ where
         if options.cancel.as_ref().is_some_and(|c| c.is_cancelled()) {
             break;
         }
-        match evaluate_trajectory(file, &mut library, planner, baselines, options)? {
-            Ok(mut samples) => {
+        let done = match evaluate_trajectory(file, &mut library, planner, baselines, options)? {
+            Ok(samples) => {
                 achieved += samples.iter().filter(|s| s.achieved).count();
-                outcomes.append(&mut samples);
+                samples
             }
             Err((n, why)) => {
                 log::warn!("{}: skipped: {why}", file.display());
                 skipped += n;
+                Vec::new()
             }
-        }
+        };
+        outcomes.extend(done.iter().cloned());
         progress(&Progress {
             done: k + 1,
             total: files.len(),
@@ -156,6 +160,7 @@ where
             skipped,
             elapsed_s: start.elapsed().as_secs_f64(),
             file: file.clone(),
+            outcomes: done,
         });
     }
     let mut report = EvalReport::from_outcomes(&outcomes, skipped);
@@ -237,6 +242,7 @@ where
         let mut outcome =
             SampleOutcome::from_plan(sample.task_type.as_str(), sample.subgoals, &report);
         outcome.baselines = runs.clone();
+        outcome.file = file.display().to_string();
         out.push(outcome);
     }
     Ok(Ok(out))
