@@ -6,6 +6,7 @@ mod eval;
 mod exit;
 mod graph2nl;
 mod lm;
+mod logging;
 mod plan;
 mod solve;
 mod train;
@@ -55,6 +56,8 @@ fn main() -> std::process::ExitCode {
             return std::process::ExitCode::from(code);
         }
     };
+    // Warnings (a skipped trajectory, a rejected fallback) reach stderr by default.
+    logging::install(log::LevelFilter::Warn);
     let code = match cli.command {
         Command::Check(a) => check::run_check(a),
         Command::Validate(a) => check::run_validate(a),

@@ -155,33 +155,13 @@ mod imp {
         }
     }
 
-    /// `log` records at info and above on stderr, with the time since the start.
-    struct StderrLog(std::time::Instant);
-
-    impl log::Log for StderrLog {
-        fn enabled(&self, metadata: &log::Metadata) -> bool {
-            metadata.level() <= log::Level::Info
-        }
-        fn log(&self, record: &log::Record) {
-            if self.enabled(record.metadata()) {
-                eprintln!(
-                    "[{:7.1} s {}] {}",
-                    self.0.elapsed().as_secs_f64(),
-                    record.level(),
-                    record.args()
-                );
-            }
-        }
-        fn flush(&self) {}
-    }
-
     pub fn run(args: TrainArgs) -> u8 {
-        if !args.quiet {
-            let logger = Box::leak(Box::new(StderrLog(std::time::Instant::now())));
-            if log::set_logger(logger).is_ok() {
-                log::set_max_level(log::LevelFilter::Info);
-            }
-        }
+        // Training reports its progress as info records.
+        crate::logging::command_default(if args.quiet {
+            log::LevelFilter::Warn
+        } else {
+            log::LevelFilter::Info
+        });
         match train(args) {
             Ok(()) => exit::SUCCESS,
             Err(Failure::Input(e)) => {

@@ -434,7 +434,14 @@ mod tests {
                     seconds: 0.1,
                 },
             ],
+            ..Default::default()
         }
+    }
+
+    #[test]
+    fn long_reasons_are_cut_on_a_character_boundary() {
+        assert_eq!(shorten("short", 240), "short");
+        assert_eq!(shorten("ééééé", 3), "ééé...");
     }
 
     fn report() -> EvalReport {
