@@ -353,9 +353,14 @@ impl<'a> Generator<'a> {
                 .collect());
         };
         order.sort_by_key(key);
-        let state = grammar.check(text);
+        // The text is read once; each candidate token is fed from where it ends.
+        let mut cursor = grammar.start();
+        let state = if grammar.feed(&mut cursor, text) {
+            grammar.state(&cursor)
+        } else {
+            PrefixState::Invalid
+        };
         let mut out = Vec::new();
-        let mut buffer = String::with_capacity(text.len() + 16);
         for &t in &order {
             if out.len() >= want || log_probs[t as usize] == f32::NEG_INFINITY {
                 break;
@@ -364,11 +369,8 @@ impl<'a> Generator<'a> {
                 state == PrefixState::Complete
             } else {
                 match texts.get(t as usize) {
-                    Some(Some(piece)) if !piece.is_empty() => {
-                        buffer.clear();
-                        buffer.push_str(text);
-                        buffer.push_str(piece);
-                        grammar.check(&buffer) != PrefixState::Invalid
+                    Some(Some(piece)) if !piece.is_empty() && state != PrefixState::Invalid => {
+                        grammar.feed(&mut cursor.clone(), piece)
                     }
                     _ => false,
                 }

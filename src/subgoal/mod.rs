@@ -152,4 +152,4 @@ mod prefix;
 
 pub use fixed::FixedProposer;
 pub use parse::{format_plan, parse_plan, PlanParseError};
-pub use prefix::{PlanGrammar, PrefixState};
+pub use prefix::{PlanGrammar, PrefixCursor, PrefixState};

@@ -37,20 +37,30 @@ pub struct PlanGrammar {
     types: Option<BTreeSet<String>>,
 }
 
+/// Where a [`PrefixCursor`] stands in the plan language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum At {
-    Index {
-        digits: usize,
-    },
-    Action {
-        start: usize,
-    },
-    Args {
-        action: SubgoalAction,
-        done: usize,
-        start: usize,
-    },
+    /// Inside a step's index, `digits` of it matched.
+    Index { digits: usize },
+    /// Inside an action name (the cursor's buffer holds it so far).
+    Action,
+    /// Inside argument `done` of `action` (the buffer holds it so far).
+    Args { action: SubgoalAction, done: usize },
+    /// Right after a step's `)`.
     AfterStep,
+    /// After the space that separates two steps.
     Between,
+}
+
+/// A position in the plan language after some text, to be fed more text: constrained
+/// decoding keeps one per hypothesis and checks each candidate token from it, instead of
+/// re-reading the whole text for every token.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PrefixCursor {
+    step: usize,
+    index: String,
+    at: At,
+    buffer: String,
 }
 
 impl PlanGrammar {
@@ -92,98 +102,118 @@ impl PlanGrammar {
     /// Checks `text` (see [`PrefixState`]). Steps are separated by exactly one space, as
     /// the models are trained to write them.
     pub fn check(&self, text: &str) -> PrefixState {
-        let bytes = text.as_bytes();
-        let mut step = 0usize;
-        let mut index_text = String::from("0");
-        let mut at = At::Index { digits: 0 };
-        for (i, &b) in bytes.iter().enumerate() {
-            // Plans are ASCII; this also keeps the slicing below on char boundaries.
-            if !b.is_ascii() {
-                return PrefixState::Invalid;
-            }
-            let c = b as char;
-            at = match at {
-                At::Index { digits } => {
-                    if c == '.' && digits == index_text.len() {
-                        At::Action { start: i + 1 }
-                    } else if digits < index_text.len() && index_text.as_bytes()[digits] == b {
-                        At::Index { digits: digits + 1 }
-                    } else {
-                        return PrefixState::Invalid;
-                    }
-                }
-                At::Action { start } => {
-                    let name = &text[start..i];
-                    if c == '(' {
-                        match SubgoalAction::ALL.iter().find(|a| a.as_str() == name) {
-                            Some(&action) => At::Args {
-                                action,
-                                done: 0,
-                                start: i + 1,
-                            },
-                            None => return PrefixState::Invalid,
-                        }
-                    } else {
-                        let next = &text[start..=i];
-                        if !SubgoalAction::ALL
-                            .iter()
-                            .any(|a| a.as_str().starts_with(next))
-                        {
-                            return PrefixState::Invalid;
-                        }
-                        At::Action { start }
-                    }
-                }
-                At::Args {
-                    action,
-                    done,
-                    start,
-                } => {
-                    let arg = &text[start..i];
-                    match c {
-                        ',' if self.arg_complete(arg) && done + 1 < action.arity() => At::Args {
-                            action,
-                            done: done + 1,
-                            start: i + 1,
-                        },
-                        ')' if self.arg_complete(arg) && done + 1 == action.arity() => {
-                            At::AfterStep
-                        }
-                        c if c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' => {
-                            if !self.arg_prefix_ok(&text[start..=i]) {
-                                return PrefixState::Invalid;
-                            }
-                            At::Args {
-                                action,
-                                done,
-                                start,
-                            }
-                        }
-                        _ => return PrefixState::Invalid,
-                    }
-                }
-                At::AfterStep => {
-                    if c != ' ' {
-                        return PrefixState::Invalid;
-                    }
-                    step += 1;
-                    index_text = step.to_string();
-                    At::Between
-                }
-                At::Between => {
-                    if index_text.as_bytes()[0] == b {
-                        At::Index { digits: 1 }
-                    } else {
-                        return PrefixState::Invalid;
-                    }
-                }
-            };
-            // An index such as `1` is complete; `At::Index` with all digits waits for `.`.
+        let mut cursor = self.start();
+        if self.feed(&mut cursor, text) {
+            self.state(&cursor)
+        } else {
+            PrefixState::Invalid
         }
-        match at {
+    }
+
+    /// The cursor before any text.
+    pub fn start(&self) -> PrefixCursor {
+        PrefixCursor {
+            step: 0,
+            index: "0".to_string(),
+            at: At::Index { digits: 0 },
+            buffer: String::new(),
+        }
+    }
+
+    /// Where `cursor` stands: [`PrefixState::Complete`] right after a step, else
+    /// [`PrefixState::Partial`] (a cursor only ever holds valid prefixes).
+    pub fn state(&self, cursor: &PrefixCursor) -> PrefixState {
+        match cursor.at {
             At::AfterStep => PrefixState::Complete,
             _ => PrefixState::Partial,
         }
+    }
+
+    /// Moves `cursor` over `text`; `false` (the cursor then undefined) when the text
+    /// so far can no longer become a plan.
+    pub fn feed(&self, cursor: &mut PrefixCursor, text: &str) -> bool {
+        text.bytes().all(|b| self.feed_byte(cursor, b))
+    }
+
+    fn feed_byte(&self, cursor: &mut PrefixCursor, b: u8) -> bool {
+        // Plans are ASCII.
+        if !b.is_ascii() {
+            return false;
+        }
+        let c = b as char;
+        cursor.at = match cursor.at {
+            At::Index { digits } => {
+                if c == '.' && digits == cursor.index.len() {
+                    cursor.buffer.clear();
+                    At::Action
+                } else if digits < cursor.index.len() && cursor.index.as_bytes()[digits] == b {
+                    At::Index { digits: digits + 1 }
+                } else {
+                    return false;
+                }
+            }
+            At::Action => {
+                if c == '(' {
+                    match SubgoalAction::ALL
+                        .iter()
+                        .find(|a| a.as_str() == cursor.buffer)
+                    {
+                        Some(&action) => {
+                            cursor.buffer.clear();
+                            At::Args { action, done: 0 }
+                        }
+                        None => return false,
+                    }
+                } else {
+                    cursor.buffer.push(c);
+                    let name = cursor.buffer.as_str();
+                    if !SubgoalAction::ALL
+                        .iter()
+                        .any(|a| a.as_str().starts_with(name))
+                    {
+                        return false;
+                    }
+                    At::Action
+                }
+            }
+            At::Args { action, done } => match c {
+                ',' if self.arg_complete(&cursor.buffer) && done + 1 < action.arity() => {
+                    cursor.buffer.clear();
+                    At::Args {
+                        action,
+                        done: done + 1,
+                    }
+                }
+                ')' if self.arg_complete(&cursor.buffer) && done + 1 == action.arity() => {
+                    cursor.buffer.clear();
+                    At::AfterStep
+                }
+                c if c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' => {
+                    cursor.buffer.push(c);
+                    if !self.arg_prefix_ok(&cursor.buffer) {
+                        return false;
+                    }
+                    At::Args { action, done }
+                }
+                _ => return false,
+            },
+            At::AfterStep => {
+                if c != ' ' {
+                    return false;
+                }
+                cursor.step += 1;
+                cursor.index = cursor.step.to_string();
+                At::Between
+            }
+            At::Between => {
+                if cursor.index.as_bytes()[0] == b {
+                    At::Index { digits: 1 }
+                } else {
+                    return false;
+                }
+            }
+        };
+        true
     }
 }
 
@@ -208,6 +238,30 @@ mod tests {
                 "{}",
                 &text[..end]
             );
+        }
+    }
+
+    #[test]
+    fn feeding_pieces_agrees_with_checking_the_whole_text() {
+        let g = PlanGrammar::new(["countertop", "apple", "fridge"]);
+        let text = "0.GotoLocation(countertop) 1.PickupObject(apple) 2.PutObject(apple,fridge)";
+        for split in 0..=text.len() {
+            let mut cursor = g.start();
+            assert!(g.feed(&mut cursor, &text[..split]));
+            for piece in ["", "x", "(", ")", " ", "3.", "apple", ",", "fridge)"] {
+                let mut c = cursor.clone();
+                let fed = g.feed(&mut c, piece);
+                let whole = g.check(&format!("{}{piece}", &text[..split]));
+                assert_eq!(
+                    fed,
+                    whole != PrefixState::Invalid,
+                    "{}|{piece}",
+                    &text[..split]
+                );
+                if fed {
+                    assert_eq!(g.state(&c), whole);
+                }
+            }
         }
     }
 

@@ -79,6 +79,9 @@ pub struct EvalArgs {
     /// Only draw the `--plot-with` reports into `--plot`; evaluate nothing.
     #[arg(long, requires = "plot")]
     pub plot_only: bool,
+    /// libtorch CPU threads for the GPT-2 (see `roblm plan --help`).
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub threads: i32,
     /// GPT-2 decoding: beams per sample (1: greedy decoding, one candidate).
     #[arg(long, default_value_t = 4, value_name = "N")]
     pub beams: usize,
@@ -255,6 +258,7 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         )));
     }
     let mode = context_mode(args.context.as_deref(), model)?;
+    crate::plan::set_lm_threads(args.threads);
     let proposer = proposer(model, args.beams)?;
     let solver = make_solver(args.solver)?;
     let baselines = baselines(args.baselines.as_deref())?;

@@ -73,6 +73,10 @@ pub struct PlanArgs {
     /// Candidate subgoal sequences to try.
     #[arg(long, default_value_t = 3, value_name = "N")]
     pub candidates: usize,
+    /// libtorch CPU threads for the GPT-2 (the shipped models' kernels are too small to
+    /// share out; more threads only spin, so raise it for a large model only).
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub threads: i32,
     /// Time limit for the whole request, in seconds.
     #[arg(long, value_name = "SECS")]
     pub time_limit: Option<f64>,
@@ -83,6 +87,14 @@ pub struct PlanArgs {
 
 /// An error with its exit code.
 pub type Failure = (u8, String);
+
+/// Sets libtorch's CPU threads for the language model (nothing without feature `lm`).
+pub fn set_lm_threads(threads: i32) {
+    #[cfg(feature = "lm")]
+    tch::set_num_threads(threads.max(1));
+    #[cfg(not(feature = "lm"))]
+    let _ = threads;
+}
 
 /// The proposer named by `--model`: `rules`, or a model folder (feature `lm`).
 pub fn load_proposer(model: &str) -> Result<Box<dyn SubgoalProposer>, Failure> {
@@ -281,6 +293,7 @@ fn plan_in<W: World>(
     goal: String,
     mode: ContextMode,
 ) -> Result<PlanReport, Failure> {
+    set_lm_threads(args.threads);
     let proposer = load_proposer(&args.model)?;
     let solver = make_solver(args.solver)?;
     let planner = Planner::from_boxes(proposer, solver).with_options(PlannerOptions {
