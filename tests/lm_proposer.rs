@@ -41,6 +41,19 @@ fn constrained_proposals_use_only_scene_types() {
                 "{}",
                 p.text
             );
+            // Typed slots: the mug is the only pickupable type here, and nothing is
+            // put into itself.
+            match s.action.as_str() {
+                "GotoLocation" => {}
+                "PutObject" => {
+                    assert_eq!(s.args[0], "mug", "{}", p.text);
+                    assert_ne!(s.args[1], "mug", "{}", p.text);
+                }
+                "ToggleObject" | "SliceObject" => {
+                    assert_ne!(s.args[0], "fridge", "{}", p.text)
+                }
+                _ => assert_eq!(s.args[0], "mug", "{}", p.text),
+            }
         }
     }
     assert!(proposer.name().starts_with("gpt2"));

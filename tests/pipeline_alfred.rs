@@ -200,3 +200,55 @@ fn expert_chains_on_valid_seen_reach_the_task_goal() {
         picked.len()
     );
 }
+
+/// The typed plan grammar (each argument kept to the scene types that afford it) must
+/// not rule out what ALFRED's experts do: every expert plan of every 4th `valid_seen`
+/// trajectory that the untyped grammar over its scene's types accepts, the typed one
+/// accepts too. (A few experts go to a receptacle the rebuilt scene lacks, such as a
+/// garbage can holding the object; both grammars refuse those.)
+#[test]
+fn the_typed_grammar_accepts_every_expert_plan() {
+    use roblm::scene::knowledge::Knowledge;
+    use roblm::subgoal::{PlanGrammar, PrefixState};
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let split = shared.join("alfred/json_2.1.0/valid_seen");
+    let files = roblm::alfred::dataset::trajectory_files(&split, None).unwrap();
+    let mut library = Library::new(&shared.join("alfred/layouts"));
+    let (mut checked, mut untyped_refused) = (0, 0);
+    for file in files.iter().step_by(4) {
+        let trajectory = Trajectory::load(file).unwrap();
+        let Ok(samples) = trajectory.samples(file) else {
+            continue; // a data error in the expert plan (counted by `alfred check`)
+        };
+        let world = AlfredWorld::new(library.world_of(file, &trajectory).unwrap()).unwrap();
+        let types = world
+            .context(&samples[0].goal, ContextMode::None)
+            .unwrap()
+            .scene_types;
+        let text: Vec<String> = samples[0]
+            .subgoals
+            .iter()
+            .enumerate()
+            .map(|(i, s)| format!("{i}.{s}"))
+            .collect();
+        let text = text.join(" ");
+        if PlanGrammar::new(&types).check(&text) != PrefixState::Complete {
+            untyped_refused += 1;
+            continue;
+        }
+        let typed = PlanGrammar::typed(&types, Knowledge::builtin());
+        assert_eq!(
+            typed.check(&text),
+            PrefixState::Complete,
+            "{}: {text}",
+            file.display()
+        );
+        checked += 1;
+    }
+    assert!(
+        checked >= 50 && untyped_refused <= 10,
+        "{checked}, {untyped_refused}"
+    );
+}

@@ -4,11 +4,13 @@
 //! search (or sampling) writes candidate plans, which are parsed into subgoals and ranked
 //! by log-probability. With [`ProposerOptions::constrained`] and scene types in the
 //! request, decoding keeps to the plan language over those types, so every candidate
-//! parses.
+//! parses, and (with [`ProposerOptions::typed`]) each argument to the types that afford
+//! its role.
 
 use std::path::Path;
 use std::sync::Mutex;
 
+use crate::scene::knowledge::Knowledge;
 use crate::subgoal::{
     parse_plan, PlanGrammar, Proposal, ProposalRequest, ProposerError, SubgoalProposer,
 };
@@ -28,6 +30,10 @@ pub struct ProposerOptions {
     pub max_new_tokens: usize,
     /// Constrain decoding to valid plans over the request's scene types (when given).
     pub constrained: bool,
+    /// With `constrained`, also keep each argument to the scene types that afford it
+    /// ([`PlanGrammar::typed`] over the built-in AI2-THOR knowledge: only pickupable
+    /// things picked up or put, only receptacles put into, ...).
+    pub typed: bool,
     /// Where to run (`None`: CUDA when available, else CPU).
     pub device: Option<tch::Device>,
     /// Longest prompt in tokens; a longer context is cut as in training (see
@@ -46,6 +52,7 @@ impl Default for ProposerOptions {
             },
             max_new_tokens: 96,
             constrained: true,
+            typed: true,
             device: None,
             max_prompt_tokens: None,
         }
@@ -157,6 +164,8 @@ impl Gpt2Proposer {
         let grammar = (self.options.constrained).then(|| {
             if request.scene_types.is_empty() {
                 PlanGrammar::any_types()
+            } else if self.options.typed {
+                PlanGrammar::typed(&request.scene_types, Knowledge::builtin())
             } else {
                 PlanGrammar::new(&request.scene_types)
             }

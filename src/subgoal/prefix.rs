@@ -3,13 +3,18 @@
 //! Constrained decoding asks, after each candidate token, whether the text generated so
 //! far can still be completed into plan text that [`parse_plan`](super::parse_plan)
 //! accepts, using only the eight actions (with their arities) and, when given, only the
-//! types present in the scene. [`PlanGrammar::check`] answers [`PrefixState::Invalid`],
+//! types present in the scene; [`PlanGrammar::typed`] further keeps each argument to the
+//! scene types that afford it (AI2-THOR's object knowledge: only pickupable things are
+//! picked up, heated, cooled, cleaned or put; only receptacles take them, never the held
+//! object itself; only sliceable things are sliced and toggleable ones toggled).
+//! [`PlanGrammar::check`] answers [`PrefixState::Invalid`],
 //! [`PrefixState::Partial`] (can go on, not a plan yet) or [`PrefixState::Complete`] (a
 //! full plan that may also go on with another step).
 
 use std::collections::BTreeSet;
 
 use super::SubgoalAction;
+use crate::scene::knowledge::{Knowledge, Property};
 
 /// How far a text is from a valid plan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -35,6 +40,21 @@ pub enum PrefixState {
 pub struct PlanGrammar {
     /// Allowed argument types; `None` allows any lower-case word.
     types: Option<BTreeSet<String>>,
+    /// The types each kind of argument slot allows ([`PlanGrammar::typed`]).
+    slots: Option<Slots>,
+}
+
+/// Scene types by what they afford; a type the knowledge does not know is in every set.
+#[derive(Debug, Clone, Default)]
+struct Slots {
+    /// Pickupable: picked up, heated, cooled, cleaned, put.
+    objects: BTreeSet<String>,
+    /// Receptacles: what things are put into or onto.
+    receptacles: BTreeSet<String>,
+    /// Sliceable.
+    sliceable: BTreeSet<String>,
+    /// Toggleable.
+    toggleable: BTreeSet<String>,
 }
 
 /// Where a [`PrefixCursor`] stands in the plan language.
@@ -61,6 +81,8 @@ pub struct PrefixCursor {
     index: String,
     at: At,
     buffer: String,
+    /// The step's first argument, once complete.
+    first: String,
 }
 
 impl PlanGrammar {
@@ -77,26 +99,112 @@ impl PlanGrammar {
                     .map(|t| t.as_ref().to_lowercase())
                     .collect(),
             ),
+            slots: None,
         }
     }
 
     /// The grammar that allows any lower-case word as an argument.
     pub fn any_types() -> Self {
-        PlanGrammar { types: None }
-    }
-
-    fn arg_prefix_ok(&self, arg: &str) -> bool {
-        match &self.types {
-            None => true,
-            Some(types) => types
-                .range::<str, _>((std::ops::Bound::Included(arg), std::ops::Bound::Unbounded))
-                .next()
-                .is_some_and(|t| t.starts_with(arg)),
+        PlanGrammar {
+            types: None,
+            slots: None,
         }
     }
 
-    fn arg_complete(&self, arg: &str) -> bool {
-        !arg.is_empty() && self.types.as_ref().is_none_or(|t| t.contains(arg))
+    /// The grammar over `types` (lower-cased) with each argument slot kept to the types
+    /// that afford it according to `knowledge`:
+    ///
+    /// ```
+    /// use roblm::scene::knowledge::Knowledge;
+    /// use roblm::subgoal::{PlanGrammar, PrefixState};
+    /// let g = PlanGrammar::typed(["apple", "fridge", "knife"], Knowledge::builtin());
+    /// assert_eq!(g.check("0.PickupObject(apple)"), PrefixState::Complete);
+    /// assert_eq!(g.check("0.PickupObject(fridge)"), PrefixState::Invalid);
+    /// assert_eq!(g.check("0.PutObject(apple,fridge)"), PrefixState::Complete);
+    /// assert_eq!(g.check("0.PutObject(apple,knife)"), PrefixState::Invalid);
+    /// assert_eq!(g.check("0.SliceObject(knife)"), PrefixState::Invalid);
+    /// assert_eq!(g.check("0.GotoLocation(knife)"), PrefixState::Complete);
+    /// ```
+    pub fn typed<I, S>(types: I, knowledge: &Knowledge) -> Self
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<str>,
+    {
+        let mut grammar = PlanGrammar::new(types);
+        let mut slots = Slots::default();
+        for t in grammar.types.iter().flatten() {
+            let entry = knowledge.get(t);
+            let affords = |p: Property| entry.is_none_or(|e| e.has(p) || e.has_partially(p));
+            for (set, p) in [
+                (&mut slots.objects, Property::Pickupable),
+                (&mut slots.receptacles, Property::Receptacle),
+                (&mut slots.sliceable, Property::Sliceable),
+                (&mut slots.toggleable, Property::Toggleable),
+            ] {
+                if affords(p) {
+                    set.insert(t.clone());
+                }
+            }
+        }
+        grammar.slots = Some(slots);
+        grammar
+    }
+
+    /// The types argument `slot` of `action` may take (`None`: any word).
+    fn slot_types(&self, action: SubgoalAction, slot: usize) -> Option<&BTreeSet<String>> {
+        let Some(slots) = &self.slots else {
+            return self.types.as_ref();
+        };
+        Some(match (action, slot) {
+            (SubgoalAction::GotoLocation, _) => return self.types.as_ref(),
+            (SubgoalAction::PutObject, 1) => &slots.receptacles,
+            (SubgoalAction::SliceObject, _) => &slots.sliceable,
+            (SubgoalAction::ToggleObject, _) => &slots.toggleable,
+            _ => &slots.objects,
+        })
+    }
+
+    /// Whether some step of `action` can be completed (every slot has a type, the second
+    /// one a type other than the first's), so decoding never enters a dead end.
+    fn viable(&self, action: SubgoalAction) -> bool {
+        let slot = |i| self.slot_types(action, i);
+        if (0..action.arity()).any(|i| slot(i).is_some_and(BTreeSet::is_empty)) {
+            return false;
+        }
+        match (action.arity(), slot(0)) {
+            (2, Some(first)) => first.iter().any(|f| self.second_possible(action, f)),
+            _ => true,
+        }
+    }
+
+    /// Whether slot 1 of `action` has a type other than `first`.
+    fn second_possible(&self, action: SubgoalAction, first: &str) -> bool {
+        self.slots.is_none()
+            || self
+                .slot_types(action, 1)
+                .is_none_or(|t| t.iter().any(|x| x != first))
+    }
+
+    /// Whether `arg` starts a type of the slot (in slot 1 of a typed grammar, one other
+    /// than the step's `first` argument).
+    fn arg_prefix_ok(&self, action: SubgoalAction, slot: usize, arg: &str, first: &str) -> bool {
+        match self.slot_types(action, slot) {
+            None => true,
+            Some(types) => {
+                let exclude = (self.slots.is_some() && slot == 1).then_some(first);
+                types
+                    .range::<str, _>((std::ops::Bound::Included(arg), std::ops::Bound::Unbounded))
+                    .take_while(|t| t.starts_with(arg))
+                    .any(|t| Some(t.as_str()) != exclude)
+            }
+        }
+    }
+
+    fn arg_complete(&self, action: SubgoalAction, slot: usize, arg: &str, first: &str) -> bool {
+        !arg.is_empty()
+            && self.slot_types(action, slot).is_none_or(|t| t.contains(arg))
+            // Nothing is put into itself.
+            && (self.slots.is_none() || slot == 0 || arg != first)
     }
 
     /// Checks `text` (see [`PrefixState`]). Steps are separated by exactly one space, as
@@ -117,6 +225,7 @@ impl PlanGrammar {
             index: "0".to_string(),
             at: At::Index { digits: 0 },
             buffer: String::new(),
+            first: String::new(),
         }
     }
 
@@ -156,7 +265,7 @@ impl PlanGrammar {
                 if c == '(' {
                     match SubgoalAction::ALL
                         .iter()
-                        .find(|a| a.as_str() == cursor.buffer)
+                        .find(|a| a.as_str() == cursor.buffer && self.viable(**a))
                     {
                         Some(&action) => {
                             cursor.buffer.clear();
@@ -169,7 +278,7 @@ impl PlanGrammar {
                     let name = cursor.buffer.as_str();
                     if !SubgoalAction::ALL
                         .iter()
-                        .any(|a| a.as_str().starts_with(name))
+                        .any(|a| a.as_str().starts_with(name) && self.viable(*a))
                     {
                         return false;
                     }
@@ -177,20 +286,30 @@ impl PlanGrammar {
                 }
             }
             At::Args { action, done } => match c {
-                ',' if self.arg_complete(&cursor.buffer) && done + 1 < action.arity() => {
-                    cursor.buffer.clear();
-                    At::Args {
-                        action,
-                        done: done + 1,
+                ',' | ')' => {
+                    let last = done + 1 == action.arity();
+                    if (c == ')') != last
+                        || !self.arg_complete(action, done, &cursor.buffer, &cursor.first)
+                        || (done == 0 && !last && !self.second_possible(action, &cursor.buffer))
+                    {
+                        return false;
                     }
-                }
-                ')' if self.arg_complete(&cursor.buffer) && done + 1 == action.arity() => {
+                    if done == 0 {
+                        std::mem::swap(&mut cursor.first, &mut cursor.buffer);
+                    }
                     cursor.buffer.clear();
-                    At::AfterStep
+                    if last {
+                        At::AfterStep
+                    } else {
+                        At::Args {
+                            action,
+                            done: done + 1,
+                        }
+                    }
                 }
                 c if c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' => {
                     cursor.buffer.push(c);
-                    if !self.arg_prefix_ok(&cursor.buffer) {
+                    if !self.arg_prefix_ok(action, done, &cursor.buffer, &cursor.first) {
                         return false;
                     }
                     At::Args { action, done }
@@ -262,6 +381,57 @@ mod tests {
                     assert_eq!(g.state(&c), whole);
                 }
             }
+        }
+    }
+
+    #[test]
+    fn typed_slots_leave_no_dead_ends() {
+        let knowledge = Knowledge::builtin();
+        // Nothing sliceable or toggleable; the mug is the only receptacle and the only
+        // pickupable type, so nothing can be put anywhere.
+        let g = PlanGrammar::typed(["mug", "countertop"], knowledge);
+        assert_eq!(g.check("0.SliceObject"), PrefixState::Invalid);
+        assert_eq!(g.check("0.Toggle"), PrefixState::Invalid);
+        assert_eq!(
+            g.check("0.PutObject(mug,countertop)"),
+            PrefixState::Complete
+        );
+        assert_eq!(g.check("0.PutObject(mug,mug"), PrefixState::Invalid);
+        let lone = PlanGrammar::typed(["mug"], knowledge);
+        assert_eq!(lone.check("0.PutObject"), PrefixState::Invalid);
+        assert_eq!(lone.check("0.PickupObject(mug)"), PrefixState::Complete);
+        // Every valid prefix of every generated text has a continuation: checked over
+        // all texts of a small alphabet up to a length.
+        let pieces = [
+            "0.",
+            "1.",
+            " ",
+            "PutObject(",
+            "PickupObject(",
+            "SliceObject(",
+            "mug",
+            ",",
+            ")",
+            "countertop",
+        ];
+        let mut frontier = vec![String::new()];
+        for _ in 0..5 {
+            let mut next = Vec::new();
+            for text in &frontier {
+                let mut live = false;
+                for p in pieces {
+                    let t = format!("{text}{p}");
+                    if g.check(&t) != PrefixState::Invalid {
+                        live = true;
+                        next.push(t);
+                    }
+                }
+                assert!(
+                    live || g.check(text) == PrefixState::Complete,
+                    "dead end: {text}"
+                );
+            }
+            frontier = next;
         }
     }
 
