@@ -227,13 +227,7 @@ fn the_typed_grammar_accepts_every_expert_plan() {
             .context(&samples[0].goal, ContextMode::None)
             .unwrap()
             .scene_types;
-        let text: Vec<String> = samples[0]
-            .subgoals
-            .iter()
-            .enumerate()
-            .map(|(i, s)| format!("{i}.{s}"))
-            .collect();
-        let text = text.join(" ");
+        let text = roblm::subgoal::format_plan(&samples[0].subgoals);
         if PlanGrammar::new(&types).check(&text) != PrefixState::Complete {
             untyped_refused += 1;
             continue;

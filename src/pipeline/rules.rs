@@ -26,7 +26,7 @@
 //! ```
 
 use crate::subgoal::{
-    Proposal, ProposalRequest, ProposerError, Subgoal, SubgoalAction, SubgoalProposer,
+    format_plan, Proposal, ProposalRequest, ProposerError, Subgoal, SubgoalAction, SubgoalProposer,
 };
 
 /// Everyday words for ALFRED types.
@@ -351,16 +351,6 @@ fn mentioned_types(
     found
 }
 
-/// `0.GotoLocation(apple) 1.PickupObject(apple)`.
-fn plan_text(subgoals: &[Subgoal]) -> String {
-    subgoals
-        .iter()
-        .enumerate()
-        .map(|(i, s)| format!("{i}.{s}"))
-        .collect::<Vec<_>>()
-        .join(" ")
-}
-
 impl SubgoalProposer for RuleProposer {
     fn name(&self) -> &str {
         "rules"
@@ -372,7 +362,7 @@ impl SubgoalProposer for RuleProposer {
             return Ok(Vec::new());
         }
         Ok(vec![Proposal {
-            text: plan_text(&subgoals),
+            text: format_plan(&subgoals),
             subgoals,
             score: 0.0,
         }])
@@ -385,7 +375,7 @@ mod tests {
 
     fn text(goal: &str, types: &[&str]) -> String {
         let types: Vec<String> = types.iter().map(|s| s.to_string()).collect();
-        plan_text(&RuleProposer::new().subgoals(goal, &types))
+        format_plan(&RuleProposer::new().subgoals(goal, &types))
     }
 
     #[test]

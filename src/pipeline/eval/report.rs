@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use super::metrics::{Accuracy, Rate};
 use crate::pipeline::trace::{AttemptFailure, PlanPath, PlanReport};
-use crate::subgoal::{Subgoal, SubgoalAction};
+use crate::subgoal::{format_plan, Subgoal, SubgoalAction};
 
 /// A whole-task baseline's result on one sample.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,19 +57,11 @@ impl SampleOutcome {
     /// The sample as one JSON object (for a per-sample log): goal, task type, file, the
     /// expert's and the candidates' subgoals, why candidates missed, how it ended.
     pub fn to_json(&self) -> serde_json::Value {
-        let plan = |subgoals: &[Subgoal]| {
-            subgoals
-                .iter()
-                .enumerate()
-                .map(|(i, s)| format!("{i}.{s}"))
-                .collect::<Vec<_>>()
-                .join(" ")
-        };
         serde_json::json!({
             "file": self.file,
             "task_type": self.task_type,
             "goal": self.goal,
-            "expert": plan(&self.expert),
+            "expert": format_plan(&self.expert),
             "candidates": self.candidates,
             "misses": self.misses,
             "achieved": self.achieved,
