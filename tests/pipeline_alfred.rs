@@ -201,6 +201,45 @@ fn expert_chains_on_valid_seen_reach_the_task_goal() {
     );
 }
 
+/// The detours the planner's selection counts are the proposal's own mistakes: ALFRED's
+/// expert plans, replayed in the rebuilt worlds of every 10th `valid_seen` trajectory,
+/// reach their subgoals where and how they say (no move before a pickup, no object
+/// swapped), but for the few whose objects the rebuilt scene places elsewhere.
+#[test]
+fn expert_plans_take_no_detours() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let split = shared.join("alfred/json_2.1.0/valid_seen");
+    let files = roblm::alfred::dataset::trajectory_files(&split, None).unwrap();
+    let mut lib = Library::new(&shared.join("alfred/layouts"));
+    let (mut chained, mut straight) = (0, 0);
+    for file in files.iter().step_by(10) {
+        let t = Trajectory::load(file).unwrap();
+        let Ok(expert) = t.expert_subgoals(file) else {
+            continue;
+        };
+        let w = AlfredWorld::new(lib.world_of(file, &t).unwrap())
+            .unwrap()
+            .with_task_goal(true);
+        let planner = Planner::new(FixedProposer::single(expert), native());
+        let r = planner.plan(&w, &PlanRequest::new("expert")).unwrap();
+        if !r.achieved_without_fallback() {
+            continue;
+        }
+        assert_valid(&w, &r.steps);
+        chained += 1;
+        if r.detour == 0 {
+            straight += 1;
+        } else {
+            eprintln!("{}: {} detour steps", file.display(), r.detour);
+        }
+    }
+    eprintln!("{straight} of {chained} expert chains without detour");
+    assert!(chained >= 20, "{chained}");
+    assert!(straight * 10 >= chained * 9, "{straight} of {chained}");
+}
+
 /// The typed plan grammar (each argument kept to the scene types that afford it) must
 /// not rule out what ALFRED's experts do: every expert plan of every 4th `valid_seen`
 /// trajectory that the untyped grammar over its scene's types accepts, the typed one

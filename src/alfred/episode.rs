@@ -706,3 +706,88 @@ impl Episode {
             .collect()
     }
 }
+
+/// The high-level action a step of the household domain (or of ALFRED's own domain files)
+/// performs (`pickupobjectinreceptacle1` is a `PickupObject`); `None` for opening and closing, which serve any action, and for
+/// names the domain does not have.
+pub fn step_action(step: &PlanStep) -> Option<SubgoalAction> {
+    use SubgoalAction::*;
+    Some(match step.action.as_str() {
+        "gotolocation" => GotoLocation,
+        "pickupobject" | "pickupobjectinreceptacle1" | "pickupobjectnoreceptacle" => PickupObject,
+        "putobject"
+        | "putobjectinreceptacle1"
+        | "putobjectinreceptacleobject1"
+        | "putreceptacleobjectinreceptacle1" => PutObject,
+        "cleanobject" => CleanObject,
+        "heatobject" => HeatObject,
+        "coolobject" => CoolObject,
+        "sliceobject" => SliceObject,
+        "toggleobject" => ToggleObject,
+        _ => return None,
+    })
+}
+
+/// How many steps of `plan`, the sub-plan that reached `subgoal`, perform another
+/// high-level action than the subgoal's own: a move the proposal did not say before a
+/// pickup, an object put down to clean another... 0 when the subgoal was reached where
+/// and how the proposal said (opening and closing are free).
+pub fn detour(subgoal: &Subgoal, plan: &[PlanStep]) -> usize {
+    plan.iter()
+        .filter(|s| step_action(s).is_some_and(|a| a != subgoal.action))
+        .count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pddl::ast::{Name, Span};
+    use SubgoalAction::*;
+
+    fn step(action: &str) -> PlanStep {
+        PlanStep {
+            action: Name::new(action),
+            args: Vec::new(),
+            span: Span::default(),
+        }
+    }
+
+    #[test]
+    fn every_household_action_serves_one_subgoal_action() {
+        let domain = crate::alfred::domain().unwrap();
+        for action in &domain.actions {
+            let served = step_action(&step(action.name.original()));
+            let free = matches!(action.name.as_str(), "openobject" | "closeobject");
+            assert_eq!(served.is_none(), free, "{}", action.name.original());
+        }
+        assert_eq!(
+            step_action(&step("PutReceptacleObjectInReceptacle1")),
+            Some(PutObject)
+        );
+        assert_eq!(step_action(&step("stack")), None);
+    }
+
+    #[test]
+    fn a_detour_is_a_step_of_another_action() {
+        let put = Subgoal::new(PutObject, &["apple", "fridge"]);
+        // Opening and closing the fridge are part of putting the apple in.
+        let plan = [
+            step("OpenObject"),
+            step("PutObjectInReceptacle1"),
+            step("CloseObject"),
+        ];
+        assert_eq!(detour(&put, &plan), 0);
+        // A move first: the proposal's GotoLocation went elsewhere.
+        let plan = [step("GotoLocation"), step("PutObjectInReceptacle1")];
+        assert_eq!(detour(&put, &plan), 1);
+        // Cleaning another object than the one held: put it down, pick the other up.
+        let clean = Subgoal::new(CleanObject, &["knife"]);
+        let plan = [
+            step("PutObjectInReceptacle1"),
+            step("PickupObjectInReceptacle1"),
+            step("CleanObject"),
+        ];
+        assert_eq!(detour(&clean, &plan), 2);
+        assert_eq!(detour(&clean, &[]), 0);
+    }
+}

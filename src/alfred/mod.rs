@@ -46,7 +46,7 @@ pub mod world;
 use std::path::PathBuf;
 
 pub use dataset::{Sample, SampleIssue, Split, TaskType, Trajectory};
-pub use episode::{Episode, Goal, RobotAction};
+pub use episode::{detour, step_action, Episode, Goal, RobotAction};
 pub use facts::{Fact, State};
 pub use floorplan::{FloorPlanIndex, FloorPlanMap};
 pub use layout::Layout;

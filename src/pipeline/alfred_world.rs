@@ -207,6 +207,10 @@ impl World for AlfredWorld {
         }
     }
 
+    fn detour(&self, subgoal: &Subgoal, plan: &[PlanStep]) -> usize {
+        crate::alfred::detour(subgoal, plan)
+    }
+
     fn check_plan(&self, problem: &Problem, plan: &[PlanStep]) -> Result<u64, Refusal> {
         let plan = Plan {
             steps: plan.to_vec(),

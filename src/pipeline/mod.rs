@@ -5,8 +5,10 @@
 //!   sequences, compiles each subgoal into a PDDL problem of a [`World`], solves it with a
 //!   [`SymbolicSolver`](crate::SymbolicSolver) from the current state, applies the
 //!   sub-plan and chains; when a subgoal cannot be reached it tries the next candidate,
-//!   then falls back to solving the remaining task goal directly. Every plan it returns
-//!   has been re-checked by the world's validator.
+//!   then falls back to solving the remaining task goal directly. Of the candidates that
+//!   reach the goal it returns the one grounded as written, with the fewest sub-plan
+//!   steps its subgoals did not say ([`Selection`]). Every plan it returns has been
+//!   re-checked by the world's validator.
 //! - [`World`] is what the planner plans in: a household PDDL problem ([`PddlWorld`]),
 //!   or any other domain that can compile subgoals into goals; [`context`] writes the
 //!   proposer's context.
@@ -39,7 +41,7 @@ mod world;
 pub use alfred_world::AlfredWorld;
 pub use context::{ContextSource, ModelContext};
 pub use pddl_world::{PddlGoal, PddlState, PddlWorld};
-pub use planner::{PlanBudget, PlanRequest, Planner, PlannerOptions};
+pub use planner::{PlanBudget, PlanRequest, Planner, PlannerOptions, Selection};
 pub use trace::{Attempt, AttemptFailure, PlanPath, PlanReport, PlanStatus, SubPlan, Timings};
 pub use world::{ContextMode, GroundingContext, Refusal, World};
 

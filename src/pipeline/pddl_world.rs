@@ -404,6 +404,10 @@ impl World for PddlWorld {
         Ok(next)
     }
 
+    fn detour(&self, subgoal: &Subgoal, plan: &[PlanStep]) -> usize {
+        crate::alfred::detour(subgoal, plan)
+    }
+
     fn check_plan(&self, problem: &Problem, plan: &[PlanStep]) -> Result<u64, Refusal> {
         let plan = Plan {
             steps: plan.to_vec(),

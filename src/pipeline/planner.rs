@@ -1,4 +1,5 @@
-//! The [`Planner`]: proposals chained into one validated plan, with fallback.
+//! The [`Planner`]: proposals chained into one validated plan, the one grounded with the
+//! fewest detours chosen ([`Selection`]), with fallback.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -25,6 +26,8 @@ pub struct PlannerOptions {
     /// Whether each sub-plan is validated against its subgoal problem before it is
     /// applied (the chained plan is always validated).
     pub validate_sub_plans: bool,
+    /// Which of the proposals that reach the goal is returned.
+    pub selection: Selection,
 }
 
 impl Default for PlannerOptions {
@@ -33,8 +36,33 @@ impl Default for PlannerOptions {
             candidates: 3,
             fallback: true,
             validate_sub_plans: true,
+            selection: Selection::default(),
         }
     }
+}
+
+/// Which of the proposals that reach the goal the planner returns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Selection {
+    /// The best-ranked one; the candidates after it are not tried.
+    First,
+    /// The one whose sub-plans took the fewest detours ([`World::detour`]: steps the
+    /// subgoals did not say, such as a move before a pickup because the proposal went
+    /// where the object is not), the better-ranked one on ties. The first proposal
+    /// without detour ends the search, so a proposal grounded as it was written costs
+    /// nothing more than with [`Selection::First`].
+    #[default]
+    LeastDetour,
+}
+
+/// The best proposal that reached the goal so far, under [`Selection::LeastDetour`].
+struct Reached {
+    detour: usize,
+    index: usize,
+    subgoals: Vec<Subgoal>,
+    sub_plans: Vec<SubPlan>,
+    steps: Vec<PlanStep>,
+    cost: u64,
 }
 
 /// Limits on one request. The default is unlimited.
@@ -221,6 +249,7 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
             sub_plans: Vec::new(),
             steps: Vec::new(),
             cost: 0,
+            detour: 0,
             timings,
         };
 
@@ -285,9 +314,13 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
         };
         let mut chains: Vec<Chain<W::State>> = Vec::new();
         let mut tried: Vec<&[Subgoal]> = Vec::new();
+        let mut best: Option<Reached> = None;
 
         for (k, proposal) in report.proposals.iter().enumerate() {
             if let Some(stop) = clock.stop_reason() {
+                if best.is_some() {
+                    break;
+                }
                 return Ok(finish(report, stop, timings, &clock));
             }
             if !proposal.subgoals.is_empty() && tried.contains(&proposal.subgoals.as_slice()) {
@@ -386,14 +419,32 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                 timings.validate_s += t.elapsed().as_secs_f64();
                 match checked {
                     Ok(cost) => {
-                        info!("proposal {k} reached the goal with {} actions", steps.len());
+                        let detour: usize = chain
+                            .subgoals
+                            .iter()
+                            .zip(&chain.sub_plans)
+                            .map(|(g, p)| world.detour(g, &p.steps))
+                            .sum();
+                        info!(
+                            "proposal {k} reached the goal with {} actions, {detour} of them detours",
+                            steps.len()
+                        );
+                        if best.as_ref().is_none_or(|b| detour < b.detour) {
+                            best = Some(Reached {
+                                detour,
+                                index: k,
+                                subgoals: chain.subgoals.clone(),
+                                sub_plans: chain.sub_plans.clone(),
+                                steps,
+                                cost,
+                            });
+                        }
                         report.attempts.push(attempt);
-                        report.subgoals = chain.subgoals;
-                        report.sub_plans = chain.sub_plans;
-                        report.steps = steps;
-                        report.cost = cost;
-                        report.path = PlanPath::Proposal(k);
-                        return Ok(finish(report, PlanStatus::Achieved, timings, &clock));
+                        if detour == 0 || self.options.selection == Selection::First {
+                            return Ok(achieved(report, best, timings, &clock));
+                        }
+                        chains.push(chain);
+                        continue;
                     }
                     Err(refusal) => {
                         attempt.failure = Some(AttemptFailure::TaskGoalMissed(refusal.reason));
@@ -403,8 +454,14 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
             report.attempts.push(attempt);
             chains.push(chain);
             if let Some(stop) = stopped {
+                if best.is_some() {
+                    break;
+                }
                 return Ok(finish(report, stop, timings, &clock));
             }
+        }
+        if best.is_some() {
+            return Ok(achieved(report, best, timings, &clock));
         }
 
         // Fallback: the task goal solved directly, after the deepest reached prefix, else
@@ -640,6 +697,24 @@ fn concat(sub_plans: &[SubPlan]) -> Vec<PlanStep> {
         .collect()
 }
 
+/// The report of a request achieved by `best` (the proposal chosen to be returned).
+fn achieved(
+    mut report: PlanReport,
+    best: Option<Reached>,
+    timings: Timings,
+    clock: &Clock,
+) -> PlanReport {
+    if let Some(b) = best {
+        report.subgoals = b.subgoals;
+        report.sub_plans = b.sub_plans;
+        report.steps = b.steps;
+        report.cost = b.cost;
+        report.detour = b.detour;
+        report.path = PlanPath::Proposal(b.index);
+    }
+    finish(report, PlanStatus::Achieved, timings, clock)
+}
+
 fn finish(
     mut report: PlanReport,
     status: PlanStatus,
@@ -757,6 +832,75 @@ mod tests {
         let plan: Vec<String> = r.steps.iter().map(|s| s.to_string()).collect();
         assert_eq!(plan, ["(get knife)", "(get apple)"]);
         assert_eq!(r.sub_plans.last().unwrap().subgoal, None);
+    }
+
+    #[test]
+    fn the_proposal_with_the_fewest_detours_is_returned() {
+        // All three reach the goal; the knife costs two detours, the cup none.
+        let world = ToyWorld::new(&["apple", "knife", "cup"], Some(&["apple"]))
+            .with_detour("knife", 2)
+            .with_detour("apple", 0);
+        let candidates = vec![vec!["knife", "apple"], vec!["cup", "apple"], vec!["apple"]];
+        let p = planner(candidates.clone(), &["apple", "knife", "cup"]);
+        let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
+        assert_eq!(r.path, PlanPath::Proposal(1));
+        assert_eq!(r.detour, 0);
+        assert_eq!(r.subgoals[0].args[0], "cup");
+        // The first without detour ends the search: the third was not tried.
+        assert_eq!(r.attempts.len(), 2);
+        // The plan returned is the selected proposal's.
+        let plan: Vec<String> = r.steps.iter().map(|s| s.to_string()).collect();
+        assert_eq!(plan, ["(get cup)", "(get apple)"]);
+
+        // With `Selection::First`, the best-ranked one that reaches the goal.
+        let first = planner(candidates, &["apple", "knife", "cup"]).with_options(PlannerOptions {
+            selection: Selection::First,
+            ..Default::default()
+        });
+        let r = first.plan(&world, &PlanRequest::new("x")).unwrap();
+        assert_eq!(r.path, PlanPath::Proposal(0));
+        assert_eq!(r.attempts.len(), 1);
+    }
+
+    #[test]
+    fn among_detours_the_least_and_then_the_best_ranked_wins() {
+        let world = ToyWorld::new(&["apple", "knife", "cup"], Some(&["apple"]))
+            .with_detour("knife", 2)
+            .with_detour("cup", 1)
+            .with_detour("apple", 1);
+        let p = planner(
+            vec![vec!["knife", "apple"], vec!["apple"], vec!["cup", "apple"]],
+            &["apple", "knife", "cup"],
+        );
+        let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
+        assert_eq!(r.status, PlanStatus::Achieved);
+        // Detours 3, 1, 2: the second.
+        assert_eq!(r.path, PlanPath::Proposal(1));
+        assert_eq!(r.detour, 1);
+        assert_eq!(r.attempts.len(), 3);
+        let plan: Vec<String> = r.steps.iter().map(|s| s.to_string()).collect();
+        assert_eq!(plan, ["(get apple)"]);
+    }
+
+    #[test]
+    fn a_proposal_with_detours_is_kept_when_the_budget_ends_the_search() {
+        let world = ToyWorld::new(&["apple", "knife"], Some(&["apple"])).with_detour("knife", 1);
+        let token = CancelToken::new();
+        let mut solver = ToySolver::new(&["apple", "knife"]);
+        // Cancelled in the second candidate's solve, after the first reached the goal.
+        solver.cancel_after = Some((2, token.clone()));
+        let p = Planner::new(
+            FixedProposer(vec![vec!["knife", "apple"], vec!["apple"]]),
+            solver,
+        );
+        let request =
+            PlanRequest::new("x").budget(PlanBudget::unlimited().with_cancel(token.clone()));
+        let r = p.plan(&world, &request).unwrap();
+        assert!(token.is_cancelled());
+        assert_eq!(r.status, PlanStatus::Achieved);
+        assert_eq!(r.path, PlanPath::Proposal(0));
+        assert_eq!(r.detour, 1);
+        assert_eq!(r.attempts.len(), 2);
     }
 
     #[test]

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::pddl::ast::{Atom, Condition, InitElement, Name, PlanStep, Span, Term};
 use crate::pddl::{Domain, Problem};
-use crate::search::{Budget, Outcome, SolveReport, SolvedPlan, Stats};
+use crate::search::{Budget, CancelToken, Outcome, SolveReport, SolvedPlan, Stats};
 use crate::solver::{Error as SolverError, SymbolicSolver};
 use crate::subgoal::{
     Proposal, ProposalRequest, ProposerError, Subgoal, SubgoalAction, SubgoalProposer,
@@ -52,6 +52,8 @@ pub(crate) struct ToyWorld {
     pub domain: Domain,
     pub items: Vec<String>,
     pub task: Option<Vec<String>>,
+    /// Detours counted for a subgoal on each item (see [`World::detour`]).
+    pub detours: Vec<(String, usize)>,
 }
 
 impl ToyWorld {
@@ -63,7 +65,14 @@ impl ToyWorld {
             },
             items: items.iter().map(|s| s.to_string()).collect(),
             task: task.map(|t| t.iter().map(|s| s.to_string()).collect()),
+            detours: Vec::new(),
         }
+    }
+
+    /// With `n` detours counted for every subgoal on `item`.
+    pub fn with_detour(mut self, item: &str, n: usize) -> Self {
+        self.detours.push((item.to_string(), n));
+        self
     }
 
     fn problem(&self, state: &BTreeSet<String>, goal: &[String]) -> Problem {
@@ -154,6 +163,14 @@ impl World for ToyWorld {
         }
     }
 
+    fn detour(&self, subgoal: &Subgoal, _: &[PlanStep]) -> usize {
+        self.detours
+            .iter()
+            .filter(|(item, _)| subgoal.args.first() == Some(item))
+            .map(|(_, n)| n)
+            .sum()
+    }
+
     fn check_plan(&self, problem: &Problem, plan: &[PlanStep]) -> Result<u64, Refusal> {
         let end = run(&init_items(problem), plan)?;
         match goal_items(&problem.goal)
@@ -172,6 +189,9 @@ pub(crate) struct ToySolver {
     pub calls: AtomicUsize,
     /// Returns a wrong plan (for validation tests).
     pub lies: bool,
+    /// Cancels the token on the first call after this many (that call then answers
+    /// `Cancelled`).
+    pub cancel_after: Option<(usize, CancelToken)>,
 }
 
 impl ToySolver {
@@ -180,6 +200,7 @@ impl ToySolver {
             reachable: reachable.iter().map(|s| s.to_string()).collect(),
             calls: AtomicUsize::new(0),
             lies: false,
+            cancel_after: None,
         }
     }
 }
@@ -195,7 +216,12 @@ impl SymbolicSolver for ToySolver {
         problem: &Problem,
         budget: &Budget,
     ) -> Result<SolveReport, SolverError> {
-        self.calls.fetch_add(1, Ordering::Relaxed);
+        let calls = self.calls.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some((n, token)) = &self.cancel_after {
+            if calls > *n {
+                token.cancel();
+            }
+        }
         if budget.cancel.as_ref().is_some_and(|c| c.is_cancelled()) {
             return Ok(SolveReport {
                 outcome: Outcome::Cancelled,

@@ -202,6 +202,9 @@ pub struct PlanReport {
     pub steps: Vec<PlanStep>,
     /// Its cost.
     pub cost: u64,
+    /// Steps of the returned sub-plans that their subgoals did not say
+    /// ([`World::detour`](super::World::detour)); 0 when the plan came from the fallback.
+    pub detour: usize,
     /// Seconds per stage.
     pub timings: Timings,
 }
@@ -250,6 +253,7 @@ impl PlanReport {
             "sub_plans": self.sub_plans.iter().map(sub_plan_json).collect::<Vec<_>>(),
             "plan": self.steps.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
             "cost": self.cost,
+            "detour": self.detour,
             "timings": {
                 "context_s": self.timings.context_s,
                 "propose_s": self.timings.propose_s,

@@ -162,4 +162,15 @@ pub trait World {
     /// Checks that `plan` is applicable in `problem`'s initial state and reaches its
     /// goal; returns its cost under the problem's metric (its length when none).
     fn check_plan(&self, problem: &Problem, plan: &[PlanStep]) -> Result<u64, Refusal>;
+
+    /// How many steps of `plan`, the sub-plan that reached `subgoal`, do something the
+    /// subgoal did not say: in ALFRED, a move before a pickup (the proposal went to the
+    /// wrong place), an object put down to clean another (it picked up the wrong one).
+    /// 0 when the subgoal was reached where and how the proposal said.
+    /// [`Selection::LeastDetour`](super::Selection::LeastDetour) ranks the proposals that
+    /// reach the goal by the sum over their sub-plans. The default counts nothing.
+    fn detour(&self, subgoal: &Subgoal, plan: &[PlanStep]) -> usize {
+        let _ = (subgoal, plan);
+        0
+    }
 }

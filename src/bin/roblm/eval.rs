@@ -15,7 +15,9 @@ use roblm::solver::native::NativeSolver;
 use roblm::SymbolicSolver;
 
 use crate::exit;
-use crate::plan::{context_mode, load_proposer, make_solver, Failure, SolverChoice};
+use crate::plan::{
+    context_mode, load_proposer, make_solver, Failure, SelectionChoice, SolverChoice,
+};
 
 /// Evaluate the planner on an ALFRED split.
 ///
@@ -53,6 +55,9 @@ pub struct EvalArgs {
     /// Candidate subgoal sequences to try per sample.
     #[arg(long, default_value_t = 3, value_name = "N")]
     pub candidates: usize,
+    /// Which of the candidates that reach the goal is returned.
+    #[arg(long, value_enum, default_value = "least-detour", value_name = "HOW")]
+    pub selection: SelectionChoice,
     /// Time limit for each sample's planning request, in seconds.
     #[arg(long, default_value_t = 60.0, value_name = "SECS")]
     pub time_limit: f64,
@@ -264,6 +269,7 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
     let baselines = baselines(args.baselines.as_deref())?;
     let planner = Planner::from_boxes(proposer, solver).with_options(PlannerOptions {
         candidates: args.candidates.max(1),
+        selection: args.selection.into(),
         ..Default::default()
     });
     let options = EvalOptions {

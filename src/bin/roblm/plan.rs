@@ -10,7 +10,7 @@ use roblm::alfred::{Library, Trajectory};
 use roblm::pipeline::rules::RuleProposer;
 use roblm::pipeline::{
     AlfredWorld, ContextMode, ModelContext, PddlWorld, PlanBudget, PlanReport, PlanRequest,
-    Planner, PlannerOptions, World,
+    Planner, PlannerOptions, Selection, World,
 };
 use roblm::scene::from_pddl::{decode_location, scene_from_problem};
 use roblm::scene::{Knowledge, Scene};
@@ -28,6 +28,25 @@ pub enum SolverChoice {
     Native,
     /// The external Fast Downward (`up-fast-downward`).
     FastDownward,
+}
+
+/// Which of the candidates that reach the goal is returned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SelectionChoice {
+    /// The best-ranked one.
+    First,
+    /// The one whose sub-plans took the fewest steps its subgoals did not say (a move
+    /// before a pickup...), the better-ranked on ties.
+    LeastDetour,
+}
+
+impl From<SelectionChoice> for Selection {
+    fn from(c: SelectionChoice) -> Self {
+        match c {
+            SelectionChoice::First => Selection::First,
+            SelectionChoice::LeastDetour => Selection::LeastDetour,
+        }
+    }
 }
 
 /// Plan a household request end to end.
@@ -73,6 +92,9 @@ pub struct PlanArgs {
     /// Candidate subgoal sequences to try.
     #[arg(long, default_value_t = 3, value_name = "N")]
     pub candidates: usize,
+    /// Which of the candidates that reach the goal is returned.
+    #[arg(long, value_enum, default_value = "least-detour", value_name = "HOW")]
+    pub selection: SelectionChoice,
     /// libtorch CPU threads for the GPT-2 (the shipped models' kernels are too small to
     /// share out; more threads only spin, so raise it for a large model only).
     #[arg(long, default_value_t = 1, value_name = "N")]
@@ -298,6 +320,7 @@ fn plan_in<W: World>(
     let solver = make_solver(args.solver)?;
     let planner = Planner::from_boxes(proposer, solver).with_options(PlannerOptions {
         candidates: args.candidates.max(1),
+        selection: args.selection.into(),
         ..Default::default()
     });
     let mut budget = PlanBudget::unlimited();

@@ -31,6 +31,10 @@ pub struct SampleOutcome {
     pub expert: Vec<Subgoal>,
     /// The proposer's best candidate.
     pub predicted: Vec<Subgoal>,
+    /// The candidate the planner returned a plan for (with
+    /// [`Selection::LeastDetour`](crate::pipeline::Selection::LeastDetour) not always the
+    /// best one); the best candidate when the plan came from the fallback or none came.
+    pub selected: Vec<Subgoal>,
     /// Whether the chained plan reached the task goal.
     pub achieved: bool,
     /// Whether a proposal reached it without falling back.
@@ -63,6 +67,7 @@ impl SampleOutcome {
             "goal": self.goal,
             "expert": format_plan(&self.expert),
             "candidates": self.candidates,
+            "selected": format_plan(&self.selected),
             "misses": self.misses,
             "achieved": self.achieved,
             "achieved_without_fallback": self.achieved_without_fallback,
@@ -81,6 +86,11 @@ impl SampleOutcome {
             .first()
             .map(|p| p.subgoals.clone())
             .unwrap_or_default();
+        let selected = match report.path {
+            PlanPath::Proposal(k) => report.proposals.get(k).map(|p| p.subgoals.clone()),
+            _ => None,
+        }
+        .unwrap_or_else(|| predicted.clone());
         let mut subgoals = Vec::new();
         if let Some(a) = best {
             let subs = &a.proposal.subgoals;
@@ -99,6 +109,7 @@ impl SampleOutcome {
             task_type: task_type.to_string(),
             expert,
             predicted,
+            selected,
             achieved: report.achieved(),
             achieved_without_fallback: report.achieved_without_fallback(),
             subgoals,
@@ -143,6 +154,9 @@ pub struct GroupReport {
     pub argument_accuracy: f64,
     /// Full-plan accuracy of the best proposal.
     pub full_plan_accuracy: f64,
+    /// Full-plan accuracy of the proposal the planner returned.
+    #[serde(default)]
+    pub selected_full_plan_accuracy: f64,
     /// Share of samples whose chained plan reached the task goal.
     pub task_success: f64,
     /// The same, counting only plans reached without fallback.
@@ -194,6 +208,17 @@ pub struct EvalReport {
     pub argument_accuracy: f64,
     /// Full-plan accuracy.
     pub full_plan_accuracy: f64,
+    /// The three accuracies of the proposals the planner returned plans for (the
+    /// language model's best proposal where it fell back or failed): what the robot ran,
+    /// against the expert.
+    #[serde(default)]
+    pub selected_action_accuracy: f64,
+    /// See [`selected_action_accuracy`](Self::selected_action_accuracy).
+    #[serde(default)]
+    pub selected_argument_accuracy: f64,
+    /// See [`selected_action_accuracy`](Self::selected_action_accuracy).
+    #[serde(default)]
+    pub selected_full_plan_accuracy: f64,
     /// Per-action accuracy (the paper's Table 3).
     pub per_action_accuracy: BTreeMap<String, f64>,
     /// Task success.
@@ -215,6 +240,7 @@ pub struct EvalReport {
 #[derive(Default)]
 struct Group {
     accuracy: Accuracy,
+    selected: Accuracy,
     success: Rate,
     no_fallback: Rate,
 }
@@ -222,6 +248,7 @@ struct Group {
 impl Group {
     fn add(&mut self, s: &SampleOutcome) {
         self.accuracy.add(&s.predicted, &s.expert);
+        self.selected.add(&s.selected, &s.expert);
         self.success.add(s.achieved);
         self.no_fallback.add(s.achieved_without_fallback);
     }
@@ -232,6 +259,7 @@ impl Group {
             action_accuracy: self.accuracy.actions.value(),
             argument_accuracy: self.accuracy.arguments.value(),
             full_plan_accuracy: self.accuracy.full.value(),
+            selected_full_plan_accuracy: self.selected.full.value(),
             task_success: self.success.value(),
             task_success_no_fallback: self.no_fallback.value(),
         }
@@ -276,6 +304,9 @@ impl EvalReport {
             action_accuracy: g.action_accuracy,
             argument_accuracy: g.argument_accuracy,
             full_plan_accuracy: g.full_plan_accuracy,
+            selected_action_accuracy: all.selected.actions.value(),
+            selected_argument_accuracy: all.selected.arguments.value(),
+            selected_full_plan_accuracy: g.selected_full_plan_accuracy,
             per_action_accuracy: all
                 .accuracy
                 .per_action
@@ -329,16 +360,17 @@ impl EvalReport {
             "Model `{}`, context `{}`, target {}, solver `{}`, split `{}`: {} samples ({} skipped).\n",
             self.model, self.context, self.target, self.solver, self.split, self.samples, self.skipped
         );
-        out.push_str("| task type | samples | action acc. | argument acc. | full-plan acc. | success | success w/o fallback |\n");
-        out.push_str("|---|---:|---:|---:|---:|---:|---:|\n");
+        out.push_str("| task type | samples | action acc. | argument acc. | full-plan acc. | full-plan acc. (selected) | success | success w/o fallback |\n");
+        out.push_str("|---|---:|---:|---:|---:|---:|---:|---:|\n");
         let row = |out: &mut String, name: &str, g: &GroupReport| {
             let _ = writeln!(
                 out,
-                "| {name} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |",
+                "| {name} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |",
                 g.samples,
                 g.action_accuracy,
                 g.argument_accuracy,
                 g.full_plan_accuracy,
+                g.selected_full_plan_accuracy,
                 g.task_success,
                 g.task_success_no_fallback
             );
@@ -351,6 +383,7 @@ impl EvalReport {
             action_accuracy: self.action_accuracy,
             argument_accuracy: self.argument_accuracy,
             full_plan_accuracy: self.full_plan_accuracy,
+            selected_full_plan_accuracy: self.selected_full_plan_accuracy,
             task_success: self.task_success,
             task_success_no_fallback: self.task_success_no_fallback,
         };
@@ -406,10 +439,17 @@ mod tests {
         if !right {
             predicted[1].args[0] = "tomato".into();
         }
+        // The planner returned the expert's plan wherever it reached the goal.
+        let selected = if achieved && !fallback {
+            expert.clone()
+        } else {
+            predicted.clone()
+        };
         SampleOutcome {
             task_type: task.into(),
             expert,
             predicted,
+            selected,
             achieved,
             achieved_without_fallback: achieved && !fallback,
             subgoals: vec![(GotoLocation, true), (PickupObject, right)],
@@ -456,6 +496,7 @@ mod tests {
         assert_eq!(r.action_accuracy, 1.0);
         assert_eq!(r.argument_accuracy, 0.5);
         assert_eq!(r.full_plan_accuracy, 0.5);
+        assert_eq!(r.selected_full_plan_accuracy, 0.5);
         assert_eq!(r.task_success, 0.75);
         assert_eq!(r.task_success_no_fallback, 0.5);
         assert_eq!(r.plans_per_s, 2.0);
@@ -466,6 +507,28 @@ mod tests {
         assert_eq!(r.by_subgoal["PickupObject"].success, 0.5);
         assert_eq!(r.by_subgoal["GotoLocation"].attempted, 4);
         assert_eq!(r.per_action_accuracy["PickupObject"], 0.5);
+    }
+
+    #[test]
+    fn selected_accuracy_counts_the_candidate_the_planner_returned() {
+        // The best candidate is wrong, but the planner returned another that is right.
+        let r =
+            EvalReport::from_outcomes(&[sample("pick_and_place_simple", false, true, false)], 0);
+        assert_eq!(r.full_plan_accuracy, 0.0);
+        assert_eq!(r.selected_full_plan_accuracy, 1.0);
+        assert_eq!(r.selected_argument_accuracy, 1.0);
+        assert_eq!(r.selected_action_accuracy, 1.0);
+        assert_eq!(
+            r.by_task_type["pick_and_place_simple"].selected_full_plan_accuracy,
+            1.0
+        );
+        // Old reports without the field still read.
+        let mut j = r.to_json();
+        j.as_object_mut()
+            .unwrap()
+            .remove("selected_full_plan_accuracy");
+        let back: EvalReport = serde_json::from_value(j).unwrap();
+        assert_eq!(back.selected_full_plan_accuracy, 0.0);
     }
 
     #[test]
@@ -503,9 +566,9 @@ mod tests {
     #[test]
     fn markdown_lists_every_group() {
         let md = report().to_markdown();
-        assert!(
-            md.contains("| pick_and_place_simple | 2 | 1.000 | 0.500 | 0.500 | 1.000 | 0.500 |")
-        );
+        assert!(md.contains(
+            "| pick_and_place_simple | 2 | 1.000 | 0.500 | 0.500 | 0.500 | 1.000 | 0.500 |"
+        ));
         assert!(md.contains("| **all** | 4 |"));
         assert!(md.contains("| PickupObject | 4 | 0.500 | 0.500 |"));
         assert!(md.contains("| fast-downward on the whole task | 1.000 | 1.00 | 4.0 |"));
