@@ -93,6 +93,45 @@ fn expert_chains_of_every_task_type_reach_the_task_goal() {
     );
 }
 
+/// A plunger whose floor spot the rebuilt scene gives to a cabinet: the expert's
+/// `PutObject(plunger,cabinet)` must not put it straight back into that cabinet (which
+/// achieves nothing), but into another, which the task goal then accepts; the
+/// `GotoLocation(cabinet)` before it already goes there.
+#[test]
+fn an_object_is_not_put_straight_back_where_it_was_taken() {
+    let Some((data, layouts)) = data() else {
+        return;
+    };
+    let rel = "valid_seen/pick_and_place_simple-Plunger-None-Cabinet-406/trial_T20190906_200341_074379/traj_data.json";
+    let file = data.join(rel);
+    let t = Trajectory::load(&file).unwrap();
+    let mut e = Episode::new(Library::new(&layouts).world_of(&file, &t).unwrap()).unwrap();
+    let config = SearchConfig::default();
+    let budget = Budget::unlimited().with_time(std::time::Duration::from_secs(30));
+    let subgoals = t.expert_subgoals(&file).unwrap();
+    let mut source = None;
+    for (i, sg) in subgoals.iter().enumerate() {
+        let goal = e.compile_in_context(sg, subgoals.get(i + 1)).unwrap();
+        let report = e.solve(&goal.condition, &config, &budget).unwrap();
+        let plan = report.outcome.plan().unwrap().clone();
+        for step in &plan.steps {
+            if step.action.as_str() == "pickupobjectinreceptacle1" {
+                source = Some(step.args[3].as_str().to_string());
+            }
+            if step.action.as_str().starts_with("putobject") {
+                assert_ne!(Some(step.args[4].as_str().to_string()), source, "{sg}");
+            }
+        }
+        if sg.action == roblm::subgoal::SubgoalAction::PutObject {
+            // The move was the GotoLocation's: the put needs none.
+            assert_eq!(roblm::alfred::detour(sg, &plan.steps), 0);
+        }
+        assert!(e.advance(&plan.steps, Some(&goal)).unwrap(), "{sg}");
+    }
+    assert!(source.is_some());
+    assert!(e.task_goal_reached());
+}
+
 #[test]
 fn split_check_reports_every_key() {
     let Some((data, layouts)) = data() else {

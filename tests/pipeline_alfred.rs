@@ -122,6 +122,8 @@ fn plan_cli_on_the_demo_trajectory() {
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["achieved"], true);
+    // The rule proposer's subgoals go where the apple is: no detour.
+    assert_eq!(v["detour"], 0);
     assert!(v["actions"]
         .as_array()
         .unwrap()

@@ -21,8 +21,10 @@
 //!   objects of `pick_two_obj_and_place` land in the same receptacle;
 //! - a goal counts only if the agent's actions achieve it: instances for which it
 //!   already holds are not candidates (another apple already on the counter does not
-//!   satisfy `PutObject(apple,countertop)`), and `PickupObject` does not take back an
-//!   object the agent placed while another instance is available;
+//!   satisfy `PutObject(apple,countertop)`), `PickupObject` does not take back an
+//!   object the agent placed while another instance is available, and `PutObject` does
+//!   not put an object straight back into the receptacle it was taken from (nothing
+//!   done with it in between) while another one is available;
 //! - `GotoLocation(t)` may name an object (`desklamp`); given the next subgoal
 //!   ([`Episode::compile_in_context`]) it prefers a location where that subgoal's
 //!   object is.
@@ -92,6 +94,9 @@ pub struct Episode {
     task_goal: Condition,
     bindings: BTreeMap<String, String>,
     placed: BTreeSet<String>,
+    /// The receptacle each held object was picked up from, while nothing else was done
+    /// with it (putting it straight back achieves nothing).
+    taken_from: BTreeMap<String, String>,
     steps: Vec<PlanStep>,
     ground: Arc<OnceLock<Arc<crate::task::Task>>>,
 }
@@ -128,6 +133,7 @@ impl Episode {
             task_goal,
             bindings: BTreeMap::new(),
             placed: BTreeSet::new(),
+            taken_from: BTreeMap::new(),
             steps: Vec::new(),
             ground: Arc::new(OnceLock::new()),
         })
@@ -297,18 +303,28 @@ impl Episode {
             "pickupobjectinreceptacle1" | "pickupobjectnoreceptacle" if a.len() >= 3 => {
                 self.placed.remove(&a[2]);
                 self.bind(&a[2]);
+                match a
+                    .get(3)
+                    .filter(|_| step.action.as_str() == "pickupobjectinreceptacle1")
+                {
+                    Some(r) => self.taken_from.insert(a[2].clone(), r.clone()),
+                    None => self.taken_from.remove(&a[2]),
+                };
             }
             "putobjectinreceptacle1" | "putreceptacleobjectinreceptacle1" if a.len() >= 5 => {
                 self.placed.insert(a[3].clone());
+                self.taken_from.remove(&a[3]);
                 self.bind(&a[3]);
                 self.bind(&a[4]);
             }
             "putobjectinreceptacleobject1" if a.len() >= 5 => {
                 self.placed.insert(a[3].clone());
+                self.taken_from.remove(&a[3]);
                 self.bind(&a[3]);
                 self.bind(&a[4]);
             }
             "cleanobject" | "heatobject" | "coolobject" if a.len() >= 4 => {
+                self.taken_from.remove(&a[3]);
                 self.bind(&a[2]);
                 self.bind(&a[3]);
             }
@@ -554,29 +570,20 @@ impl Episode {
             SubgoalAction::PutObject => {
                 let rt = self.resolve(subgoal, &subgoal.args[1])?;
                 let x = self.subject(subgoal, &t, "movable object", movable, |_| false)?;
-                let recs: Vec<String> = self
-                    .receptacles_of(&rt)
-                    .filter(|r| !self.facts.holds("inReceptacle", &[&x, r]))
-                    .map(str::to_string)
-                    .collect();
-                if !recs.is_empty() {
-                    let r = self.choose(&rt, &recs).unwrap_or_else(|| recs[0].clone());
-                    return Ok(goal(Fact::new("inReceptacle", [&x, &r]), x, Some(r)));
-                }
-                let held = self.held();
-                let outers: Vec<String> = self
-                    .objects_of(&rt)
-                    .filter(|m| *m != x && !held.iter().any(|h| h == m))
-                    .filter(|m| self.flag("isReceptacleObject", m))
-                    .filter(|m| !self.facts.holds("inReceptacleObject", &[&x, m]))
-                    .map(str::to_string)
-                    .collect();
-                let m = self.choose(&rt, &outers).ok_or_else(|| Error::TypeAbsent {
-                    subgoal: subgoal.to_string(),
-                    type_name: subgoal.args[1].clone(),
-                    what: "receptacle".into(),
-                })?;
-                Ok(goal(Fact::new("inReceptacleObject", [&x, &m]), x, Some(m)))
+                let (targets, into_object) = self.put_targets(&x, &rt);
+                let r = self
+                    .choose(&rt, &targets)
+                    .ok_or_else(|| Error::TypeAbsent {
+                        subgoal: subgoal.to_string(),
+                        type_name: subgoal.args[1].clone(),
+                        what: "receptacle".into(),
+                    })?;
+                let predicate = if into_object {
+                    "inReceptacleObject"
+                } else {
+                    "inReceptacle"
+                };
+                Ok(goal(Fact::new(predicate, [&x, &r]), x, Some(r)))
             }
             SubgoalAction::HeatObject | SubgoalAction::CoolObject | SubgoalAction::CleanObject => {
                 let p = match action {
@@ -612,9 +619,53 @@ impl Episode {
     }
 
     /// The instances the next subgoal would act on at the place gone to.
+    /// Where `PutObject` may put `x` into a `rt`: the receptacles of that type that do
+    /// not already hold it (`false`), else the receptacle objects (`true`: bowls,
+    /// plates...). Not the receptacle `x` was just taken from, unchanged, while another
+    /// one is left: putting it straight back achieves nothing.
+    fn put_targets(&self, x: &str, rt: &str) -> (Vec<String>, bool) {
+        let source = self.taken_from.get(x);
+        let not_back = |mut v: Vec<String>| {
+            if v.iter().any(|r| Some(r) != source) {
+                v.retain(|r| Some(r) != source);
+            }
+            v
+        };
+        let recs: Vec<String> = self
+            .receptacles_of(rt)
+            .filter(|r| !self.facts.holds("inReceptacle", &[x, r]))
+            .map(str::to_string)
+            .collect();
+        if !recs.is_empty() {
+            return (not_back(recs), false);
+        }
+        let held = self.held();
+        let outers: Vec<String> = self
+            .objects_of(rt)
+            .filter(|m| *m != x && !held.iter().any(|h| h == m))
+            .filter(|m| self.flag("isReceptacleObject", m))
+            .filter(|m| !self.facts.holds("inReceptacleObject", &[x, m]))
+            .map(str::to_string)
+            .collect();
+        (not_back(outers), true)
+    }
+
     fn next_objects(&self, next: &Subgoal) -> Option<Vec<String>> {
         let t = self.resolve(next, next.args.first()?).ok()?;
         let list: Vec<String> = match next.action {
+            SubgoalAction::PutObject => {
+                // Where the put will go (the held instance of its object).
+                let x = self.held().into_iter().find(|h| {
+                    self.type_of(h)
+                        .is_some_and(|ht| ht.eq_ignore_ascii_case(&t))
+                })?;
+                let rt = self.resolve(next, next.args.get(1)?).ok()?;
+                let (targets, _) = self.put_targets(&x, &rt);
+                match self.choose(&rt, &targets) {
+                    Some(r) => vec![r],
+                    None => targets,
+                }
+            }
             SubgoalAction::PickupObject
             | SubgoalAction::SliceObject
             | SubgoalAction::ToggleObject => {

@@ -444,6 +444,7 @@ fn robot_json(report: &PlanReport, actions: Vec<serde_json::Value>) -> serde_jso
         "context": report.context,
         "subgoals": report.subgoals.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
         "cost": report.cost,
+        "detour": report.detour,
         "actions": actions,
         "timings": report.to_json()["timings"].clone(),
     })
