@@ -334,6 +334,7 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                 sub_plans: Vec::new(),
                 reached: 0,
                 failure: None,
+                detour: None,
             };
             if proposal.subgoals.is_empty() {
                 attempt.failure = Some(AttemptFailure::Empty);
@@ -429,6 +430,7 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                             "proposal {k} reached the goal with {} actions, {detour} of them detours",
                             steps.len()
                         );
+                        attempt.detour = Some(detour);
                         if best.as_ref().is_none_or(|b| detour < b.detour) {
                             best = Some(Reached {
                                 detour,
@@ -848,6 +850,8 @@ mod tests {
         assert_eq!(r.subgoals[0].args[0], "cup");
         // The first without detour ends the search: the third was not tried.
         assert_eq!(r.attempts.len(), 2);
+        assert_eq!(r.attempts[0].detour, Some(2));
+        assert_eq!(r.attempts[1].detour, Some(0));
         // The plan returned is the selected proposal's.
         let plan: Vec<String> = r.steps.iter().map(|s| s.to_string()).collect();
         assert_eq!(plan, ["(get cup)", "(get apple)"]);

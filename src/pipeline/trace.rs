@@ -158,6 +158,9 @@ pub struct Attempt {
     pub reached: usize,
     /// Why it stopped; `None` when it achieved the goal.
     pub failure: Option<AttemptFailure>,
+    /// When it achieved the goal: the steps of its sub-plans that its subgoals did not
+    /// say ([`World::detour`](super::World::detour)).
+    pub detour: Option<usize>,
 }
 
 /// Seconds spent in each stage of one request.
@@ -248,6 +251,7 @@ impl PlanReport {
                 "index": a.index,
                 "reached": a.reached,
                 "failure": a.failure.as_ref().map(|f| f.describe(&a.proposal.subgoals)),
+                "detour": a.detour,
             })).collect::<Vec<_>>(),
             "subgoals": self.subgoals.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
             "sub_plans": self.sub_plans.iter().map(sub_plan_json).collect::<Vec<_>>(),

@@ -384,6 +384,12 @@ fn text(report: &PlanReport, mode: ContextMode) -> String {
                 a.index,
                 f.describe(&a.proposal.subgoals)
             );
+        } else if let Some(d) = a.detour {
+            let _ = writeln!(
+                out,
+                "proposal {} reached the goal with {d} detour step(s)",
+                a.index
+            );
         }
     }
     let _ = writeln!(out, "subgoals:");
