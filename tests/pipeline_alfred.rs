@@ -41,6 +41,22 @@ fn native() -> NativeSolver {
     NativeSolver::new(SearchConfig::default())
 }
 
+/// Every `step`-th `valid_seen` trajectory with its rebuilt world (no task goal
+/// required); `None` without `../shared`.
+fn valid_seen_worlds(
+    step: usize,
+) -> Option<impl Iterator<Item = (PathBuf, Trajectory, AlfredWorld)>> {
+    let shared = common::shared_dir()?;
+    let split = shared.join("alfred/json_2.1.0/valid_seen");
+    let files = roblm::alfred::dataset::trajectory_files(&split, None).unwrap();
+    let mut library = Library::new(&shared.join("alfred/layouts"));
+    Some(files.into_iter().step_by(step).map(move |file| {
+        let trajectory = Trajectory::load(&file).unwrap();
+        let world = AlfredWorld::new(library.world_of(&file, &trajectory).unwrap()).unwrap();
+        (file, trajectory, world)
+    }))
+}
+
 #[test]
 fn the_demo_kitchen_request_is_planned_and_validated() {
     let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS), true);
@@ -209,21 +225,15 @@ fn expert_chains_on_valid_seen_reach_the_task_goal() {
 /// swapped), but for the few whose objects the rebuilt scene places elsewhere.
 #[test]
 fn expert_plans_take_no_detours() {
-    let Some(shared) = common::shared_dir() else {
+    let Some(worlds) = valid_seen_worlds(10) else {
         return;
     };
-    let split = shared.join("alfred/json_2.1.0/valid_seen");
-    let files = roblm::alfred::dataset::trajectory_files(&split, None).unwrap();
-    let mut lib = Library::new(&shared.join("alfred/layouts"));
     let (mut chained, mut straight) = (0, 0);
-    for file in files.iter().step_by(10) {
-        let t = Trajectory::load(file).unwrap();
-        let Ok(expert) = t.expert_subgoals(file) else {
+    for (file, t, w) in worlds {
+        let Ok(expert) = t.expert_subgoals(&file) else {
             continue;
         };
-        let w = AlfredWorld::new(lib.world_of(file, &t).unwrap())
-            .unwrap()
-            .with_task_goal(true);
+        let w = w.with_task_goal(true);
         let planner = Planner::new(FixedProposer::single(expert), native());
         let r = planner.plan(&w, &PlanRequest::new("expert")).unwrap();
         if !r.achieved_without_fallback() {
@@ -251,19 +261,14 @@ fn expert_plans_take_no_detours() {
 fn the_typed_grammar_accepts_every_expert_plan() {
     use roblm::scene::knowledge::Knowledge;
     use roblm::subgoal::{PlanGrammar, PrefixState};
-    let Some(shared) = common::shared_dir() else {
+    let Some(worlds) = valid_seen_worlds(4) else {
         return;
     };
-    let split = shared.join("alfred/json_2.1.0/valid_seen");
-    let files = roblm::alfred::dataset::trajectory_files(&split, None).unwrap();
-    let mut library = Library::new(&shared.join("alfred/layouts"));
     let (mut checked, mut untyped_refused) = (0, 0);
-    for file in files.iter().step_by(4) {
-        let trajectory = Trajectory::load(file).unwrap();
-        let Ok(samples) = trajectory.samples(file) else {
+    for (file, trajectory, world) in worlds {
+        let Ok(samples) = trajectory.samples(&file) else {
             continue; // a data error in the expert plan (counted by `alfred check`)
         };
-        let world = AlfredWorld::new(library.world_of(file, &trajectory).unwrap()).unwrap();
         let types = world
             .context(&samples[0].goal, ContextMode::None)
             .unwrap()

@@ -618,7 +618,6 @@ impl Episode {
         }
     }
 
-    /// The instances the next subgoal would act on at the place gone to.
     /// Where `PutObject` may put `x` into a `rt`: the receptacles of that type that do
     /// not already hold it (`false`), else the receptacle objects (`true`: bowls,
     /// plates...). Not the receptacle `x` was just taken from, unchanged, while another
@@ -650,17 +649,17 @@ impl Episode {
         (not_back(outers), true)
     }
 
+    /// The instances the next subgoal would act on at the place gone to (for a put, the
+    /// receptacle it will go into).
     fn next_objects(&self, next: &Subgoal) -> Option<Vec<String>> {
         let t = self.resolve(next, next.args.first()?).ok()?;
         let list: Vec<String> = match next.action {
             SubgoalAction::PutObject => {
-                // Where the put will go (the held instance of its object).
-                let x = self.held().into_iter().find(|h| {
-                    self.type_of(h)
-                        .is_some_and(|ht| ht.eq_ignore_ascii_case(&t))
-                })?;
+                // Where the held instance of its object will go.
+                let held = self.held();
+                let x = self.objects_of(&t).find(|o| held.iter().any(|h| h == o))?;
                 let rt = self.resolve(next, next.args.get(1)?).ok()?;
-                let (targets, _) = self.put_targets(&x, &rt);
+                let (targets, _) = self.put_targets(x, &rt);
                 match self.choose(&rt, &targets) {
                     Some(r) => vec![r],
                     None => targets,
@@ -758,9 +757,9 @@ impl Episode {
     }
 }
 
-/// The high-level action a step of the household domain (or of ALFRED's own domain files)
-/// performs (`pickupobjectinreceptacle1` is a `PickupObject`); `None` for opening and closing, which serve any action, and for
-/// names the domain does not have.
+/// The high-level action a step of the household domain (or of ALFRED's own domain
+/// files) performs (`pickupobjectinreceptacle1` is a `PickupObject`); `None` for opening
+/// and closing, which serve any action, and for names the domain does not have.
 pub fn step_action(step: &PlanStep) -> Option<SubgoalAction> {
     use SubgoalAction::*;
     Some(match step.action.as_str() {

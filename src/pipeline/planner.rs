@@ -55,13 +55,11 @@ pub enum Selection {
     LeastDetour,
 }
 
-/// The best proposal that reached the goal so far, under [`Selection::LeastDetour`].
+/// The proposal that reached the goal with the fewest detours so far: its chain (an
+/// index into the planner's chains), detours and validated cost.
 struct Reached {
+    chain: usize,
     detour: usize,
-    index: usize,
-    subgoals: Vec<Subgoal>,
-    sub_plans: Vec<SubPlan>,
-    steps: Vec<PlanStep>,
     cost: u64,
 }
 
@@ -431,21 +429,18 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                             steps.len()
                         );
                         attempt.detour = Some(detour);
+                        report.attempts.push(attempt);
+                        chains.push(chain);
                         if best.as_ref().is_none_or(|b| detour < b.detour) {
                             best = Some(Reached {
+                                chain: chains.len() - 1,
                                 detour,
-                                index: k,
-                                subgoals: chain.subgoals.clone(),
-                                sub_plans: chain.sub_plans.clone(),
-                                steps,
                                 cost,
                             });
                         }
-                        report.attempts.push(attempt);
                         if detour == 0 || self.options.selection == Selection::First {
-                            return Ok(achieved(report, best, timings, &clock));
+                            break;
                         }
-                        chains.push(chain);
                         continue;
                     }
                     Err(refusal) => {
@@ -462,8 +457,9 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                 return Ok(finish(report, stop, timings, &clock));
             }
         }
-        if best.is_some() {
-            return Ok(achieved(report, best, timings, &clock));
+        if let Some(best) = best {
+            let chain = chains.swap_remove(best.chain);
+            return Ok(achieved(report, chain, best, timings, &clock));
         }
 
         // Fallback: the task goal solved directly, after the deepest reached prefix, else
@@ -699,21 +695,20 @@ fn concat(sub_plans: &[SubPlan]) -> Vec<PlanStep> {
         .collect()
 }
 
-/// The report of a request achieved by `best` (the proposal chosen to be returned).
-fn achieved(
+/// The report of a request achieved by the proposal of `chain` (the one `best` chose).
+fn achieved<St>(
     mut report: PlanReport,
-    best: Option<Reached>,
+    chain: Chain<St>,
+    best: Reached,
     timings: Timings,
     clock: &Clock,
 ) -> PlanReport {
-    if let Some(b) = best {
-        report.subgoals = b.subgoals;
-        report.sub_plans = b.sub_plans;
-        report.steps = b.steps;
-        report.cost = b.cost;
-        report.detour = b.detour;
-        report.path = PlanPath::Proposal(b.index);
-    }
+    report.steps = concat(&chain.sub_plans);
+    report.path = PlanPath::Proposal(chain.attempt);
+    report.subgoals = chain.subgoals;
+    report.sub_plans = chain.sub_plans;
+    report.cost = best.cost;
+    report.detour = best.detour;
     finish(report, PlanStatus::Achieved, timings, clock)
 }
 

@@ -42,6 +42,9 @@ pub struct PlanGrammar {
     types: Option<BTreeSet<String>>,
     /// The types each kind of argument slot allows ([`PlanGrammar::typed`]).
     slots: Option<Slots>,
+    /// Actions no step of which can be completed over these types (decided once, when
+    /// the grammar is built, so decoding never enters a dead end).
+    dead: Vec<SubgoalAction>,
 }
 
 /// Scene types by what they afford; a type the knowledge does not know is in every set.
@@ -100,15 +103,14 @@ impl PlanGrammar {
                     .collect(),
             ),
             slots: None,
+            dead: Vec::new(),
         }
+        .with_dead_actions()
     }
 
     /// The grammar that allows any lower-case word as an argument.
     pub fn any_types() -> Self {
-        PlanGrammar {
-            types: None,
-            slots: None,
-        }
+        PlanGrammar::default()
     }
 
     /// The grammar over `types` (lower-cased) with each argument slot kept to the types
@@ -147,7 +149,21 @@ impl PlanGrammar {
             }
         }
         grammar.slots = Some(slots);
-        grammar
+        grammar.with_dead_actions()
+    }
+
+    /// With [`dead`](Self::dead) filled in for the grammar's types and slots.
+    fn with_dead_actions(mut self) -> Self {
+        self.dead = SubgoalAction::ALL
+            .into_iter()
+            .filter(|&a| !self.completable(a))
+            .collect();
+        self
+    }
+
+    /// Whether a step of `action` can be decoded: it is not dead.
+    fn viable(&self, action: SubgoalAction) -> bool {
+        !self.dead.contains(&action)
     }
 
     /// The types argument `slot` of `action` may take (`None`: any word).
@@ -165,8 +181,8 @@ impl PlanGrammar {
     }
 
     /// Whether some step of `action` can be completed (every slot has a type, the second
-    /// one a type other than the first's), so decoding never enters a dead end.
-    fn viable(&self, action: SubgoalAction) -> bool {
+    /// one a type other than the first's).
+    fn completable(&self, action: SubgoalAction) -> bool {
         let slot = |i| self.slot_types(action, i);
         if (0..action.arity()).any(|i| slot(i).is_some_and(BTreeSet::is_empty)) {
             return false;
