@@ -17,7 +17,9 @@
 
 pub mod alfred;
 pub mod error;
+pub mod goal;
 pub mod graph2nl;
+pub mod household;
 #[cfg(feature = "lm")]
 pub mod lm;
 pub mod pddl;

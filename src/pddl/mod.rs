@@ -41,7 +41,7 @@ pub use domain::parse_domain;
 pub use error::{Error, Location, Warning, WarningKind};
 pub use plan::parse_plan;
 pub use problem::parse_problem;
-pub use write::{write_domain, write_plan, write_problem};
+pub use write::{write_condition, write_domain, write_plan, write_problem};
 
 /// Reads a file as text; errors name the path.
 pub fn read_file(path: impl AsRef<Path>) -> Result<String, Error> {

@@ -248,6 +248,13 @@ fn newline(w: &mut String, indent: usize) {
     }
 }
 
+/// A condition on one line (`(and (on a b) (not (clear b)))`), for messages and logs.
+pub fn write_condition(c: &Condition) -> String {
+    let mut s = String::new();
+    condition(&mut s, c, 0);
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
 /// Writes `c`; `indent` is the column of the `(` that starts it.
 fn condition(w: &mut String, c: &Condition, indent: usize) {
     match c {

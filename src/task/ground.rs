@@ -5,7 +5,7 @@
 //! belong to the view. [`Task::with_goal`] and [`Task::with_initial_atoms`] make new
 //! views over the same grounding without grounding again.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use super::hash::{FxHashMap, FxHashSet};
 use super::ids::{AxiomId, FactId, Literal, OpId};
@@ -96,6 +96,37 @@ pub(crate) struct Core {
     pub ops_by_fact: Vec<Vec<OpId>>,
     pub free_ops: Vec<OpId>,
     pub init: State,
+    /// Facts some operator adds or deletes (a bitset), computed on first use.
+    pub changed: OnceLock<Vec<u64>>,
+}
+
+/// What the grounding says of a ground atom before any search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AtomStatus {
+    /// No operator changes the atom: it has this value in every reachable state (a
+    /// static atom, an atom no reachable state contains, or one only the initial state
+    /// sets).
+    Rigid(bool),
+    /// Some operator adds or deletes it, or axioms derive it.
+    Fluent,
+}
+
+impl Core {
+    /// The facts some operator adds or deletes, as a bitset over the core's facts.
+    fn changed(&self) -> &[u64] {
+        self.changed.get_or_init(|| {
+            let mut bits = vec![0u64; self.facts.len().div_ceil(64)];
+            for op in &self.operators {
+                for &f in op.add.iter().chain(&op.del) {
+                    state::set(&mut bits, f);
+                }
+                for e in &op.cond {
+                    state::set(&mut bits, e.fact);
+                }
+            }
+            bits
+        })
+    }
 }
 
 /// A ground planning task: one grounding plus a goal and an initial state.
@@ -362,6 +393,23 @@ impl Task {
     /// An operator as PDDL text: `(action arg ...)`.
     pub fn op_name(&self, op: OpId) -> String {
         self.plan_step(op).to_string()
+    }
+
+    /// What the grounding says of a ground atom (any case): [`AtomStatus::Rigid`] with
+    /// its value when no operator can change it, else [`AtomStatus::Fluent`]. An
+    /// undeclared predicate or object, or a wrong arity, is an error.
+    pub fn atom_status(&self, predicate: &str, args: &[&str]) -> Result<AtomStatus, Error> {
+        let key = self.atom_key(predicate, args)?;
+        let core = &*self.core;
+        Ok(match core.symbols.predicates[key[0] as usize].kind {
+            PredKind::Static => AtomStatus::Rigid(core.static_atoms.contains(&key[..])),
+            PredKind::Derived => AtomStatus::Fluent,
+            _ => match core.fact_index.get(&key[..]) {
+                None => AtomStatus::Rigid(false),
+                Some(&f) if state::get(core.changed(), f) => AtomStatus::Fluent,
+                Some(&f) => AtomStatus::Rigid(core.init.contains(f)),
+            },
+        })
     }
 
     /// The fact of a ground atom, when the grounding can reach it. `None` for static

@@ -747,5 +747,6 @@ pub(crate) fn instantiate(norm: Normalized) -> Result<Core, Error> {
         ops_by_fact,
         free_ops,
         init,
+        changed: std::sync::OnceLock::new(),
     })
 }

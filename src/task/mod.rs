@@ -32,7 +32,7 @@ pub mod instantiate;
 pub mod normalize;
 mod state;
 
-pub use ground::{Axiom, CondEffect, Fact, FactKind, Operator, Task};
+pub use ground::{AtomStatus, Axiom, CondEffect, Fact, FactKind, Operator, Task};
 pub use hash::{hash_words, FxHashMap, FxHashSet, FxHasher};
 pub use ids::{AxiomId, FactId, Literal, OpId};
 pub use state::State;

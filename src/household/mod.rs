@@ -1,0 +1,12 @@
+//! The household domain (`domains/household/domain.pddl`, ALFRED's predicates) as a
+//! vocabulary for requests: the goals a household robot is asked for and the literal
+//! forms a scene's goals may take.
+//!
+//! - [`goal`]: [`HouseholdGoal`], the household requests (put an object somewhere,
+//!   changed first: cleaned, heated, cooled, sliced; two of them; inside a movable
+//!   receptacle; held under a switched-on lamp) as [`Goal`](crate::goal::Goal)s, and
+//!   [`goal_vocabulary`], what goals in a scene of given types may say.
+
+pub mod goal;
+
+pub use goal::{goal_tokens, goal_vocabulary, HouseholdGoal, ObjectState};
