@@ -1,5 +1,5 @@
-//! ALFRED: rebuilding a trajectory's world as a PDDL problem, grounding it, and solving
-//! its task goal and its expert subgoal chain with the native search on goal views.
+//! ALFRED: rebuilding a trajectory's world, grounding it, compiling its task goal, and
+//! solving that goal and its expert subgoal chain with the native search on goal views.
 //!
 //! Run: `cargo bench --bench alfred` (needs `../shared`; prints a skip message without it).
 
@@ -8,7 +8,6 @@ use common::shared;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
-use roblm::alfred::problem::task_problem;
 use roblm::alfred::{Episode, Library, Trajectory};
 use roblm::search::{Budget, SearchConfig};
 
@@ -39,11 +38,18 @@ fn bench(c: &mut Criterion) {
         c.bench_function(&format!("convert/{name}"), |b| {
             b.iter(|| {
                 let w = lib.world_of(&file, &t).expect("converts");
-                task_problem(&w, &w.initial_state())
+                roblm::alfred::problem::problem(
+                    &w,
+                    &w.initial_state(),
+                    roblm::pddl::ast::Condition::And(Vec::new()),
+                    "bench",
+                )
             })
         });
         let world = lib.world_of(&file, &t).expect("converts");
         let episode = Episode::new(world).expect("episode");
+        let task = t.dataset_task().expect("a labelled trajectory");
+        let dataset = roblm::alfred::goal::dataset_goal(&task).expect("a task goal");
         c.bench_function(&format!("ground/{name}"), |b| {
             b.iter(|| {
                 Episode::new(episode.world().clone())
@@ -53,7 +59,10 @@ fn bench(c: &mut Criterion) {
             })
         });
         episode.grounded().expect("grounds");
-        let goal = episode.task_goal().clone();
+        c.bench_function(&format!("compile_task_goal/{name}"), |b| {
+            b.iter(|| episode.compile_goal(&dataset).expect("compiles"))
+        });
+        let goal = episode.compile_goal(&dataset).expect("compiles");
         c.bench_function(&format!("solve_task_goal/{name}"), |b| {
             b.iter(|| episode.solve(&goal, &config, &budget).expect("solves"))
         });
@@ -69,7 +78,7 @@ fn bench(c: &mut Criterion) {
                     let plan = report.outcome.plan().expect("a plan").clone();
                     e.advance(&plan.steps, Some(&goal)).expect("applies");
                 }
-                e.task_goal_reached()
+                e.holds(&goal)
             })
         });
     }

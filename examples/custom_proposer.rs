@@ -1,8 +1,9 @@
-//! A custom [`SubgoalProposer`] plugged into the same planner: a "recipe book" that maps
-//! verbs of the request to fixed subgoal templates over the types it names. The careful
-//! book's first candidate reaches the task goal; the careless one forgets to wash, so the
-//! chained plan misses the task goal and the planner falls back to solving it directly.
-//! Every plan is re-checked by the validator either way.
+//! A custom [`SubgoalProposer`] plugged into the same planner: a "recipe book" that reads
+//! the goal from the verbs of the request (a household goal over the types it names) and
+//! maps the verbs to fixed subgoal templates. The careful book's first candidate reaches
+//! its goal; the careless one forgets to wash, so its chained plan misses the goal it
+//! read and the planner falls back to solving that goal directly. Every plan is
+//! re-checked by the validator either way.
 //!
 //! ```sh
 //! cargo run --example custom_proposer ["REQUEST"]
@@ -12,6 +13,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use roblm::alfred::Library;
+use roblm::household::{HouseholdGoal, ObjectState};
 use roblm::pipeline::{AlfredWorld, PlanRequest, Planner, PlannerOptions};
 use roblm::search::SearchConfig;
 use roblm::solver::NativeSolver;
@@ -56,17 +58,21 @@ impl SubgoalProposer for RecipeBook {
             _ if has(&["table"]) => "diningtable",
             _ => "countertop",
         };
+        let mut goal = HouseholdGoal::place(object, destination);
         let templates: Vec<&str> = if has(&["wash", "washed", "clean", "rinse", "rinsed"]) {
+            goal = goal.with_state(ObjectState::Clean);
             if self.careless {
                 vec![CARRY]
             } else {
                 vec![WASH, CARRY]
             }
         } else if has(&["heat", "heated", "warm", "hot"]) {
+            goal = goal.with_state(ObjectState::Hot);
             vec![HEAT, CARRY]
         } else {
             vec![CARRY]
         };
+        let goal = goal.to_goal();
         Ok(templates
             .into_iter()
             .take(request.max_candidates.max(1))
@@ -81,12 +87,9 @@ impl SubgoalProposer for RecipeBook {
                     .map(|(i, step)| format!("{i}.{step}"))
                     .collect::<Vec<_>>()
                     .join(" ");
-                Proposal {
-                    // An unparseable text is an empty proposal, which the planner skips.
-                    subgoals: parse_plan(&text).unwrap_or_default(),
-                    score: -(k as f64),
-                    text,
-                }
+                // An unparseable text is an empty proposal, which the planner skips.
+                Proposal::new(parse_plan(&text).unwrap_or_default(), -(k as f64))
+                    .with_goal(goal.clone())
             })
             .collect())
     }
@@ -102,7 +105,7 @@ fn main() -> ExitCode {
         .map_err(|e| e.to_string())
         .and_then(|w| AlfredWorld::new(w).map_err(|e| e.to_string()))
     {
-        Ok(w) => w.with_task_goal(true),
+        Ok(w) => w,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
@@ -114,10 +117,7 @@ fn main() -> ExitCode {
             RecipeBook { careless },
             NativeSolver::new(SearchConfig::default()),
         )
-        .with_options(PlannerOptions {
-            candidates: 2,
-            ..Default::default()
-        });
+        .with_options(PlannerOptions::default().with_candidates(2));
         let report = match planner.plan(&world, &PlanRequest::new(&request)) {
             Ok(r) => r,
             Err(e) => {
@@ -128,6 +128,15 @@ fn main() -> ExitCode {
         println!("== {title}");
         for p in &report.proposals {
             println!("  proposal: {}", p.text);
+        }
+        for a in report.attempts.iter().filter(|a| a.failure.is_some()) {
+            if let Some(f) = &a.failure {
+                println!(
+                    "  proposal {} refused: {}",
+                    a.index,
+                    f.describe(&a.proposal.subgoals)
+                );
+            }
         }
         match report.failure_reason() {
             None => println!(

@@ -1,7 +1,9 @@
-//! Symbolic-only solving: the shipped kitchen's task goal ("a clean apple on the dining
-//! table, every receptacle closed") as one PDDL problem of the household domain, solved by
-//! the native search (A* with LM-cut, then the default lazy greedy h^FF setup) and checked
-//! by the validator. No proposer, no subgoals.
+//! Symbolic-only solving: a goal written in the goal language ("a clean apple on the
+//! dining table, every receptacle closed":
+//! `inReceptacle(apple,diningtable) isClean(apple) !opened(*receptacle)`), compiled over
+//! the shipped kitchen's instances into one PDDL problem of the household domain, solved
+//! by the native search (A* with LM-cut, then the default lazy greedy h^FF setup) and
+//! checked by the validator. No proposer, no subgoals.
 //!
 //! ```sh
 //! cargo run --example solve_symbolic
@@ -11,8 +13,8 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::time::Duration;
 
-use roblm::alfred::problem::task_problem;
-use roblm::alfred::Library;
+use roblm::alfred::{Episode, Library};
+use roblm::goal::Goal;
 use roblm::pddl::Plan;
 use roblm::search::{Budget, Outcome, SearchConfig};
 use roblm::solver::NativeSolver;
@@ -37,10 +39,33 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let problem = task_problem(&world, &world.initial_state());
+    let floor_plan = world.floor_plan.clone();
+    let goal: Goal =
+        match "inReceptacle(apple,diningtable) isClean(apple) !opened(*receptacle)".parse() {
+            Ok(g) => g,
+            Err(e) => {
+                eprintln!("error: goal: {e}");
+                return ExitCode::from(2);
+            }
+        };
+    let compiled = Episode::new(world)
+        .map_err(|e| e.to_string())
+        .and_then(|e| {
+            e.compile_goal(&goal)
+                .map(|c| e.problem_to(&c))
+                .map_err(|e| e.to_string())
+        });
+    let problem = match compiled {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    println!("goal: {goal}");
     println!(
         "{}: {} objects, {} init facts",
-        world.floor_plan,
+        floor_plan,
         problem.objects.len(),
         problem.init.len()
     );

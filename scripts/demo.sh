@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The README's main command: plans a household request end to end in the kitchen the
-# project ships (domains/household/scenes/), no network needed after set-up.
+# project ships (domains/household/scenes/), no network needed after set-up. The planner
+# reads the request's goal itself and checks its plan against it.
 #
 #   bash scripts/demo.sh ["REQUEST" [MODEL]]
 #
-# The default request is the kitchen's own task, whose goal is then also required.
 # MODEL is a model folder, by default the shipped models/gpt2-graph (roblm is then built
 # with the `lm` feature; libtorch is set up in .venv if it is missing), `rules` (the
 # rule-based proposer, no libtorch), or `auto`: a shipped GPT-2 model when libtorch is
@@ -32,13 +32,6 @@ if [ "$model" = "auto" ]; then
     fi
 fi
 
-# The shipped kitchen's own task is the default request: then its task goal is checked too
-# (and is the fallback's goal when the proposals miss it).
-extra=()
-if [ "$request" = "$default_request" ]; then
-    extra=(--task-goal)
-fi
-
 if [ "$model" = "rules" ]; then
     cargo build --release --bin roblm
     context=(--context graph)
@@ -54,9 +47,9 @@ echo "== the demo kitchen as a PDDL problem: $out/kitchen.pddl"
 "$roblm" alfred convert "$scene" --layouts "$layouts" --out "$out/kitchen.pddl"
 echo "== roblm plan: \"$request\" with $model"
 set +e
-"$roblm" plan --model "$model" --traj "$scene" --layouts "$layouts" --goal "$request" "${context[@]}" "${extra[@]}"
+"$roblm" plan --model "$model" --traj "$scene" --layouts "$layouts" --goal "$request" "${context[@]}"
 code=$?
 set -e
 echo "== the same plan as robot actions (--json)"
-"$roblm" plan --model "$model" --traj "$scene" --layouts "$layouts" --goal "$request" "${context[@]}" "${extra[@]}" --json || true
+"$roblm" plan --model "$model" --traj "$scene" --layouts "$layouts" --goal "$request" "${context[@]}" --json || true
 exit "$code"

@@ -42,24 +42,22 @@ fn expert_chains_of_every_task_type_reach_the_task_goal() {
         let t = Trajectory::load(&file).unwrap();
         let world = lib.world_of(&file, &t).unwrap();
         let mut e = Episode::new(world).unwrap();
+        let (_, task_goal) = e.dataset_goal().unwrap().unwrap();
 
         // The whole task from the start, re-checked by the validator.
-        let report = e.solve(e.task_goal(), &config, &budget).unwrap();
+        let report = e.solve(&task_goal, &config, &budget).unwrap();
         let plan = report
             .outcome
             .plan()
             .unwrap_or_else(|| panic!("{rel}: task goal {}", report.outcome.name()));
         let mut probe = e.clone();
         probe.advance(&plan.steps, None).unwrap();
-        assert!(
-            probe.task_goal_reached(),
-            "{rel}: task plan misses the goal"
-        );
+        assert!(probe.holds(&task_goal), "{rel}: task plan misses the goal");
 
         let subgoals = t.expert_subgoals(&file).unwrap();
         for (i, sg) in subgoals.iter().enumerate() {
             assert!(
-                !e.task_goal_reached(),
+                !e.holds(&task_goal),
                 "{rel}: task goal reached before step {i} {sg}"
             );
             let goal = e.compile_in_context(sg, subgoals.get(i + 1)).unwrap();
@@ -75,12 +73,13 @@ fn expert_chains_of_every_task_type_reach_the_task_goal() {
                 "{rel}: step {i} {sg} not reached"
             );
         }
-        if !e.task_goal_reached() {
+        if !e.holds(&task_goal) {
             missed.push(rel);
             continue;
         }
         // The same chain as a standalone PDDL problem and plan, checked from scratch.
-        let problem = roblm::alfred::problem::task_problem(e.world(), &e.world().initial_state());
+        let start = Episode::new(e.world().clone()).unwrap();
+        let problem = start.problem_to(&task_goal);
         let whole = roblm::pddl::Plan {
             steps: e.steps().to_vec(),
         };
@@ -106,6 +105,7 @@ fn an_object_is_not_put_straight_back_where_it_was_taken() {
     let file = data.join(rel);
     let t = Trajectory::load(&file).unwrap();
     let mut e = Episode::new(Library::new(&layouts).world_of(&file, &t).unwrap()).unwrap();
+    let (_, task_goal) = e.dataset_goal().unwrap().unwrap();
     let config = SearchConfig::default();
     let budget = Budget::unlimited().with_time(std::time::Duration::from_secs(30));
     let subgoals = t.expert_subgoals(&file).unwrap();
@@ -129,7 +129,7 @@ fn an_object_is_not_put_straight_back_where_it_was_taken() {
         assert!(e.advance(&plan.steps, Some(&goal)).unwrap(), "{sg}");
     }
     assert!(source.is_some());
-    assert!(e.task_goal_reached());
+    assert!(e.holds(&task_goal));
 }
 
 #[test]

@@ -6,7 +6,6 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use roblm::alfred::dataset::DiscreteAction;
-use roblm::alfred::problem::task_problem;
 use roblm::alfred::{Episode, Error, FloorPlanIndex, Layout, Library, Trajectory};
 use roblm::pddl::ast::{Name, PlanStep, Span};
 use roblm::subgoal::{Subgoal, SubgoalAction};
@@ -101,16 +100,15 @@ fn every_task_type_converts_and_round_trips_through_pddl() {
         assert_eq!(world.distances.len(), world.locations.len());
         assert!(world.distances.iter().enumerate().all(|(i, r)| r[i] == 0));
 
-        let problem = task_problem(&world, &world.initial_state());
+        let episode = Episode::new(world).unwrap();
+        let problem = episode.dataset_problem().unwrap().unwrap();
         let text = roblm::pddl::write_problem(&problem);
         let back = roblm::pddl::parse_problem(&text, rel).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(back.objects.len(), problem.objects.len(), "{rel}");
         assert_eq!(back.goal, problem.goal, "{rel}");
         roblm::validate::World::new(&domain, &back).unwrap_or_else(|e| panic!("{rel}: {e}"));
-
-        let episode = Episode::new(world).unwrap();
         assert!(
-            !episode.task_goal_reached(),
+            !episode.holds(&problem.goal),
             "{rel}: task goal true before acting"
         );
     }
@@ -261,6 +259,7 @@ fn two_objects_chain_binds_instances_and_never_takes_back_the_first() {
     };
     let world = Library::new(&layouts).world(&data.join(TWO)).unwrap();
     let mut e = Episode::new(world).unwrap();
+    let (_, task_goal) = e.dataset_goal().unwrap().unwrap();
     let pick = Subgoal::new(SubgoalAction::PickupObject, &["alarmclock"]);
     let put = Subgoal::new(SubgoalAction::PutObject, &["alarmclock", "dresser"]);
 
@@ -274,7 +273,7 @@ fn two_objects_chain_binds_instances_and_never_takes_back_the_first() {
     let plan = hand_plan(&e, &g2);
     assert!(e.advance(&plan, Some(&g2)).unwrap());
     let dresser = g2.receptacle.clone().unwrap();
-    assert!(!e.task_goal_reached(), "one clock is not two");
+    assert!(!e.holds(&task_goal), "one clock is not two");
 
     let g3 = e.compile(&pick).unwrap();
     assert_ne!(g3.target, first, "the placed clock is not picked again");
@@ -286,7 +285,7 @@ fn two_objects_chain_binds_instances_and_never_takes_back_the_first() {
     assert_eq!(g4.receptacle.as_ref(), Some(&dresser), "the same dresser");
     let plan = hand_plan(&e, &g4);
     assert!(e.advance(&plan, Some(&g4)).unwrap());
-    assert!(e.task_goal_reached());
+    assert!(e.holds(&task_goal));
 
     // The chained plan as robot actions: ids and poses.
     let actions = e.robot_actions(e.steps());
@@ -350,8 +349,7 @@ fn placement_contexts_name_where_the_expert_goes_first() {
     for file in &files {
         let t = Trajectory::load(file).unwrap();
         let steps: Vec<&DiscreteAction> = t
-            .plan
-            .high_pddl
+            .expert_steps()
             .iter()
             .map(|h| &h.discrete_action)
             .collect();

@@ -213,8 +213,8 @@ fn train_writes_a_model_that_generates() {
 #[cfg(feature = "lm")]
 #[test]
 fn train_with_the_graph_context_records_how_prompts_are_written() {
-    use roblm::alfred::Library;
-    use roblm::lm::sample::{alfred_trajectory_files, read_alfred_record};
+    use roblm::alfred::dataset::trajectory_files;
+    use roblm::alfred::{Library, Trajectory};
     use roblm::pipeline::{ContextMode, ContextSource, ModelContext};
     let Some(shared) = common::shared_dir() else {
         return;
@@ -226,7 +226,7 @@ fn train_with_the_graph_context_records_how_prompts_are_written() {
     let _ = std::fs::remove_dir_all(&root);
     let split = root.join("valid_seen");
     let shared_valid = shared.join("alfred/json_2.1.0/valid_seen");
-    for file in alfred_trajectory_files(&shared_valid)
+    for file in trajectory_files(&shared_valid, None)
         .unwrap()
         .iter()
         .step_by(60)
@@ -263,6 +263,7 @@ fn train_with_the_graph_context_records_how_prompts_are_written() {
             "4",
             "--max-prompt-tokens",
             "60",
+            "--goals",
             "--quiet",
         ])
         .output()
@@ -274,15 +275,13 @@ fn train_with_the_graph_context_records_how_prompts_are_written() {
     let card: serde_json::Value = serde_json::from_str(&card_text).unwrap();
     assert_eq!(card["missing_target"], "skip");
     assert_eq!(card["max_prompt_tokens"], 60);
+    assert_eq!(card["goals"], true);
     let conversion = &card["conversion"]["train"];
-    let files = alfred_trajectory_files(&split).unwrap();
+    let files = trajectory_files(&split, None).unwrap();
     assert_eq!(conversion["trajectories"], files.len());
     // Every goal is a sample, or counted as skipped, or its trajectory counted as failed.
-    let goals: usize = files
-        .iter()
-        .filter_map(|f| read_alfred_record(f).unwrap())
-        .map(|r| r.goals.len())
-        .sum();
+    let sentences = |f: &std::path::Path| Trajectory::load(f).unwrap().goal_sentences();
+    let goals: usize = files.iter().map(|f| sentences(f).len()).sum();
     let samples = conversion["samples"].as_u64().unwrap() as usize;
     let skipped = conversion["skipped"].as_u64().unwrap() as usize;
     assert!(samples > 0, "{card_text}");
@@ -301,12 +300,12 @@ fn train_with_the_graph_context_records_how_prompts_are_written() {
     // The same text the planner writes for the first trajectory's first goal.
     let mut library = Library::new(&layouts);
     let world = library.world(&files[0]).unwrap();
-    let record = read_alfred_record(&files[0]).unwrap().unwrap();
-    if let Ok(c) = source.context(&world.scene(), &record.goals[0], ContextMode::Graph, None) {
+    let first = sentences(&files[0])[0].clone();
+    let context = source.context(&world.scene(), &first, ContextMode::Graph, None);
+    if let Ok(c) = &context {
         assert!(!c.text.is_empty());
         let tok = roblm::lm::PlanTokenizer::load(out_dir.join("tokenizer.json")).unwrap();
-        let (ids, _) =
-            roblm::lm::sample::encode_prompt(&tok, &record.goals[0], &c.text, Some(60)).unwrap();
+        let (ids, _) = roblm::lm::sample::encode_prompt(&tok, &first, &c.text, Some(60)).unwrap();
         assert!(ids.len() <= 60);
         assert!(ids.contains(&tok.sep_id()));
     }
@@ -319,12 +318,96 @@ fn train_with_the_graph_context_records_how_prompts_are_written() {
     )
     .unwrap();
     let request = roblm::subgoal::ProposalRequest {
-        goal: record.goals[0].clone(),
+        goal: first.clone(),
         context: "fnk sink ".repeat(200),
         max_candidates: 1,
         ..Default::default()
     };
     // A context far longer than the model's positions is cut as in training, not an error.
     proposer.propose_lm(&request).unwrap();
+    // The model writes goals: under the scene's vocabulary each proposal has one.
+    if let Ok(c) = context {
+        let request = roblm::subgoal::ProposalRequest {
+            goal: first,
+            context: c.text,
+            scene_types: c.scene_types,
+            goal_vocabulary: c.goal_vocabulary,
+            max_candidates: 2,
+        };
+        for p in proposer.propose_lm(&request).unwrap() {
+            assert!(p.goal.is_some(), "{}", p.text);
+        }
+    }
     std::fs::remove_dir_all(&root).unwrap();
+}
+
+/// With the shipped graph model, `roblm plan`'s defaults plan a `valid_seen` sample as
+/// `roblm eval`'s do: the same goal read, the same subgoals.
+#[cfg(feature = "lm")]
+#[test]
+fn plan_and_eval_agree_with_the_shipped_model() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/gpt2-graph");
+    let layouts = shared.join("alfred/layouts");
+    let dir = std::env::temp_dir().join(format!("roblm-agree-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let samples = dir.join("samples.jsonl");
+    let out = roblm()
+        .args([
+            "eval",
+            "--baselines",
+            "none",
+            "--limit",
+            "2",
+            "-q",
+            "--model",
+        ])
+        .arg(&model)
+        .arg("--split")
+        .arg(shared.join("alfred/json_2.1.0/valid_seen"))
+        .arg("--layouts")
+        .arg(&layouts)
+        .arg("--samples")
+        .arg(&samples)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&samples).unwrap();
+    let line: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    let out = roblm()
+        .args(["plan", "--json", "--model"])
+        .arg(&model)
+        .arg("--traj")
+        .arg(line["file"].as_str().unwrap())
+        .arg("--layouts")
+        .arg(&layouts)
+        .arg("--goal")
+        .arg(line["goal"].as_str().unwrap())
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["read_goal"], line["read_goal"], "{line}");
+    assert_eq!(v["achieved"], line["planned"], "{line}");
+    if line["path"]
+        .as_str()
+        .is_some_and(|p| p.starts_with("proposal"))
+    {
+        let selected = roblm::subgoal::parse_plan(line["selected"].as_str().unwrap()).unwrap();
+        let selected: Vec<String> = selected.iter().map(|s| s.to_string()).collect();
+        let subgoals: Vec<&str> = v["subgoals"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(|s| s.as_str())
+            .collect();
+        assert_eq!(subgoals, selected, "{line}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,6 +1,6 @@
 //! `Gpt2Proposer` as a `SubgoalProposer`: ranked, parsed candidates; constrained decoding
 //! keeps to the scene's types; the shipped `models/gpt2-none` plans ALFRED goals and
-//! `models/gpt2-graph` reads where things are from its context.
+//! `models/gpt2-graph` reads the goal and where things are from its context.
 #![cfg(feature = "lm")]
 
 mod common;
@@ -25,9 +25,9 @@ fn constrained_proposals_use_only_scene_types() {
     let types = ["mug", "coffeemachine", "fridge"];
     let request = ProposalRequest {
         goal: "put a chilled mug in the coffee machine".into(),
-        context: String::new(),
         scene_types: types.iter().map(|t| t.to_string()).collect(),
         max_candidates: 3,
+        ..Default::default()
     };
     let proposals = proposer.propose(&request).unwrap();
     assert!(proposals.len() <= 3);
@@ -118,9 +118,10 @@ fn shipped_graph_model_reads_where_things_are() {
     .unwrap();
     let mut library = roblm::alfred::Library::new(&shared.join("alfred/layouts"));
     let valid = shared.join("alfred/json_2.1.0/valid_seen");
-    // Goals whose expert plans go first to the receptacle the context's first line
+    // Requests whose expert plans go first to the receptacle the context's first line
     // names: the clock on the dresser, the bowl on the desk (a shelf could hold it too,
-    // and a model reading knowledge-only contexts went there).
+    // and a model reading knowledge-only contexts went there). The goal read is the
+    // trajectory's task goal.
     for (trajectory, goal, expert) in [
         (
             "look_at_obj_in_light-AlarmClock-None-DeskLamp-323/trial_T20190909_044715_250790",
@@ -133,9 +134,12 @@ fn shipped_graph_model_reads_where_things_are() {
             "0.GotoLocation(desk) 1.PickupObject(bowl) 2.GotoLocation(desklamp) 3.ToggleObject(desklamp)",
         ),
     ] {
-        let world = library
-            .world(&valid.join(trajectory).join("traj_data.json"))
+        let file = valid.join(trajectory).join("traj_data.json");
+        let task = roblm::alfred::Trajectory::load(&file)
+            .unwrap()
+            .dataset_task()
             .unwrap();
+        let world = library.world(&file).unwrap();
         let context = model
             .context_source
             .context(
@@ -149,9 +153,95 @@ fn shipped_graph_model_reads_where_things_are() {
             goal: goal.into(),
             context: context.text.clone(),
             scene_types: context.scene_types.clone(),
+            goal_vocabulary: context.goal_vocabulary.clone(),
             max_candidates: 1,
         };
         let best = &proposer.propose(&request).unwrap()[0];
-        assert_eq!(best.text, expert, "{}", context.text);
+        assert_eq!(
+            roblm::subgoal::format_plan(&best.subgoals),
+            expert,
+            "{}",
+            context.text
+        );
+        let read = best.goal.as_ref().expect("the shipped model reads goals");
+        let dataset = roblm::alfred::goal::dataset_goal(&task).unwrap();
+        assert!(read.equivalent(&dataset), "{read} vs {dataset}");
+    }
+}
+
+/// Requests in plain words, read by the shipped graph model in rebuilt `valid_seen`
+/// scenes: a count ("a couple of"), a phrase two types share ("salt" with both shakers
+/// in view), a request whose verb the target table knows as a thing ("stick"). Each is
+/// planned, and the plan reaches the goal read.
+#[test]
+fn the_shipped_model_reads_requests_in_plain_words() {
+    use roblm::pipeline::{AlfredWorld, ContextMode, GoalSource, PlanRequest, Planner};
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models/gpt2-graph");
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    if !dir.join("model.safetensors").is_file() {
+        eprintln!("skipped: {} is absent", dir.display());
+        return;
+    }
+    let source = roblm::pipeline::ModelContext::load(&dir)
+        .unwrap()
+        .unwrap()
+        .context_source;
+    let proposer = Gpt2Proposer::load(
+        &dir,
+        ProposerOptions {
+            device: Some(tch::Device::Cpu),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let planner = Planner::new(
+        proposer,
+        roblm::solver::NativeSolver::new(roblm::search::SearchConfig::default()),
+    );
+    let mut library = roblm::alfred::Library::new(&shared.join("alfred/layouts"));
+    let valid = shared.join("alfred/json_2.1.0/valid_seen");
+    let living =
+        "look_at_obj_in_light-RemoteControl-None-FloorLamp-202/trial_T20190908_232929_254246";
+    let kitchen = "pick_and_place_simple-Egg-None-Microwave-4/trial_T20190906_234406_356490";
+    for (trajectory, sentence, goal) in [
+        (
+            living,
+            "Place a couple of pillows on the sofa",
+            "inReceptacle(pillow,sofa) inReceptacle(pillow#2,sofa) !opened(*receptacle)",
+        ),
+        (
+            kitchen,
+            "put the salt away in a drawer",
+            "inReceptacle(saltshaker,drawer) !opened(*receptacle)",
+        ),
+        (
+            kitchen,
+            "Stick a butter knife in a cup and put the cup in the sink",
+            "inReceptacleObject(butterknife,cup) inReceptacle(cup,sinkbasin) !opened(*receptacle)",
+        ),
+    ] {
+        let world = library
+            .world(&valid.join(trajectory).join("traj_data.json"))
+            .unwrap();
+        let world = AlfredWorld::new(world)
+            .unwrap()
+            .with_context(source.clone());
+        let report = planner
+            .plan(
+                &world,
+                &PlanRequest::new(sentence).context(ContextMode::Graph),
+            )
+            .unwrap();
+        assert!(
+            report.achieved(),
+            "{sentence}: {:?}",
+            report.failure_reason()
+        );
+        assert_eq!(report.goal_source, GoalSource::Read);
+        let want: roblm::goal::Goal = goal.parse().unwrap();
+        let read = report.read_goal.unwrap();
+        assert!(read.equivalent(&want), "{sentence}: read {read}");
     }
 }

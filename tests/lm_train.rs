@@ -4,7 +4,7 @@
 
 mod common;
 
-use roblm::lm::sample::{alfred_none_samples, EncodedSample};
+use roblm::lm::sample::{alfred_samples, EncodedSample, SampleOptions};
 use roblm::lm::{Gpt2, Gpt2Config, PlanTokenizer, TrainOptions, Trainer, TrainingSample};
 use roblm::subgoal::parse_plan;
 use tch::Device;
@@ -13,8 +13,13 @@ use tch::Device;
 static TORCH_RNG: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 fn samples() -> (PlanTokenizer, Vec<EncodedSample>) {
-    let records = alfred_none_samples(&common::data("lm/alfred_mini")).unwrap();
-    let samples: Vec<TrainingSample> = records.into_iter().flat_map(|(_, s)| s).collect();
+    let (records, _) = alfred_samples(
+        &common::data("lm/alfred_mini"),
+        None,
+        &SampleOptions::default(),
+    )
+    .unwrap();
+    let samples: Vec<TrainingSample> = records.into_iter().flat_map(|t| t.samples).collect();
     assert!(samples.len() >= 15, "{}", samples.len());
     let tok = PlanTokenizer::train(samples.iter().map(|s| s.text()), 400, &[]).unwrap();
     let enc = samples.iter().map(|s| s.encode(&tok).unwrap()).collect();
@@ -164,8 +169,9 @@ fn fine_tuning_a_hugging_face_checkpoint_grows_the_vocabulary() {
         assert!(f64::try_from((a - b).abs().max()).unwrap() < 1e-5);
     });
     let samples = [TrainingSample {
-        goal: "cool the mug".into(),
+        sentence: "cool the mug".into(),
         context: "fnk fridge".into(),
+        task_goal: None,
         plan: parse_plan("0.GotoLocation(fridge) 1.CoolObject(mug)").unwrap(),
     }];
     let enc: Vec<_> = samples.iter().map(|s| s.encode(&extra).unwrap()).collect();
@@ -192,25 +198,43 @@ fn reads_the_alfred_train_split() {
     };
     // One task family keeps this quick; the loader walks <task>/<trial>/traj_data.json.
     let split = shared.join("alfred/json_2.1.0/valid_seen");
-    let records = alfred_none_samples(&split).unwrap();
+    let options = SampleOptions {
+        goals: true,
+        ..Default::default()
+    };
+    let (records, stats) = alfred_samples(&split, None, &options).unwrap();
     assert!(records.len() > 200, "{}", records.len());
-    let samples: usize = records.iter().map(|(_, s)| s.len()).sum();
+    assert_eq!(stats.trajectories, 251);
+    let samples: usize = records.iter().map(|t| t.samples.len()).sum();
     assert!(samples > 600, "{samples}");
-    for (record, s) in &records {
-        assert!(!record.plan.is_empty());
-        let text = s[0].text();
-        let plan = text
+    for t in &records {
+        let s = &t.samples[0];
+        assert!(!s.plan.is_empty());
+        let text = s.text();
+        let target = text
             .split("<BOS>")
             .nth(1)
             .unwrap()
             .trim()
             .trim_end_matches("<EOS>")
             .trim();
-        assert_eq!(
-            parse_plan(plan).unwrap(),
-            record.plan,
-            "{}",
-            record.path.display()
-        );
+        let (goal, plan) = roblm::subgoal::parse_proposal(target).unwrap();
+        assert_eq!(plan, s.plan, "{}", t.file.display());
+        assert_eq!(goal, s.task_goal, "{}", t.file.display());
     }
+}
+
+/// The goal language's predicates are whole tokens: a household goal costs a few
+/// tokens, and decodes back as written.
+#[test]
+fn goal_tokens_keep_goals_short() {
+    let dir = common::data("lm/tiny-gpt2");
+    let tok = PlanTokenizer::load(dir.join("tokenizer.json"))
+        .unwrap()
+        .with_added_tokens(&roblm::household::goal_tokens());
+    let goal = "inReceptacle(apple,diningtable) isClean(apple) !opened(*receptacle)";
+    let ids = tok.encode(goal).unwrap();
+    let plain = PlanTokenizer::load(dir.join("tokenizer.json")).unwrap();
+    assert!(ids.len() * 2 < plain.encode(goal).unwrap().len(), "{ids:?}");
+    assert_eq!(tok.decode(&ids, true).unwrap(), goal);
 }

@@ -1,6 +1,7 @@
 //! The planner on rebuilt ALFRED trajectories: the shipped demo kitchen (always) and a few
-//! `valid_seen` trajectories (with `../shared`). Every plan is re-checked by the validator
-//! against the trajectory's task problem; `roblm plan --traj` reports as documented.
+//! `valid_seen` and test-split trajectories (with `../shared`). The planner reads each
+//! request's goal itself; every plan is re-checked by the validator against the
+//! trajectory's task problem afterwards; `roblm plan --traj` reports as documented.
 
 mod common;
 
@@ -8,10 +9,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use roblm::alfred::{Library, Trajectory};
-use roblm::pddl::ast::PlanStep;
+use roblm::pddl::ast::{Condition, PlanStep};
 use roblm::pddl::Plan;
 use roblm::pipeline::rules::RuleProposer;
-use roblm::pipeline::{AlfredWorld, ContextMode, PlanRequest, Planner, World};
+use roblm::pipeline::{AlfredWorld, ContextMode, GoalSource, PlanRequest, Planner, World};
 use roblm::search::SearchConfig;
 use roblm::solver::native::NativeSolver;
 use roblm::subgoal::FixedProposer;
@@ -23,13 +24,19 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn world(traj: &Path, layouts: &Path, task_goal: bool) -> AlfredWorld {
+fn world(traj: &Path, layouts: &Path) -> AlfredWorld {
     let w = Library::new(layouts).world(traj).unwrap();
-    AlfredWorld::new(w).unwrap().with_task_goal(task_goal)
+    AlfredWorld::new(w).unwrap()
 }
 
+/// The trajectory's task goal over its world (the dataset's answer, for scoring).
+fn task_goal(world: &AlfredWorld) -> Condition {
+    world.dataset_goal().unwrap().unwrap().1
+}
+
+/// `steps` reach the trajectory's task goal from the initial state.
 fn assert_valid(world: &AlfredWorld, steps: &[PlanStep]) {
-    let problem = world.task_problem(&world.initial_state());
+    let problem = world.goal_problem(&world.initial_state(), &task_goal(world));
     let plan = Plan {
         steps: steps.to_vec(),
     };
@@ -59,11 +66,15 @@ fn valid_seen_worlds(
 
 #[test]
 fn the_demo_kitchen_request_is_planned_and_validated() {
-    let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS), true);
+    let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS));
     let planner = Planner::new(RuleProposer::new(), native());
     let request = PlanRequest::new("Put a washed apple on the table.").context(ContextMode::Graph);
     let r = planner.plan(&w, &request).unwrap();
     assert!(r.achieved_without_fallback(), "{:?}", r.failure_reason());
+    assert_eq!(r.goal_source, GoalSource::Read);
+    // The goal read is the kitchen's own task goal.
+    let (dataset, _) = w.dataset_goal().unwrap().unwrap();
+    assert!(r.read_goal.as_ref().unwrap().equivalent(&dataset));
     assert_eq!(r.subgoals.len(), 6);
     assert!(!r.context.is_empty());
     assert_valid(&w, &r.steps);
@@ -82,7 +93,7 @@ fn the_demo_kitchen_request_is_planned_and_validated() {
 
 #[test]
 fn an_absent_type_is_refused_with_the_reason() {
-    let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS), false);
+    let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS));
     let planner = Planner::new(RuleProposer::new(), native());
     let r = planner
         .plan(&w, &PlanRequest::new("put the apple on the sofa"))
@@ -94,17 +105,37 @@ fn an_absent_type_is_refused_with_the_reason() {
 }
 
 #[test]
-fn a_wrong_proposal_falls_back_to_the_task_goal() {
-    let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS), true);
-    let wrong = roblm::subgoal::parse_plan(
+fn a_proposal_that_misses_its_goal_falls_back_to_it() {
+    let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS));
+    // The goal read is right, the subgoals forget to wash the apple.
+    let wrong = FixedProposer::from_texts(&[
+        "inReceptacle(apple,diningtable) isClean(apple) !opened(*receptacle) ; \
+         0.GotoLocation(apple) 1.PickupObject(apple) 2.GotoLocation(diningtable) 3.PutObject(apple,diningtable)",
+    ])
+    .unwrap();
+    let planner = Planner::new(wrong, native());
+    let r = planner.plan(&w, &PlanRequest::new("x")).unwrap();
+    // Placed but not washed: the chained plan misses its goal, the fallback reaches it.
+    assert!(r.achieved());
+    assert!(!r.achieved_without_fallback());
+    assert_eq!(r.goal_source, GoalSource::Read);
+    assert_valid(&w, &r.steps);
+
+    // The same subgoals without a goal are accepted unchecked; given the dataset's goal
+    // (an oracle), the planner falls back to that instead.
+    let plain = roblm::subgoal::parse_plan(
         "0.GotoLocation(apple) 1.PickupObject(apple) 2.GotoLocation(diningtable) 3.PutObject(apple,diningtable)",
     )
     .unwrap();
-    let planner = Planner::new(FixedProposer::single(wrong), native());
+    let planner = Planner::new(FixedProposer::single(plain), native());
     let r = planner.plan(&w, &PlanRequest::new("x")).unwrap();
-    // Placed but not washed: the chained plan misses the task goal, the fallback reaches it.
-    assert!(r.achieved());
-    assert!(!r.achieved_without_fallback());
+    assert!(r.achieved_without_fallback());
+    assert_eq!(r.goal_source, GoalSource::Unchecked);
+    let r = planner
+        .plan(&w, &PlanRequest::new("x").require_goal(task_goal(&w)))
+        .unwrap();
+    assert!(r.achieved() && !r.achieved_without_fallback());
+    assert_eq!(r.goal_source, GoalSource::Given);
     assert_valid(&w, &r.steps);
 }
 
@@ -122,12 +153,7 @@ fn plan_cli_on_the_demo_trajectory() {
             "--layouts",
             DEMO_LAYOUTS,
         ])
-        .args([
-            "--goal",
-            "Put a washed apple on the table.",
-            "--task-goal",
-            "--json",
-        ])
+        .args(["--goal", "Put a washed apple on the table.", "--json"])
         .output()
         .unwrap();
     assert_eq!(
@@ -138,6 +164,11 @@ fn plan_cli_on_the_demo_trajectory() {
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["achieved"], true);
+    assert_eq!(
+        v["read_goal"],
+        "inReceptacle(apple,diningtable) isClean(apple) !opened(*receptacle)"
+    );
+    assert_eq!(v["goal_source"], "read");
     // The rule proposer's subgoals go where the apple is: no detour.
     assert_eq!(v["detour"], 0);
     assert!(v["actions"]
@@ -204,9 +235,10 @@ fn expert_chains_on_valid_seen_reach_the_task_goal() {
             continue;
         };
         let w = lib.world_of(file, &t).unwrap();
-        let w = AlfredWorld::new(w).unwrap().with_task_goal(true);
+        let w = AlfredWorld::new(w).unwrap();
         let planner = Planner::new(FixedProposer::single(expert), native());
-        let r = planner.plan(&w, &PlanRequest::new("expert")).unwrap();
+        let request = PlanRequest::new("expert").require_goal(task_goal(&w));
+        let r = planner.plan(&w, &request).unwrap();
         if r.achieved() {
             assert_valid(&w, &r.steps);
         }
@@ -233,9 +265,9 @@ fn expert_plans_take_no_detours() {
         let Ok(expert) = t.expert_subgoals(&file) else {
             continue;
         };
-        let w = w.with_task_goal(true);
         let planner = Planner::new(FixedProposer::single(expert), native());
-        let r = planner.plan(&w, &PlanRequest::new("expert")).unwrap();
+        let request = PlanRequest::new("expert").require_goal(task_goal(&w));
+        let r = planner.plan(&w, &request).unwrap();
         if !r.achieved_without_fallback() {
             continue;
         }
@@ -291,4 +323,69 @@ fn the_typed_grammar_accepts_every_expert_plan() {
         checked >= 50 && untyped_refused <= 10,
         "{checked}, {untyped_refused}"
     );
+}
+
+/// Constrained decoding writes goals under the household vocabulary of the scene: every
+/// `valid_seen` trajectory's task goal must be one of them, and compile in its world.
+#[test]
+fn task_goals_are_stated_by_the_scene_s_vocabulary() {
+    use roblm::goal::GoalGrammar;
+    use roblm::subgoal::PrefixState;
+    let Some(worlds) = valid_seen_worlds(1) else {
+        return;
+    };
+    let (mut checked, mut unstated) = (0, Vec::new());
+    for (file, trajectory, world) in worlds {
+        let context = world.context("", ContextMode::None).unwrap();
+        let task = trajectory.dataset_task().unwrap();
+        let goal = roblm::alfred::goal::dataset_goal(&task).unwrap();
+        let grammar = GoalGrammar::new(context.goal_vocabulary.unwrap());
+        assert_eq!(
+            grammar.check(&goal.to_string()),
+            PrefixState::Complete,
+            "{}: {goal}",
+            file.display()
+        );
+        if world.compile_goal(&goal).is_err() {
+            unstated.push(file.display().to_string());
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 251);
+    // A few task goals name what the rebuilt scene lacks (a receptacle no plan of its
+    // floor plan used): no plan can reach them.
+    assert!(unstated.len() <= 3, "{unstated:?}");
+}
+
+/// ALFRED's test splits carry no answer: a trajectory of `tests_seen` loads, its world
+/// is rebuilt from the layouts and the labelled trajectories of its floor plan, and its
+/// first request is planned for with the goal the rule proposer reads.
+#[test]
+fn an_unlabelled_trajectory_is_planned_for() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let split = shared.join("alfred/json_2.1.0/tests_seen");
+    let files = roblm::alfred::dataset::trajectory_files(&split, None).unwrap();
+    assert!(files.len() >= 400, "{}", files.len());
+    let mut library = Library::new(&shared.join("alfred/layouts"));
+    let planner = Planner::new(RuleProposer::new(), native());
+    let mut planned = 0;
+    for file in files.iter().take(10) {
+        let t = Trajectory::load(file).unwrap();
+        assert!(t.dataset_task().is_none() && t.expert_steps().is_empty());
+        let world = AlfredWorld::new(library.world_of(file, &t).unwrap()).unwrap();
+        assert!(world.dataset_goal().is_none());
+        let sentence = &t.goal_sentences()[0];
+        let r = planner
+            .plan(&world, &PlanRequest::new(sentence.clone()))
+            .unwrap();
+        if r.achieved() {
+            planned += 1;
+            assert_eq!(r.goal_source, GoalSource::Read);
+            let unchecked = world.goal_problem(&world.initial_state(), &Condition::And(Vec::new()));
+            world.check_plan(&unchecked, &r.steps).unwrap();
+        }
+    }
+    assert!(planned >= 5, "{planned} of 10");
 }

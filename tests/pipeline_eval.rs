@@ -1,6 +1,7 @@
 //! `roblm eval` and `pipeline::eval::evaluate_split`: on the shipped demo split (always)
-//! and on a few `valid_seen` trajectories (with `../shared`). Every plan counted as a
-//! success has been re-checked by the validator inside the evaluation.
+//! and on a few `valid_seen` and `tests_seen` trajectories (with `../shared`). The planner
+//! reads each request's goal; every plan it returns is re-checked by the validator and
+//! scored against the task goal afterwards, inside the evaluation.
 
 mod common;
 
@@ -14,13 +15,17 @@ use roblm::search::SearchConfig;
 use roblm::solver::native::NativeSolver;
 use roblm::SymbolicSolver;
 
-const KEYS: [&str; 10] = [
+const KEYS: [&str; 14] = [
     "samples",
+    "labelled",
+    "goal",
     "action_accuracy",
     "argument_accuracy",
     "full_plan_accuracy",
     "task_success",
     "task_success_no_fallback",
+    "goal_accuracy",
+    "planned",
     "plans_per_s",
     "by_task_type",
     "by_subgoal",
@@ -63,6 +68,8 @@ fn the_demo_split_is_evaluated_with_every_metric() {
     assert_eq!(calls, 1);
     assert!(report.samples >= 1);
     assert_eq!(report.task_success, 1.0);
+    assert_eq!(report.goal_accuracy, 1.0);
+    assert_eq!(report.goal, "read");
     assert_eq!(report.context, "graph");
     assert_eq!(report.target, "extracted");
     let t = &report.by_task_type["pick_clean_then_place_in_recep"];
@@ -119,10 +126,16 @@ fn eval_cli_prints_markdown_json_and_a_plot() {
         .collect();
     assert_eq!(lines.len() as u64, report["samples"].as_u64().unwrap());
     assert!(!dir.path().join("samples.jsonl.part").exists());
-    let achieved = lines.iter().filter(|l| l["achieved"] == true).count() as f64;
+    let succeeded = lines.iter().filter(|l| l["task_success"] == true).count() as f64;
     let success = report["task_success"].as_f64().unwrap();
-    assert!((achieved / lines.len() as f64 - success).abs() < 1e-9);
+    assert!((succeeded / lines.len() as f64 - success).abs() < 1e-9);
     for line in &lines {
+        assert!(line["read_goal"].is_string(), "{line}");
+        assert!(line["dataset_goal"].is_string(), "{line}");
+        assert_eq!(
+            line["served"].as_array().unwrap().len(),
+            line["candidates"].as_array().unwrap().len()
+        );
         assert!(
             line["goal"].as_str().is_some_and(|g| !g.is_empty()),
             "{line}"
@@ -167,6 +180,29 @@ fn eval_cli_prints_markdown_json_and_a_plot() {
     }
     assert_eq!(v["target"], "oracle");
     assert!(v["baselines"].as_object().unwrap().is_empty());
+
+    // --oracle-goal: labelled so, with the oracle selection figure.
+    let out = Command::new(bin)
+        .args([
+            "eval",
+            "--model",
+            "rules",
+            "--baselines",
+            "none",
+            "--json",
+            "-q",
+        ])
+        .arg("--oracle-goal")
+        .arg("--split")
+        .arg(demo_split())
+        .arg("--layouts")
+        .arg(demo_layouts())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["goal"], "oracle");
+    assert!(v["oracle_selection_success"].is_number(), "{v}");
 
     // Bad input.
     let out = Command::new(bin)
@@ -228,6 +264,107 @@ fn a_few_valid_seen_trajectories() {
         "{:?}",
         report.by_task_type.keys()
     );
-    // With the fallback to the task goal, the rule proposer's requests are achieved.
+    // Goal-blind: only the goals the rules read right are reached.
+    assert!(report.task_success <= report.planned + 1e-9);
+    assert!(report.goal_accuracy > 0.0, "{}", report.goal_accuracy);
+    // The same with the dataset's goal given to the planner (oracle): the fallback
+    // reaches it.
+    let oracle = EvalOptions {
+        oracle_goal: true,
+        ..options
+    };
+    let report = evaluate_split(
+        &shared.join("alfred/json_2.1.0/valid_seen"),
+        &shared.join("alfred/layouts"),
+        &planner,
+        &[],
+        &oracle,
+        &mut |_| {},
+    )
+    .unwrap();
     assert!(report.task_success >= 0.6, "{}", report.task_success);
+    assert_eq!(report.oracle_selection_success, Some(report.task_success));
+}
+
+/// An unlabelled split: what needs no label is reported (planned, how the others ended).
+#[test]
+fn an_unlabelled_split_reports_what_needs_no_label() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let planner = Planner::new(
+        RuleProposer::new(),
+        NativeSolver::new(SearchConfig::default()),
+    );
+    let options = EvalOptions {
+        context: ContextMode::None,
+        limit: Some(4),
+        ..Default::default()
+    };
+    let report = evaluate_split(
+        &shared.join("alfred/json_2.1.0/tests_unseen"),
+        &shared.join("alfred/layouts"),
+        &planner,
+        &[],
+        &options,
+        &mut |_| {},
+    )
+    .unwrap();
+    assert!(report.samples >= 8, "{}", report.samples);
+    assert_eq!(report.labelled, 0);
+    assert_eq!(report.outcomes.values().sum::<usize>(), report.samples);
+    assert!(report.planned > 0.0, "{:?}", report.outcomes);
+    assert_eq!(
+        report.by_task_type.keys().collect::<Vec<_>>(),
+        ["unlabelled"]
+    );
+}
+
+/// `roblm plan` with its defaults plans a sample as `roblm eval` does: the same goal
+/// read and the same subgoals, for every annotation of the demo trajectory.
+#[test]
+fn plan_and_eval_agree_on_a_sample() {
+    let bin = env!("CARGO_BIN_EXE_roblm");
+    let dir = tempfile::tempdir().unwrap();
+    let samples = dir.path().join("samples.jsonl");
+    let out = Command::new(bin)
+        .args(["eval", "--model", "rules", "--baselines", "none", "-q"])
+        .arg("--samples")
+        .arg(&samples)
+        .arg("--split")
+        .arg(demo_split())
+        .arg("--layouts")
+        .arg(demo_layouts())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&samples)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert!(!lines.is_empty());
+    for line in &lines {
+        let out = Command::new(bin)
+            .args(["plan", "--model", "rules", "--json", "--traj"])
+            .arg(line["file"].as_str().unwrap())
+            .arg("--layouts")
+            .arg(demo_layouts())
+            .arg("--goal")
+            .arg(line["goal"].as_str().unwrap())
+            .output()
+            .unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["read_goal"], line["read_goal"], "{line}");
+        let subgoals: Vec<&str> = v["subgoals"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(|s| s.as_str())
+            .collect();
+        let selected = roblm::subgoal::parse_plan(line["selected"].as_str().unwrap()).unwrap();
+        let selected: Vec<String> = selected.iter().map(|s| s.to_string()).collect();
+        assert_eq!(subgoals, selected, "{line}");
+        assert_eq!(v["achieved"], line["planned"], "{line}");
+    }
 }

@@ -1,6 +1,7 @@
 //! The planner on a real ALFRED PDDL problem (`problem_0_0.pddl`, an egg to put in the
-//! microwave) through the household PDDL world: chained plans validate, wrong proposals
-//! fall back, and `roblm plan --problem` reports as documented.
+//! microwave) through the household PDDL world: goals read from requests compile over the
+//! problem's instances, chained plans validate against the problem's own goal, wrong
+//! proposals fall back, and `roblm plan --problem` reports as documented.
 
 mod common;
 
@@ -9,7 +10,7 @@ use std::process::Command;
 
 use roblm::pddl::{parse_domain_file, parse_problem_file, Plan};
 use roblm::pipeline::rules::RuleProposer;
-use roblm::pipeline::{PddlWorld, PlanPath, PlanRequest, Planner, World};
+use roblm::pipeline::{GoalSource, PddlWorld, PlanPath, PlanRequest, Planner, World};
 use roblm::search::SearchConfig;
 use roblm::solver::native::NativeSolver;
 use roblm::subgoal::{FixedProposer, Subgoal, SubgoalAction};
@@ -29,8 +30,9 @@ fn world() -> Option<PddlWorld> {
     Some(PddlWorld::new(domain, problem, None).unwrap())
 }
 
+/// `steps` reach the problem's own goal.
 fn assert_valid(world: &PddlWorld, steps: &[roblm::pddl::ast::PlanStep]) {
-    let problem = world.task_problem(&world.initial_state());
+    let problem = world.goal_problem(&world.initial_state(), world.problem_goal());
     let plan = Plan {
         steps: steps.to_vec(),
     };
@@ -66,20 +68,16 @@ fn expert_subgoals_chain_into_a_valid_plan() {
 }
 
 #[test]
-fn an_absent_type_falls_back_to_the_task_goal() {
+fn an_absent_type_falls_back_to_the_goal_read() {
     let Some(world) = world() else {
         return;
     };
-    let wrong = vec![
-        Subgoal::new(SubgoalAction::GotoLocation, &["egg"]),
-        Subgoal::new(SubgoalAction::PickupObject, &["egg"]),
-        Subgoal::new(SubgoalAction::PutObject, &["egg", "sofa"]),
-    ];
-    let planner = Planner::new(
-        FixedProposer::new(vec![wrong]),
-        NativeSolver::new(SearchConfig::default()),
-    );
+    let wrong = FixedProposer::from_texts(&["inReceptacle(egg,microwave) !opened(*receptacle) ; \
+         0.GotoLocation(egg) 1.PickupObject(egg) 2.PutObject(egg,sofa)"])
+    .unwrap();
+    let planner = Planner::new(wrong, NativeSolver::new(SearchConfig::default()));
     let report = planner.plan(&world, &PlanRequest::new("x")).unwrap();
+    assert_eq!(report.goal_source, GoalSource::Read);
     assert!(report.achieved());
     assert_eq!(
         report.path,
@@ -110,7 +108,26 @@ fn the_rule_based_proposer_plans_the_request() {
         .plan(&world, &PlanRequest::new("Put an egg in the microwave."))
         .unwrap();
     assert!(report.achieved(), "{:?}", report.failure_reason());
+    assert_eq!(
+        report.read_goal.unwrap().to_string(),
+        "inReceptacle(egg,microwave) !opened(*receptacle)"
+    );
     assert_valid(&world, &report.steps);
+}
+
+#[test]
+fn a_goal_over_what_the_problem_lacks_is_refused() {
+    let Some(world) = world() else {
+        return;
+    };
+    for (goal, why) in [
+        ("inReceptacle(egg,sofa)", "no sofa in this scene"),
+        ("isFrozen(egg)", "the domain has no predicate `isFrozen`"),
+        ("inReceptacle(egg)", "inReceptacle takes 2 argument(s)"),
+    ] {
+        let e = world.compile_goal(&goal.parse().unwrap()).unwrap_err();
+        assert!(e.reason.contains(why), "{goal}: {e}");
+    }
 }
 
 #[test]
@@ -153,6 +170,20 @@ fn plan_cli_on_a_problem() {
         .find(|a| a["pddl"].as_str().unwrap().starts_with("(GotoLocation"))
         .unwrap();
     assert!(go["pose"]["x"].is_number(), "{go}");
+    assert_eq!(
+        v["read_goal"],
+        "inReceptacle(egg,microwave) !opened(*receptacle)"
+    );
+    // The problem's own goal, given (oracle).
+    let (code, out, _) = run(&[
+        "--goal",
+        "put an egg in the microwave",
+        "--task-goal",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["goal_source"], "given");
     let (code, _, _) = run(&["--goal", "x", "--context", "everything"]);
     assert_eq!(code, 2);
     let (code, _, _) = run(&["--goal", "x", "--model", "no/such/dir"]);

@@ -1,18 +1,19 @@
 //! Property tests of the planner: for generated household scenes (a few locations,
 //! receptacles and objects of the household domain, with or without a task goal) and
-//! generated requests, whatever the proposer says (the rule proposer, random subgoal
-//! text, adversarial subgoals with unknown types, wrong arity or odd names), every plan
-//! the planner returns is valid for the domain: re-checked by the validator from the
-//! initial state against the task goal. A request not achieved has no plan.
+//! generated requests, whatever the proposer says (the rule proposer, random goal and
+//! subgoal text, adversarial subgoals with unknown types, wrong arity or odd names),
+//! every plan the planner returns is valid for the domain: re-checked by the validator
+//! from the initial state against the goal it claims to reach (the goal read, or the
+//! problem's own when a request requires it). A request not achieved has no plan.
 
 use std::time::Duration;
 
 use proptest::prelude::*;
-use roblm::pddl::ast::PlanStep;
+use roblm::pddl::ast::{Condition, PlanStep};
 use roblm::pddl::{parse_problem, Plan};
 use roblm::pipeline::rules::RuleProposer;
 use roblm::pipeline::{
-    ContextMode, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner, World,
+    ContextMode, GoalSource, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner, World,
 };
 use roblm::search::SearchConfig;
 use roblm::solver::native::NativeSolver;
@@ -267,6 +268,35 @@ fn subgoal_text() -> impl Strategy<Value = String> {
     ]
 }
 
+/// Goal texts: household literals over scene and absent types, or arbitrary characters.
+fn goal_text() -> impl Strategy<Value = String> {
+    let predicate = prop::sample::select(vec![
+        "inReceptacle",
+        "isClean",
+        "isHot",
+        "isToggled",
+        "holds",
+        "!opened",
+        "isFrozen",
+    ]);
+    let term = prop::sample::select(vec![
+        "apple",
+        "mug",
+        "apple#2",
+        "*receptacle",
+        "agent",
+        "countertop",
+        "sofa",
+        "@nobody",
+    ]);
+    let literal = (predicate, prop::collection::vec(term, 0..3))
+        .prop_map(|(p, args)| format!("{p}({})", args.join(",")));
+    prop_oneof![
+        4 => prop::collection::vec(literal, 1..4).prop_map(|l| l.join(" ")),
+        1 => "\\PC{0,30}",
+    ]
+}
+
 /// Adversarial subgoals built directly (no parser): any action, any arity, any name.
 fn adversarial() -> impl Strategy<Value = Vec<Subgoal>> {
     prop::collection::vec(
@@ -289,14 +319,30 @@ fn native() -> NativeSolver {
     NativeSolver::new(SearchConfig::default())
 }
 
-/// The property: a returned plan is valid from the initial state for the task goal, and
-/// is the concatenation of the returned sub-plans; no plan unless achieved.
+/// The property: a returned plan is valid from the initial state for the goal it claims
+/// to reach (the goal read, the problem's own when it was given, nothing but validity
+/// when unchecked), and is the concatenation of the returned sub-plans; no plan unless
+/// achieved.
 fn check(world: &PddlWorld, report: &PlanReport) -> Result<(), TestCaseError> {
     if !report.achieved() {
         prop_assert!(report.steps.is_empty());
         return Ok(());
     }
-    let problem = world.task_problem(&world.initial_state());
+    let goal = match report.goal_source {
+        GoalSource::Given => world.problem_goal().clone(),
+        GoalSource::Read => {
+            let read = report
+                .read_goal
+                .as_ref()
+                .ok_or_else(|| TestCaseError::fail("no goal read"))?;
+            world
+                .compile_goal(read)
+                .map_err(|e| TestCaseError::fail(format!("{read}: {e}")))?
+        }
+        GoalSource::Unchecked => Condition::And(Vec::new()),
+        GoalSource::None => return Err(TestCaseError::fail("achieved without a goal source")),
+    };
+    let problem = world.goal_problem(&world.initial_state(), &goal);
     let plan = Plan {
         steps: report.steps.clone(),
     };
@@ -333,6 +379,28 @@ proptest! {
         let w = world(&s);
         let candidates = texts.iter().map(|t| parse_plan(t).unwrap_or_default()).collect();
         let planner = Planner::new(FixedProposer::new(candidates), native());
+        let request = PlanRequest::new("anything").budget(budget());
+        let r = planner
+            .plan(&w, &request.clone().require_goal(w.problem_goal().clone()))
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        check(&w, &r)?;
+        let r = planner.plan(&w, &request).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        check(&w, &r)?;
+    }
+
+    #[test]
+    fn random_goals_give_valid_plans(
+        s in scene(),
+        goals in prop::collection::vec(goal_text(), 1..4),
+        texts in prop::collection::vec(subgoal_text(), 1..4),
+    ) {
+        let w = world(&s);
+        let candidates = goals
+            .iter()
+            .zip(texts.iter().cycle())
+            .map(|(g, t)| (g.parse().ok(), parse_plan(t).unwrap_or_default()))
+            .collect();
+        let planner = Planner::new(FixedProposer::with_goals(candidates), native());
         let r = planner
             .plan(&w, &PlanRequest::new("anything").budget(budget()))
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
@@ -346,8 +414,11 @@ proptest! {
     ) {
         let w = world(&s);
         let planner = Planner::new(FixedProposer::new(candidates), native());
+        let request = PlanRequest::new("anything")
+            .budget(budget())
+            .require_goal(w.problem_goal().clone());
         let r = planner
-            .plan(&w, &PlanRequest::new("anything").budget(budget()))
+            .plan(&w, &request)
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
         check(&w, &r)?;
     }

@@ -166,12 +166,24 @@ pub fn check_trajectory(
         }
         return out;
     }
-    let task_goal = episode.task_goal().clone();
+    let task_goal = match episode.dataset_goal() {
+        Some(Ok((_, c))) => c,
+        Some(Err(e)) => {
+            out.failures
+                .push(("task goal: does not compile".into(), e.to_string()));
+            return out;
+        }
+        None => {
+            out.failures
+                .push(("task goal: unlabelled trajectory".into(), String::new()));
+            return out;
+        }
+    };
     match solve(&episode, &task_goal, search, budget, &mut out.solves) {
         Ok(Outcome::Solved(plan)) => {
             let mut probe = episode.clone();
             match probe.advance(&plan.steps, None) {
-                Ok(_) if probe.task_goal_reached() => out.solvable = true,
+                Ok(_) if probe.holds(&task_goal) => out.solvable = true,
                 Ok(_) => out
                     .failures
                     .push(("task goal: plan misses the goal".into(), String::new())),
@@ -234,7 +246,7 @@ pub fn check_trajectory(
             }
         }
     }
-    if episode.task_goal_reached() {
+    if episode.holds(&task_goal) {
         out.expert_valid = true;
     } else {
         out.failures

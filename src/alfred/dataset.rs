@@ -293,22 +293,39 @@ pub struct TurkAnnotations {
 }
 
 /// One `traj_data.json`.
+///
+/// ALFRED's test splits carry no answer: their files hold only `scene`, `task_id` and
+/// `turk_annotations`, so the task type, its parameters and the expert plan are
+/// optional. Planning needs none of them; they train models and score results.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Trajectory {
     /// The task id.
     #[serde(default)]
     pub task_id: String,
-    /// The task type.
-    pub task_type: TaskType,
-    /// The task's type arguments.
-    pub pddl_params: PddlParams,
-    /// The expert plan.
-    pub plan: PlanData,
+    /// The task type (absent in unlabelled splits).
+    #[serde(default)]
+    pub task_type: Option<TaskType>,
+    /// The task's type arguments (absent in unlabelled splits).
+    #[serde(default)]
+    pub pddl_params: Option<PddlParams>,
+    /// The expert plan (absent in unlabelled splits).
+    #[serde(default)]
+    pub plan: Option<PlanData>,
     /// The scene.
     pub scene: SceneData,
     /// The human annotations.
     #[serde(default)]
     pub turk_annotations: TurkAnnotations,
+}
+
+/// A trajectory's task as the dataset labels it: what its requests ask for, known only
+/// to score a planner's result (or to train a model), never to plan.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DatasetTask {
+    /// The task type.
+    pub task_type: TaskType,
+    /// Its type arguments.
+    pub params: PddlParams,
 }
 
 /// One (goal sentence, expert plan) pair: a trajectory seen through one annotation.
@@ -376,10 +393,40 @@ impl Trajectory {
         Self::from_json(&text, path)
     }
 
+    /// The labelled task, when the file has one (`task_type` and `pddl_params`).
+    pub fn dataset_task(&self) -> Option<DatasetTask> {
+        Some(DatasetTask {
+            task_type: self.task_type?,
+            params: self.pddl_params.clone()?,
+        })
+    }
+
+    /// The expert plan's steps (none in an unlabelled file).
+    pub fn expert_steps(&self) -> &[HighPddl] {
+        self.plan.as_ref().map_or(&[], |p| p.high_pddl.as_slice())
+    }
+
+    /// The goal sentences of the annotations, trimmed (empty ones left out).
+    pub fn goal_sentences(&self) -> Vec<String> {
+        self.turk_annotations
+            .anns
+            .iter()
+            .map(|a| a.task_desc.trim().to_string())
+            .filter(|g| !g.is_empty())
+            .collect()
+    }
+
     /// The expert plan as subgoals, without a trailing `NoOp`. `file` names the
-    /// trajectory in the issue.
+    /// trajectory in the issue; an unlabelled file is an issue too.
     pub fn expert_subgoals(&self, file: &Path) -> Result<Vec<Subgoal>, SampleIssue> {
-        let steps = &self.plan.high_pddl;
+        let Some(plan) = &self.plan else {
+            return Err(SampleIssue {
+                file: file.to_path_buf(),
+                step: 0,
+                reason: "no expert plan (an unlabelled trajectory)".into(),
+            });
+        };
+        let steps = &plan.high_pddl;
         let mut out = Vec::with_capacity(steps.len());
         for (i, step) in steps.iter().enumerate() {
             let da = &step.discrete_action;
@@ -406,9 +453,16 @@ impl Trajectory {
         Ok(out)
     }
 
-    /// One sample per annotation, or the reason the expert plan is unusable.
+    /// One sample per annotation, or the reason the expert plan is unusable (or absent).
     pub fn samples(&self, file: &Path) -> Result<Vec<Sample>, SampleIssue> {
         let subgoals = self.expert_subgoals(file)?;
+        let Some(task) = self.dataset_task() else {
+            return Err(SampleIssue {
+                file: file.to_path_buf(),
+                step: 0,
+                reason: "no task_type or pddl_params (an unlabelled trajectory)".into(),
+            });
+        };
         Ok(self
             .turk_annotations
             .anns
@@ -420,16 +474,36 @@ impl Trajectory {
                 goal: a.task_desc.trim().to_string(),
                 step_descs: a.high_descs.iter().map(|s| s.trim().to_string()).collect(),
                 subgoals: subgoals.clone(),
-                task_type: self.task_type,
-                params: self.pddl_params.clone(),
+                task_type: task.task_type,
+                params: task.params.clone(),
             })
             .collect())
     }
 }
 
-/// The `traj_data.json` files of a split folder (`<split>/<task>/<trial>/traj_data.json`),
-/// sorted by path. `scene` keeps only task folders ending in `-<scene>` (ALFRED names
-/// them so), which lets a caller read one floor plan's files without parsing the rest.
+/// Whether a trajectory is in the stable 5% of a labelled split that training holds out
+/// for validation (and evaluation can use as unseen data): a hash of its trial folder's
+/// name (`trial_T2019...`, which says nothing of the task).
+pub fn is_held_out(file: &Path) -> bool {
+    let trial = file
+        .parent()
+        .and_then(|p| p.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in trial.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h % 20 == 0
+}
+
+/// The `traj_data.json` files of a split folder, sorted by path: ALFRED's labelled
+/// layout `<split>/<task>/<trial>/traj_data.json` and its test splits' layout
+/// `<split>/<trial>/traj_data.json`. `scene` keeps only task folders ending in
+/// `-<scene>` (ALFRED names the labelled splits' folders so), which lets a caller read
+/// one floor plan's labelled files without parsing the rest; it finds no file of the
+/// test layout.
 pub fn trajectory_files(split: &Path, scene: Option<u32>) -> Result<Vec<PathBuf>, Error> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
@@ -440,6 +514,13 @@ pub fn trajectory_files(split: &Path, scene: Option<u32>) -> Result<Vec<PathBuf>
     for task in std::fs::read_dir(split).map_err(io(split))? {
         let task = task.map_err(io(split))?.path();
         if !task.is_dir() {
+            continue;
+        }
+        let own = task.join("traj_data.json");
+        if own.is_file() {
+            if suffix.is_none() {
+                out.push(own);
+            }
             continue;
         }
         if let Some(suffix) = &suffix {
@@ -526,8 +607,8 @@ mod tests {
     #[test]
     fn reads_a_trajectory_and_ignores_extra_fields() {
         let t = Trajectory::from_json(MINI, Path::new("mini.json")).unwrap();
-        assert_eq!(t.task_type, TaskType::PickAndPlaceSimple);
-        let c = t.plan.high_pddl[1]
+        assert_eq!(t.task_type, Some(TaskType::PickAndPlaceSimple));
+        let c = t.expert_steps()[1]
             .planner_action
             .coordinate_receptacle_object_id
             .clone()
@@ -565,6 +646,20 @@ mod tests {
         let issue = t.samples(Path::new("f.json")).unwrap_err();
         assert_eq!(issue.step, 1);
         assert!(issue.reason.contains("empty argument"), "{issue}");
+    }
+
+    #[test]
+    fn an_unlabelled_trajectory_loads_and_has_no_samples() {
+        let text = r#"{"task_id": "t9", "scene": {"floor_plan": "FloorPlan1", "scene_num": 1,
+            "init_action": {"x": 0.5, "z": 0.25, "rotation": 90, "horizon": 30},
+            "object_poses": []},
+          "turk_annotations": {"anns": [{"task_desc": "Chill an apple.", "high_descs": []}]}}"#;
+        let t = Trajectory::from_json(text, Path::new("test/trial_1/traj_data.json")).unwrap();
+        assert!(t.dataset_task().is_none());
+        assert!(t.expert_steps().is_empty());
+        assert_eq!(t.goal_sentences(), ["Chill an apple."]);
+        let issue = t.samples(Path::new("f.json")).unwrap_err();
+        assert!(issue.reason.contains("unlabelled"), "{issue}");
     }
 
     #[test]

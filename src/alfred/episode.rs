@@ -35,7 +35,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::sync::{Arc, OnceLock};
 
 use super::facts::{Fact, State};
-use super::problem::{domain, problem, task_goal};
+use super::problem::{domain, problem};
 use super::world::{Ref, World, AGENT};
 use super::Error;
 use crate::pddl::ast::{Atom, Condition, Domain, PlanStep, Problem};
@@ -91,7 +91,6 @@ pub struct Episode {
     exec: validate::World,
     state: validate::State,
     facts: State,
-    task_goal: Condition,
     bindings: BTreeMap<String, String>,
     placed: BTreeSet<String>,
     /// The receptacle each held object was picked up from, while nothing else was done
@@ -119,9 +118,8 @@ impl Episode {
     /// An episode at the world's initial state.
     pub fn new(world: World) -> Result<Self, Error> {
         let domain = domain()?;
-        let task_goal = task_goal(&world);
         let init = world.initial_state();
-        let p = problem(&world, &init, task_goal.clone(), "episode");
+        let p = problem(&world, &init, Condition::And(Vec::new()), "episode");
         let exec = validate::World::new(&domain, &p).map_err(|e| Error::Domain(e.to_string()))?;
         let state = exec.initial_state().clone();
         Ok(Episode {
@@ -130,7 +128,6 @@ impl Episode {
             exec,
             state,
             facts: init,
-            task_goal,
             bindings: BTreeMap::new(),
             placed: BTreeSet::new(),
             taken_from: BTreeMap::new(),
@@ -146,7 +143,7 @@ impl Episode {
             return Ok(t.clone());
         }
         let init = self.world.initial_state();
-        let p = problem(&self.world, &init, self.task_goal.clone(), "episode");
+        let p = problem(&self.world, &init, Condition::And(Vec::new()), "episode");
         let task = Arc::new(crate::task::Task::ground(&self.domain, &p)?);
         Ok(self.ground.get_or_init(|| task).clone())
     }
@@ -217,21 +214,15 @@ impl Episode {
         &self.bindings
     }
 
-    /// The task goal.
-    pub fn task_goal(&self) -> &Condition {
-        &self.task_goal
+    /// The problem of reaching `goal` (a condition over the world's instances, such as
+    /// a compiled [`Goal`](crate::goal::Goal)) from the current state.
+    pub fn problem_to(&self, goal: &Condition) -> Problem {
+        problem(&self.world, &self.facts, goal.clone(), "task")
     }
 
-    /// The problem of reaching the task goal from the current state.
-    pub fn task_problem(&self) -> Problem {
-        problem(&self.world, &self.facts, self.task_goal.clone(), "task")
-    }
-
-    /// Whether the task goal holds now.
-    pub fn task_goal_reached(&self) -> bool {
-        self.exec
-            .check(&self.state, &self.task_goal)
-            .unwrap_or(false)
+    /// Whether `goal` holds now.
+    pub fn holds(&self, goal: &Condition) -> bool {
+        self.exec.check(&self.state, goal).unwrap_or(false)
     }
 
     /// Whether a compiled goal holds now.

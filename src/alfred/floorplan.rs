@@ -318,7 +318,7 @@ fn sight(t: &Trajectory, types: &TypeTable) -> Sighting {
             }
         }
     };
-    for step in &t.plan.high_pddl {
+    for step in t.expert_steps() {
         let pa = &step.planner_action;
         match pa.action.as_str() {
             "GotoLocation" => {

@@ -23,9 +23,21 @@ pub struct Library {
     indexes: HashMap<(PathBuf, u32), Arc<FloorPlanIndex>>,
 }
 
-/// The split folder of a trajectory file (`<split>/<task>/<trial>/traj_data.json`).
+/// The split folder of a trajectory file: `<split>/<task>/<trial>/traj_data.json` in
+/// the labelled splits, `<split>/<trial>/traj_data.json` in ALFRED's test splits. The
+/// split is the folder above the trial whose parent holds a `train` split beside it;
+/// without one, the labelled layout is assumed.
 pub fn split_of(file: &Path) -> Option<PathBuf> {
-    Some(file.parent()?.parent()?.parent()?.to_path_buf())
+    let trial = file.parent()?;
+    let up = trial.parent()?;
+    let beside_train = |dir: &Path| dir.parent().is_some_and(|p| p.join("train").is_dir());
+    if beside_train(up) {
+        return Some(up.to_path_buf());
+    }
+    match up.parent() {
+        Some(split) => Some(split.to_path_buf()),
+        None => Some(up.to_path_buf()),
+    }
 }
 
 impl Library {

@@ -1,5 +1,6 @@
-//! The ALFRED benchmark as a symbolic world: dataset loading, world rebuild as PDDL
-//! problems of the household domain, task goals, and subgoal -> goal compilation.
+//! The ALFRED benchmark as a symbolic world: dataset loading (labelled splits and the
+//! unlabelled test splits), world rebuild as PDDL problems of the household domain, the
+//! labelled task goals in the goal language, and subgoal -> goal compilation.
 //!
 //! - [`dataset`]: `traj_data.json` as typed values and one [`Sample`] per annotation;
 //! - [`layout`] and [`npy`]: a floor plan's reachable grid, interaction poses and grid
@@ -8,8 +9,10 @@
 //!   layout and from the *other* trajectories of the floor plan;
 //! - [`world`]: one trajectory's world (placement by geometry, locations, distances),
 //!   its [`Scene`](crate::scene::Scene) and its initial [`State`];
-//! - [`problem`]: the household domain ([`domain`]) and PDDL problems with the task goal
-//!   of each of the seven task types;
+//! - [`problem`]: the household domain ([`domain`]) and PDDL problems of a world with a
+//!   goal;
+//! - [`goal`]: the seven task types as goals ([`goal::dataset_goal`]) and goals compiled
+//!   over a world ([`Episode::compile_goal`]);
 //! - [`episode`]: an [`Episode`] compiles subgoals such as `PutObject(apple,fridge)` into
 //!   PDDL goals from the current state, chains the plans that reach them, binds
 //!   instances along the chain, and turns plans into robot actions.
@@ -35,6 +38,7 @@ pub mod dataset;
 pub mod episode;
 pub mod facts;
 pub mod floorplan;
+pub mod goal;
 pub mod ids;
 pub mod layout;
 pub mod library;
@@ -45,7 +49,7 @@ pub mod world;
 
 use std::path::PathBuf;
 
-pub use dataset::{Sample, SampleIssue, Split, TaskType, Trajectory};
+pub use dataset::{DatasetTask, Sample, SampleIssue, Split, TaskType, Trajectory};
 pub use episode::{detour, step_action, Episode, Goal, RobotAction};
 pub use facts::{Fact, State};
 pub use floorplan::{FloorPlanIndex, FloorPlanMap};
@@ -118,6 +122,10 @@ pub enum Error {
     /// A subgoal text does not parse.
     #[error("bad subgoal: {0}")]
     Subgoal(String),
+    /// A trajectory's labelled task cannot be written as a goal (an empty or malformed
+    /// `pddl_params` field) or compiled in its world.
+    #[error("task: {0}")]
+    BadTask(String),
     /// A plan does not apply to the current state.
     #[error("plan step {step} `{action}`: {message}")]
     Plan {

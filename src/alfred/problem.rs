@@ -1,10 +1,12 @@
 //! The household domain and PDDL problems over a [`World`]: objects, the initial state
-//! (static facts, the current [`State`], grid distances), a goal, and the task goals of
-//! the seven ALFRED task types.
+//! (static facts, the current [`State`], grid distances) and a goal (a goal of the goal
+//! language compiled over the world: see [`super::goal`]).
 //!
-//! Task goals follow ALFRED's meaning and are ground disjunctions over the instances of
-//! the scene, leaving out the combinations already true in the initial state (an apple
-//! that starts on the counter does not achieve "put an apple on the counter"):
+//! [`legacy_task_goal`] is how task goals were built before the goal language, kept
+//! only to check that the goal language compiles the same goals. Task goals follow
+//! ALFRED's meaning and are ground disjunctions over the instances of the scene, leaving
+//! out the combinations already true in the initial state (an apple that starts on the
+//! counter does not achieve "put an apple on the counter"):
 //!
 //! | task type | goal (every type but the first: and all receptacles closed) |
 //! |---|---|
@@ -97,19 +99,7 @@ pub fn problem(world: &World, state: &State, goal: Condition, name: &str) -> Pro
     for o in &world.objects {
         objects.push(typed(&o.name, "object"));
     }
-    let (mut otypes, mut rtypes) = world.type_sets();
-    for t in [
-        &world.params.object_target,
-        &world.params.toggle_target,
-        &world.params.mrecep_target,
-    ] {
-        if !t.is_empty() {
-            otypes.insert(t.clone());
-        }
-    }
-    if !world.params.parent_target.is_empty() {
-        rtypes.insert(world.params.parent_target.clone());
-    }
+    let (otypes, rtypes) = world.type_sets();
     let is_constant = |t: &str| {
         DOMAIN_CONSTANTS
             .iter()
@@ -169,12 +159,7 @@ pub fn problem(world: &World, state: &State, goal: Condition, name: &str) -> Pro
     }
 }
 
-/// The problem of reaching the task goal from `state`.
-pub fn task_problem(world: &World, state: &State) -> Problem {
-    problem(world, state, task_goal(world), &problem_name(world))
-}
-
-/// A problem name from the trajectory's folders (`trial_T2019..._pick_and_place...`).
+/// A problem name from the floor plan and the trial folder (`alfred_FloorPlan1_trial_T2019...`).
 pub fn problem_name(world: &World) -> String {
     let trial = world
         .file
@@ -186,7 +171,7 @@ pub fn problem_name(world: &World) -> String {
         .chars()
         .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
         .collect();
-    format!("alfred_{}_{}", world.task_type, clean)
+    format!("alfred_{}_{}", world.floor_plan, clean)
 }
 
 /// Object and receptacle instances of a type: `(pddl name, is object)`.
@@ -212,9 +197,14 @@ fn placed_in(o: &str, r: &str, r_is_object: bool) -> Fact {
     }
 }
 
-/// The task goal of the world's task type and parameters.
-pub fn task_goal(world: &World) -> Condition {
-    let p = &world.params;
+/// The task goal as this module built it before the goal language (kept only to check
+/// that the goal language compiles the same goals).
+#[doc(hidden)]
+pub fn legacy_task_goal(world: &World) -> Condition {
+    let Some(task) = world.dataset_task.as_ref() else {
+        return Condition::Or(Vec::new());
+    };
+    let p = &task.params;
     let init = world.initial_state();
     let objects: Vec<&str> = world
         .objects
@@ -225,7 +215,7 @@ pub fn task_goal(world: &World) -> Condition {
     let parents: Vec<(&str, bool)> = instances(world, &p.parent_target).collect();
     let extra = |o: &str| -> Vec<Fact> {
         let mut v = Vec::new();
-        match world.task_type {
+        match task.task_type {
             TaskType::PickCleanThenPlaceInRecep => v.push(Fact::new("isClean", [o])),
             TaskType::PickHeatThenPlaceInRecep => v.push(Fact::new("isHot", [o])),
             TaskType::PickCoolThenPlaceInRecep => v.push(Fact::new("isCool", [o])),
@@ -237,7 +227,7 @@ pub fn task_goal(world: &World) -> Condition {
         v
     };
     let mut disjuncts: Vec<Vec<Fact>> = Vec::new();
-    match world.task_type {
+    match task.task_type {
         TaskType::LookAtObjInLight => {
             let lamps: Vec<&super::world::Instance> = world
                 .objects
@@ -314,7 +304,7 @@ pub fn task_goal(world: &World) -> Condition {
             .map(|c| Condition::And(c.iter().map(|f| Condition::Atom(f.to_atom())).collect()))
             .collect(),
     );
-    if world.task_type == TaskType::LookAtObjInLight {
+    if task.task_type == TaskType::LookAtObjInLight {
         alternatives
     } else {
         Condition::And(vec![all_closed(), alternatives])

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Point3;
 
-use super::dataset::{PddlParams, TaskType, Trajectory};
+use super::dataset::{DatasetTask, Trajectory};
 use super::facts::{Fact, State};
 use super::floorplan::{facing_pose, FloorPlanMap};
 use super::ids::{pddl_name, GridPose, ObjectId};
@@ -86,10 +86,9 @@ pub struct World {
     pub floor_plan: String,
     /// 205.
     pub scene_num: u32,
-    /// The task type.
-    pub task_type: TaskType,
-    /// The task's type arguments.
-    pub params: PddlParams,
+    /// The trajectory's task as the dataset labels it (absent for unlabelled files):
+    /// for scoring and for the oracle goal, never read when planning.
+    pub dataset_task: Option<DatasetTask>,
     /// Interaction poses; `locations[start]` is the agent's start.
     pub locations: Vec<GridPose>,
     /// The agent's start location.
@@ -279,8 +278,7 @@ impl World {
             file: file.to_path_buf(),
             floor_plan: scene.floor_plan.clone(),
             scene_num: scene.scene_num,
-            task_type: trajectory.task_type,
-            params: trajectory.pddl_params.clone(),
+            dataset_task: trajectory.dataset_task(),
             locations: poses,
             start,
             agent,
@@ -325,7 +323,7 @@ impl World {
     pub fn agreement_with(&self, trajectory: &Trajectory) -> Agreement {
         let mut a = Agreement::default();
         let mut moved: HashSet<usize> = HashSet::new();
-        for step in &trajectory.plan.high_pddl {
+        for step in trajectory.expert_steps() {
             let pa = &step.planner_action;
             if pa.action != "PickupObject" {
                 continue;

@@ -8,7 +8,10 @@
 //!    `KeyChain`, `couch` -> `Sofa`, `fridge` -> `Fridge`; see [`TargetTable::learn`]).
 //!
 //! A phrase may name several types (`table`: dining, side or coffee table); it resolves
-//! to the first of them present in the scene. Of the phrases found, the target is the
+//! to the first of them present in the scene, the type its words spell or start (`salt`:
+//! a salt shaker before the pepper shakers annotators also call salt) before the ones
+//! only the table links to it. A verb that opens the request ("Stick a knife in the
+//! cup", "Empty the bin") is no mention when the sentence names something else. Of the phrases found, the target is the
 //! one whose type is most often the manipulated object when named (the table's prior:
 //! in "slice the apple with the knife" the apple, not the knife), the earlier on ties.
 //! When that phrase names no type of the scene, the answer says so
@@ -117,6 +120,12 @@ const FUNCTION_WORDS: &[&str] = &[
 fn is_function_word(w: &str) -> bool {
     FUNCTION_WORDS.contains(&w)
 }
+
+/// Words the learned table links to a type but that open a request as its verb:
+/// "Stick a butter knife in a cup", "Empty the trash", "Throw away the apple".
+const IMPERATIVE_VERBS: &[&str] = &[
+    "stick", "empty", "throw", "toss", "hold", "view", "inspect", "read", "light", "discard",
+];
 
 /// Singular spellings to try for a (possibly plural) lower-case word.
 fn singulars(word: &str) -> impl Iterator<Item = String> + '_ {
@@ -406,26 +415,40 @@ fn mentions(ws: &[String], table: &TargetTable, names: &HashMap<String, String>)
             let phrase = &ws[i..i + n];
             let own = direct(phrase, names);
             let learned = table.synonyms.get(&phrase.join(" "));
-            let mut types: Vec<String> = learned.cloned().unwrap_or_default();
-            if let Some(t) = own {
-                if !types.iter().any(|x| x.eq_ignore_ascii_case(t)) {
-                    types.push(t.to_owned());
-                }
-            }
+            // What the words spell first, then the table's types, those whose name the
+            // words start before the others (each group in the table's order).
+            let spelled: String = phrase.concat();
+            let mut types: Vec<String> = own.map(str::to_owned).into_iter().collect();
+            let mut rest: Vec<String> = learned
+                .into_iter()
+                .flatten()
+                .filter(|t| !types.iter().any(|x| x.eq_ignore_ascii_case(t)))
+                .cloned()
+                .collect();
+            rest.sort_by_key(|t| !t.to_ascii_lowercase().starts_with(&spelled));
+            types.extend(rest);
             if !types.is_empty() {
                 hit = Some((n, types));
                 break;
             }
         }
+        // A word the table links to a type but that stands before a type's own name is
+        // an adjective: "an empty box", "the pink arm chair", "the black desk".
+        let adjective = hit.as_ref().is_some_and(|(n, _)| {
+            *n == 1
+                && direct(&ws[i..i + 1], names).is_none()
+                && (1..=MAX_PHRASE.min(ws.len() - i - 1))
+                    .any(|m| direct(&ws[i + 1..i + 1 + m], names).is_some())
+        });
         match hit {
-            Some((n, types)) => {
+            Some((n, types)) if !adjective => {
                 out.push(Mention {
                     phrase: ws[i..i + n].join(" "),
                     types,
                 });
                 i += n;
             }
-            None => i += 1,
+            _ => i += 1,
         }
     }
     out
@@ -450,7 +473,17 @@ pub fn find_target_with(
         .map(|p| (p.to_ascii_lowercase(), *p))
         .collect();
     let ws = words(goal);
-    let found = mentions(&ws, table, &names);
+    let mut found = mentions(&ws, table, &names);
+    // A request's opening verb is no thing when the sentence names something else.
+    if found.len() > 1
+        && ws
+            .first()
+            .is_some_and(|w| IMPERATIVE_VERBS.contains(&w.as_str()))
+        && found[0].phrase == ws[0]
+        && direct(&ws[..1], &names).is_none()
+    {
+        found.remove(0);
+    }
     // The best mention by the prior of its likeliest type; earlier wins ties.
     let mut best: Option<(f64, &Mention)> = None;
     for m in &found {
@@ -552,6 +585,39 @@ mod tests {
         assert_eq!(
             find_target("look at the table", &["SideTable"], &t),
             found("SideTable", "table")
+        );
+    }
+
+    #[test]
+    fn verbs_are_not_things_and_words_beat_statistics() {
+        let t = TargetTable::builtin();
+        // "Stick" is learned as a candle; opening the request it is the verb.
+        assert_eq!(
+            find_target(
+                "Stick a butter knife in a cup and put the cup in the sink",
+                &["ButterKnife", "Cup", "SinkBasin"],
+                t
+            ),
+            found("ButterKnife", "butter knife")
+        );
+        // Salt is a salt shaker when there is one, a pepper shaker when not.
+        let salt = "put the salt away in a drawer";
+        assert_eq!(
+            find_target(salt, &["SaltShaker", "PepperShaker", "Drawer"], t),
+            found("SaltShaker", "salt")
+        );
+        assert_eq!(
+            find_target(salt, &["PepperShaker", "Drawer"], t),
+            found("PepperShaker", "salt")
+        );
+        // Not opening the request, the learned word still names its type.
+        assert_eq!(
+            find_target(
+                "put the empty roll in the bin",
+                &["ToiletPaper", "GarbageCan"],
+                t
+            ),
+            found("ToiletPaper", "empty")
         );
     }
 

@@ -1,10 +1,11 @@
 //! Decoding: greedy, top-k/top-p sampling with a seed and temperature, beam search; `n`
 //! sequences per prompt, batched prompts, a key/value cache (one position per new token),
-//! stop at `<EOS>`, and optional constrained decoding over the plan language.
+//! stop at `<EOS>`, and optional constrained decoding over the proposal language (a goal,
+//! then a plan).
 
 use tch::{Kind, Tensor};
 
-use crate::subgoal::{PlanGrammar, PrefixState};
+use crate::subgoal::{PrefixState, ProposalGrammar};
 
 use super::model::Gpt2;
 use super::Error;
@@ -47,9 +48,9 @@ pub struct GenerateOptions {
     pub num_return_sequences: usize,
     /// Stop a sequence at this token (`None`: run to `max_new_tokens`).
     pub eos: Option<u32>,
-    /// Only allow tokens that keep the text a valid plan prefix (and `eos` only after a
-    /// complete plan).
-    pub grammar: Option<PlanGrammar>,
+    /// Only allow tokens that keep the text a valid proposal prefix (a goal and a plan,
+    /// or a plan; `eos` only after a complete plan).
+    pub grammar: Option<ProposalGrammar>,
 }
 
 impl Default for GenerateOptions {
@@ -103,6 +104,9 @@ impl SplitMix64 {
     }
 }
 
+/// How many of the likeliest tokens constrained decoding tries before it looks further.
+const SCAN: usize = 128;
+
 /// A row being decoded.
 #[derive(Debug, Clone)]
 struct Row {
@@ -110,6 +114,8 @@ struct Row {
     text: String,
     log_prob: f64,
     finished: bool,
+    /// Constrained decoding found no token to continue it (it is dropped, unfinished).
+    dead: bool,
 }
 
 impl<'a> Generator<'a> {
@@ -215,6 +221,7 @@ impl<'a> Generator<'a> {
                 text: String::new(),
                 log_prob: 0.0,
                 finished: false,
+                dead: false,
             };
             rows_count
         ];
@@ -227,7 +234,10 @@ impl<'a> Generator<'a> {
             .min((capacity as usize).saturating_sub(longest) + 1);
         for step in 0..max_steps {
             let next = self.pick(&logits, &mut rows, options, &mut rng)?;
-            if rows.iter().all(|r| r.finished) || step + 1 == max_steps || cache.remaining() == 0 {
+            if rows.iter().all(|r| r.finished || r.dead)
+                || step + 1 == max_steps
+                || cache.remaining() == 0
+            {
                 break;
             }
             let next: Vec<i64> = next.iter().map(|&t| t as i64).collect();
@@ -288,26 +298,27 @@ impl<'a> Generator<'a> {
         }
         let cpu = log_probs.f_to_device(tch::Device::Cpu)?;
         for (i, row) in rows.iter_mut().enumerate() {
-            if row.finished {
+            if row.finished || row.dead {
                 next.push(row.ids.last().copied().unwrap_or(0));
                 continue;
             }
             let lp = Vec::<f32>::try_from(cpu.f_get(i as i64)?)?;
+            let want = match &options.decoding {
+                Decoding::Sample { top_k, .. } => top_k.unwrap_or(usize::MAX),
+                _ => 1,
+            };
+            let candidates = self.allowed(&row.text, &lp, want, options);
+            if candidates.is_empty() {
+                // Nothing continues it under the grammar: the row ends, unfinished.
+                row.dead = true;
+                next.push(row.ids.last().copied().unwrap_or(0));
+                continue;
+            }
             let (token, token_lp) = match &options.decoding {
                 Decoding::Sample {
-                    temperature,
-                    top_k,
-                    top_p,
-                    ..
-                } => {
-                    let want = top_k.unwrap_or(usize::MAX);
-                    let candidates = self.allowed(&row.text, &lp, want, options)?;
-                    sample_from(&candidates, *temperature, *top_p, rng)
-                }
-                _ => *self
-                    .allowed(&row.text, &lp, 1, options)?
-                    .first()
-                    .ok_or_else(|| Error::Invalid("no token is allowed".into()))?,
+                    temperature, top_p, ..
+                } => sample_from(&candidates, *temperature, *top_p, rng),
+                _ => candidates[0],
             };
             next.push(token);
             self.advance(row, token, token_lp, options);
@@ -330,14 +341,15 @@ impl<'a> Generator<'a> {
     }
 
     /// The most likely tokens allowed after `text` (up to `want`), best first, with their
-    /// log-probabilities. Without a grammar every token is allowed.
+    /// log-probabilities. Without a grammar every token is allowed; with one, none may
+    /// be (the text cannot go on), and the caller drops the row.
     fn allowed(
         &self,
         text: &str,
         log_probs: &[f32],
         want: usize,
         options: &GenerateOptions,
-    ) -> Result<Vec<(u32, f64)>, Error> {
+    ) -> Vec<(u32, f64)> {
         let mut order: Vec<u32> = (0..log_probs.len() as u32).collect();
         let want = want.min(order.len());
         let key = |&t: &u32| std::cmp::Reverse(OrderedF32(log_probs[t as usize]));
@@ -347,12 +359,19 @@ impl<'a> Generator<'a> {
                 order.truncate(want);
             }
             order.sort_by_key(key);
-            return Ok(order
+            return order
                 .iter()
                 .map(|&t| (t, log_probs[t as usize] as f64))
-                .collect());
+                .collect();
         };
-        order.sort_by_key(key);
+        // The most likely tokens first. Where the grammar allows few tokens, fewer than
+        // `want` may be allowed in all: the likeliest `SCAN` are tried, and the rest only
+        // when none of those is allowed (so a row never dies for want of a look).
+        let head = SCAN.max(4 * want).min(order.len());
+        if head < order.len() {
+            order.select_nth_unstable_by_key(head - 1, key);
+        }
+        order[..head].sort_by_key(key);
         // The text is read once; each candidate token is fed from where it ends.
         let mut cursor = grammar.start();
         let state = if grammar.feed(&mut cursor, text) {
@@ -361,7 +380,18 @@ impl<'a> Generator<'a> {
             PrefixState::Invalid
         };
         let mut out = Vec::new();
-        for &t in &order {
+        let mut sorted_tail = false;
+        for i in 0..order.len() {
+            if i == head {
+                if !out.is_empty() {
+                    break;
+                }
+                if !sorted_tail {
+                    order[head..].sort_by_key(key);
+                    sorted_tail = true;
+                }
+            }
+            let t = order[i];
             if out.len() >= want || log_probs[t as usize] == f32::NEG_INFINITY {
                 break;
             }
@@ -380,11 +410,9 @@ impl<'a> Generator<'a> {
             }
         }
         if out.is_empty() {
-            return Err(Error::Invalid(format!(
-                "constrained decoding: no token continues `{text}`"
-            )));
+            log::debug!("constrained decoding: no token continues `{text}`");
         }
-        Ok(out)
+        out
     }
 
     fn beam_search(
@@ -407,6 +435,7 @@ impl<'a> Generator<'a> {
             text: String::new(),
             log_prob: 0.0,
             finished: false,
+            dead: false,
         }];
         let mut done: Vec<(f64, Row)> = Vec::new();
         let normalized = |lp: f64, len: usize| lp / (len.max(1) as f64).powf(length_penalty);
@@ -418,7 +447,7 @@ impl<'a> Generator<'a> {
             let mut candidates: Vec<(f64, usize, u32, f64)> = Vec::new();
             for (b, row) in alive.iter().enumerate() {
                 let lp = Vec::<f32>::try_from(cpu.f_get(b as i64)?)?;
-                for (t, tlp) in self.allowed(&row.text, &lp, 2 * beams, options)? {
+                for (t, tlp) in self.allowed(&row.text, &lp, 2 * beams, options) {
                     candidates.push((row.log_prob + tlp, b, t, tlp));
                 }
             }

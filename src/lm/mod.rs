@@ -6,7 +6,8 @@
 //!   (`model.safetensors`) unchanged, with a key/value cache for decoding.
 //! - [`PlanTokenizer`] ([`tokenizer`]): a GPT-2 `tokenizer.json`, or a byte-level BPE trained
 //!   on the training texts, with the special tokens `<SEP>`, `<BOS>`, `<EOS>`.
-//! - [`TrainingSample`] ([`sample`]): `goal [<SEP> context] <BOS> 0.Action(arg) ... <EOS>`.
+//! - [`TrainingSample`] ([`sample`]): `sentence [<SEP> context] <BOS> [GOAL ; ]0.Action(arg) ... <EOS>`,
+//!   and [`alfred_samples`], which writes them from an ALFRED split.
 //! - [`train`]: causal-LM fine-tuning or training from scratch on the plan tokens.
 //! - [`generate`]: greedy, sampling, beam search, batched, optionally constrained.
 //! - [`Gpt2Proposer`] ([`proposer`]): a [`SubgoalProposer`](crate::SubgoalProposer).
@@ -40,7 +41,7 @@ pub use config::Gpt2Config;
 pub use generate::{Decoding, GenerateOptions, Generated, Generator};
 pub use model::{Gpt2, KvCache};
 pub use proposer::{Gpt2Proposer, ProposerOptions};
-pub use sample::{ContextKind, TrainingSample};
+pub use sample::{alfred_samples, MissingTarget, SampleOptions, TrainingSample};
 pub use tokenizer::PlanTokenizer;
 pub use train::{PhaseSeconds, TrainOptions, TrainReport, Trainer};
 

@@ -1,18 +1,23 @@
 //! [`Gpt2Proposer`]: a trained GPT-2 and its tokenizer as a [`SubgoalProposer`].
 //!
-//! The request's goal and context become the prompt `goal [<SEP> context] <BOS>`; beam
-//! search (or sampling) writes candidate plans, which are parsed into subgoals and ranked
-//! by log-probability. With [`ProposerOptions::constrained`] and scene types in the
-//! request, decoding keeps to the plan language over those types, so every candidate
-//! parses, and (with [`ProposerOptions::typed`]) each argument to the types that afford
-//! its role.
+//! The request's sentence and context become the prompt `sentence [<SEP> context] <BOS>`;
+//! beam search (or sampling) writes candidates, which are parsed and ranked by
+//! log-probability. A model trained with goals (`roblm train --goals`, recorded in its
+//! `roblm.json`) writes the goal it reads first, `GOAL ; PLAN` (see
+//! [`parse_proposal`]), so each proposal carries the goal its subgoals serve. With
+//! [`ProposerOptions::constrained`] and scene types in the request, decoding keeps to
+//! the proposal language over those types: the goal to the request's goal vocabulary
+//! (literals the world can state), the plan to the eight actions, and (with
+//! [`ProposerOptions::typed`]) each argument to the types that afford its role.
 
 use std::path::Path;
 use std::sync::Mutex;
 
+use crate::goal::GoalGrammar;
 use crate::scene::knowledge::Knowledge;
 use crate::subgoal::{
-    parse_plan, PlanGrammar, Proposal, ProposalRequest, ProposerError, SubgoalProposer,
+    parse_proposal, PlanGrammar, Proposal, ProposalGrammar, ProposalRequest, ProposerError,
+    SubgoalProposer,
 };
 
 use super::generate::{Decoding, GenerateOptions, Generator};
@@ -41,6 +46,14 @@ pub struct ProposerOptions {
     /// when [`Gpt2Proposer::load`] finds one, else the positions left after
     /// `max_new_tokens`.
     pub max_prompt_tokens: Option<usize>,
+    /// Whether the model writes the goal before the plan. `None`: as the model folder's
+    /// `roblm.json` records (`"goals": true`), else not.
+    pub goals: Option<bool>,
+    /// Rank proposals by their goal first: goals by the probability the decoded
+    /// candidates give them together (summed over the candidates that read them), then
+    /// each goal's candidates by their own probability. Off: by each candidate's
+    /// probability alone.
+    pub rank_by_goal: bool,
 }
 
 impl Default for ProposerOptions {
@@ -50,11 +63,13 @@ impl Default for ProposerOptions {
                 beams: 4,
                 length_penalty: 1.0,
             },
-            max_new_tokens: 96,
+            max_new_tokens: 128,
             constrained: true,
             typed: true,
             device: None,
             max_prompt_tokens: None,
+            goals: None,
+            rank_by_goal: false,
         }
     }
 }
@@ -105,11 +120,15 @@ impl Gpt2Proposer {
     }
 
     /// Loads a model folder (`config.json`, `model.safetensors`, `tokenizer.json`, and the
-    /// prompt limit of its `roblm.json` when there is one).
+    /// prompt limit and goal writing of its `roblm.json` when there is one).
     pub fn load(dir: impl AsRef<Path>, mut options: ProposerOptions) -> Result<Self, Error> {
         let dir = dir.as_ref();
+        let record = ModelRecord::load(dir)?;
         if options.max_prompt_tokens.is_none() {
-            options.max_prompt_tokens = recorded_prompt_limit(dir)?;
+            options.max_prompt_tokens = record.max_prompt_tokens;
+        }
+        if options.goals.is_none() {
+            options.goals = Some(record.goals);
         }
         let device = options.device.unwrap_or_else(super::default_device);
         let model = Gpt2::load(dir, device)?;
@@ -161,13 +180,23 @@ impl Gpt2Proposer {
             },
             other => other.clone(),
         };
+        let goals = self.options.goals.unwrap_or(false);
         let grammar = (self.options.constrained).then(|| {
-            if request.scene_types.is_empty() {
+            let plan = if request.scene_types.is_empty() {
                 PlanGrammar::any_types()
             } else if self.options.typed {
                 PlanGrammar::typed(&request.scene_types, Knowledge::builtin())
             } else {
                 PlanGrammar::new(&request.scene_types)
+            };
+            if goals {
+                let goal = match &request.goal_vocabulary {
+                    Some(v) => GoalGrammar::new(v.clone()),
+                    None => GoalGrammar::any(),
+                };
+                ProposalGrammar::goal_then_plan(goal, plan)
+            } else {
+                ProposalGrammar::plan(plan)
             }
         });
         let options = GenerateOptions {
@@ -188,10 +217,14 @@ impl Gpt2Proposer {
         let mut proposals: Vec<Proposal> = Vec::new();
         for g in generated.into_iter().flatten() {
             let text = self.tokenizer.decode(&g.ids, true)?.trim().to_string();
-            match parse_plan(&text) {
-                Ok(subgoals) if g.finished => {
-                    if proposals.iter().all(|p| p.subgoals != subgoals) {
+            match parse_proposal(&text) {
+                Ok((goal, subgoals)) if g.finished => {
+                    if proposals
+                        .iter()
+                        .all(|p| p.subgoals != subgoals || p.goal != goal)
+                    {
                         proposals.push(Proposal {
+                            goal,
                             subgoals,
                             score: g.log_prob,
                             text,
@@ -203,26 +236,59 @@ impl Gpt2Proposer {
             }
         }
         proposals.sort_by(|a, b| b.score.total_cmp(&a.score));
+        if self.options.rank_by_goal {
+            rank_by_goal(&mut proposals);
+        }
         proposals.truncate(wanted);
         Ok(proposals)
     }
 }
 
-/// `max_prompt_tokens` of a model folder's `roblm.json` (written by `roblm train`), if any.
-pub fn recorded_prompt_limit(dir: &Path) -> Result<Option<usize>, Error> {
-    let path = dir.join("roblm.json");
-    if !path.is_file() {
-        return Ok(None);
+/// Orders proposals (sorted by their own score) by the summed probability of their goal,
+/// best goal first, keeping each goal's proposals in their order.
+fn rank_by_goal(proposals: &mut [Proposal]) {
+    let key = |p: &Proposal| p.goal.as_ref().map(|g| g.normalized().to_string());
+    let mut mass: Vec<(Option<String>, f64)> = Vec::new();
+    for p in proposals.iter() {
+        let k = key(p);
+        let w = p.score.exp();
+        match mass.iter_mut().find(|(g, _)| *g == k) {
+            Some(e) => e.1 += w,
+            None => mass.push((k, w)),
+        }
     }
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Json {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })?;
-    Ok(value
-        .get("max_prompt_tokens")
-        .and_then(|v| v.as_u64())
-        .map(|v| v as usize))
+    let rank = |p: &Proposal| {
+        let k = key(p);
+        mass.iter().find(|(g, _)| *g == k).map_or(0.0, |(_, m)| *m)
+    };
+    proposals.sort_by(|a, b| rank(b).total_cmp(&rank(a)));
+}
+
+/// What `roblm train` recorded in a model folder's `roblm.json` about how the model reads
+/// and writes (the context style is [`ModelContext`](crate::pipeline::ModelContext)'s).
+#[derive(Debug, Clone, Default, PartialEq, Eq, serde::Deserialize)]
+pub struct ModelRecord {
+    /// The longest prompt, in tokens, the model was trained with.
+    #[serde(default)]
+    pub max_prompt_tokens: Option<usize>,
+    /// Whether the model writes the goal before the plan (`GOAL ; PLAN`).
+    #[serde(default)]
+    pub goals: bool,
+}
+
+impl ModelRecord {
+    /// Reads `dir/roblm.json`; the default when the folder has none.
+    pub fn load(dir: &Path) -> Result<Self, Error> {
+        let path = dir.join("roblm.json");
+        if !path.is_file() {
+            return Ok(ModelRecord::default());
+        }
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+        serde_json::from_str(&text).map_err(|e| Error::Json {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
+    }
 }
 
 impl SubgoalProposer for Gpt2Proposer {

@@ -1,51 +1,33 @@
 //! The sample format and the training samples read from ALFRED.
 //!
-//! A sample is `goal [<SEP> context] <BOS> 0.Action(arg[,arg]) 1.Action(...) ... <EOS>`: the
-//! goal sentence (normalised: trimmed, white space collapsed, lower-cased), the optional
-//! grounding context (Graph2NL text), then the plan. The model is trained to write what
-//! follows `<BOS>`.
+//! A sample is `sentence [<SEP> context] <BOS> [GOAL ; ]0.Action(arg[,arg]) 1.Action(...) ... <EOS>`:
+//! the request sentence (normalised: trimmed, white space collapsed, lower-cased), the
+//! optional grounding context (Graph2NL text), then what the model learns to write: the
+//! task's goal in the [goal language](crate::goal) when the samples carry goals, and the
+//! plan. [`alfred_samples`] writes them from ALFRED trajectories: the context with the
+//! planner's own code on each rebuilt world, the goal from the trajectory's labelled task.
 
 use std::path::{Path, PathBuf};
 
-use crate::subgoal::{format_plan, Subgoal, SubgoalAction};
+use crate::alfred::dataset::{trajectory_files, Trajectory};
+use crate::alfred::Library;
+use crate::goal::Goal;
+use crate::pipeline::{ContextMode, ContextSource};
+use crate::subgoal::{format_proposal, Subgoal};
 
 use super::tokenizer::{PlanTokenizer, BOS, EOS, SEP};
 use super::Error;
 
-/// Which grounding context the samples carry.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum ContextKind {
-    /// The goal alone.
-    #[default]
-    None,
-    /// The types in the scene.
-    Scene,
-    /// Graph2NL relations of the scene graph.
-    Graph,
-    /// Both.
-    Full,
-}
-
-impl ContextKind {
-    /// From the CLI name (`none`, `scene`, `graph`, `full`).
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name {
-            "none" => Some(ContextKind::None),
-            "scene" => Some(ContextKind::Scene),
-            "graph" => Some(ContextKind::Graph),
-            "full" => Some(ContextKind::Full),
-            _ => None,
-        }
-    }
-}
-
-/// One training sample: goal, context (empty for none) and the expert plan.
+/// One training sample: request sentence, context (empty for none), the task's goal (for
+/// models that write goals) and the expert plan.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrainingSample {
-    /// The goal sentence.
-    pub goal: String,
+    /// The request sentence.
+    pub sentence: String,
     /// The grounding context, empty for none.
     pub context: String,
+    /// The goal the sentence asks for, written before the plan when present.
+    pub task_goal: Option<Goal>,
     /// The expert subgoals.
     pub plan: Vec<Subgoal>,
 }
@@ -53,9 +35,9 @@ pub struct TrainingSample {
 /// A sample as token ids; the model learns `ids[plan_start..]`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct EncodedSample {
-    /// Prompt, plan and `<EOS>` ids.
+    /// Prompt, goal, plan and `<EOS>` ids.
     pub ids: Vec<u32>,
-    /// Index of the first plan token (just after `<BOS>`).
+    /// Index of the first token after `<BOS>` (the goal's, else the plan's).
     pub plan_start: usize,
 }
 
@@ -124,12 +106,17 @@ pub fn encode_prompt(
 }
 
 impl TrainingSample {
-    /// The full text, `prompt plan <EOS>`.
+    /// What follows `<BOS>`: `GOAL ; PLAN`, or the plan alone.
+    pub fn target(&self) -> String {
+        format_proposal(self.task_goal.as_ref(), &self.plan)
+    }
+
+    /// The full text, `prompt [goal ; ]plan <EOS>`.
     pub fn text(&self) -> String {
         format!(
             "{} {} {EOS}",
-            prompt_text(&self.goal, &self.context),
-            format_plan(&self.plan)
+            prompt_text(&self.sentence, &self.context),
+            self.target()
         )
     }
 
@@ -146,173 +133,201 @@ impl TrainingSample {
         max_prompt_tokens: Option<usize>,
     ) -> Result<(EncodedSample, bool), Error> {
         let (mut ids, cut) =
-            encode_prompt(tokenizer, &self.goal, &self.context, max_prompt_tokens)?;
+            encode_prompt(tokenizer, &self.sentence, &self.context, max_prompt_tokens)?;
         let plan_start = ids.len();
-        ids.extend(tokenizer.encode(&format!("{} {EOS}", format_plan(&self.plan)))?);
+        ids.extend(tokenizer.encode(&format!("{} {EOS}", self.target()))?);
         Ok((EncodedSample { ids, plan_start }, cut))
     }
 }
 
-/// One ALFRED trajectory's goal sentences and expert plan.
-#[derive(Debug, Clone, PartialEq)]
-pub struct AlfredRecord {
-    /// The `traj_data.json` file.
-    pub path: PathBuf,
-    /// Its trial folder name (`trial_T2019...`), stable across copies.
-    pub trial: String,
-    /// `scene.scene_num`.
-    pub scene_num: Option<i64>,
-    /// The annotators' `task_desc` sentences.
-    pub goals: Vec<String>,
-    /// `plan.high_pddl[].discrete_action` without the final `NoOp`.
-    pub plan: Vec<Subgoal>,
+/// What a graph-context sample gets when its sentence names no type of the scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MissingTarget {
+    /// No context (what the planner proposes with then).
+    #[default]
+    Empty,
+    /// The context of the trajectory's `pddl_params.object_target`.
+    Oracle,
+    /// Leave the sample out.
+    Skip,
 }
 
-/// Reads the fields the `none` context needs from one `traj_data.json`.
-///
-/// Returns `Ok(None)` for a trajectory whose plan cannot be written in the sample format (an
-/// empty argument, an unknown action); extra fields are ignored.
-pub fn read_alfred_record(path: &Path) -> Result<Option<AlfredRecord>, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Json {
-        path: path.display().to_string(),
+/// How [`alfred_samples`] writes samples.
+#[derive(Debug, Clone, Default)]
+pub struct SampleOptions {
+    /// The context the samples carry.
+    pub context: ContextMode,
+    /// How their context text is written.
+    pub source: ContextSource,
+    /// What a graph-context sample whose sentence names no scene type gets.
+    pub missing_target: MissingTarget,
+    /// Whether each sample's target starts with the trajectory's task goal.
+    pub goals: bool,
+}
+
+/// What converting a split into samples did.
+#[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize)]
+pub struct ConversionStats {
+    /// Trajectories read.
+    pub trajectories: usize,
+    /// Trajectories whose plan the sample format cannot write (an empty argument, an
+    /// unknown action) or that have no label.
+    pub unusable_plans: usize,
+    /// Trajectories whose file or world failed to load (skipped).
+    pub failed: usize,
+    /// Samples written.
+    pub samples: usize,
+    /// Graph-context samples whose sentence named no type of the scene.
+    pub no_target: usize,
+    /// Of those, left out (`MissingTarget::Skip`).
+    pub skipped: usize,
+}
+
+/// One trajectory's samples (one per goal sentence).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectorySamples {
+    /// The `traj_data.json` file.
+    pub file: PathBuf,
+    /// Its samples.
+    pub samples: Vec<TrainingSample>,
+}
+
+/// The samples of an ALFRED split: one per (trajectory, goal sentence), with the context
+/// of `options.context` written on each rebuilt world (`library` is needed for any
+/// context but none) and, with `options.goals`, the trajectory's task goal. Unusable
+/// trajectories are counted, never fatal; an unreadable split is an error.
+pub fn alfred_samples(
+    split: &Path,
+    mut library: Option<&mut Library>,
+    options: &SampleOptions,
+) -> Result<(Vec<TrajectorySamples>, ConversionStats), Error> {
+    if options.context != ContextMode::None && library.is_none() {
+        return Err(Error::Invalid(format!(
+            "the {} context rebuilds the ALFRED worlds: give the floor-plan layouts",
+            options.context
+        )));
+    }
+    let files = trajectory_files(split, None).map_err(|e| Error::Data {
+        path: split.display().to_string(),
         message: e.to_string(),
     })?;
-    let field_err = |field: &str| Error::Data {
-        path: path.display().to_string(),
-        message: format!("missing or malformed field `{field}`"),
-    };
-    let anns = value
-        .pointer("/turk_annotations/anns")
-        .and_then(|v| v.as_array())
-        .ok_or_else(|| field_err("turk_annotations.anns"))?;
-    let mut goals = Vec::new();
-    for (i, ann) in anns.iter().enumerate() {
-        let goal = ann
-            .get("task_desc")
-            .and_then(|v| v.as_str())
-            .ok_or_else(|| field_err(&format!("turk_annotations.anns[{i}].task_desc")))?;
-        if !goal.trim().is_empty() {
-            goals.push(goal.to_string());
-        }
-    }
-    let steps = value
-        .pointer("/plan/high_pddl")
-        .and_then(|v| v.as_array())
-        .ok_or_else(|| field_err("plan.high_pddl"))?;
-    let mut plan = Vec::new();
-    for (i, step) in steps.iter().enumerate() {
-        let field = format!("plan.high_pddl[{i}].discrete_action");
-        let action = step
-            .pointer("/discrete_action/action")
-            .and_then(|v| v.as_str())
-            .ok_or_else(|| field_err(&format!("{field}.action")))?;
-        if action == "NoOp" {
-            break;
-        }
-        let args = step
-            .pointer("/discrete_action/args")
-            .and_then(|v| v.as_array())
-            .ok_or_else(|| field_err(&format!("{field}.args")))?;
-        let args: Vec<String> = args
-            .iter()
-            .map(|a| a.as_str().map(|s| s.trim().to_lowercase()))
-            .collect::<Option<_>>()
-            .ok_or_else(|| field_err(&format!("{field}.args")))?;
-        let Some(action) = SubgoalAction::from_name(action) else {
-            log::debug!("{}: unknown action `{action}`, skipped", path.display());
-            return Ok(None);
-        };
-        let well_formed = |a: &String| {
-            !a.is_empty()
-                && a.chars()
-                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
-        };
-        if args.len() != action.arity() || !args.iter().all(well_formed) {
-            log::debug!(
-                "{}: step {i} has arguments {args:?}, skipped",
-                path.display()
-            );
-            return Ok(None);
-        }
-        plan.push(Subgoal { action, args });
-    }
-    if plan.is_empty() {
-        return Ok(None);
-    }
-    let trial = path
-        .parent()
-        .and_then(|p| p.file_name())
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let scene_num = value.pointer("/scene/scene_num").and_then(|v| v.as_i64());
-    Ok(Some(AlfredRecord {
-        path: path.to_path_buf(),
-        trial,
-        scene_num,
-        goals,
-        plan,
-    }))
-}
-
-/// Every `<task>/<trial>/traj_data.json` of an ALFRED split folder, sorted.
-pub fn alfred_trajectory_files(split_dir: &Path) -> Result<Vec<PathBuf>, Error> {
-    let read = |dir: &Path| -> Result<Vec<PathBuf>, Error> {
-        let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-            .map_err(|e| Error::io(dir, e))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.is_dir())
-            .collect();
-        entries.sort();
-        Ok(entries)
-    };
-    let mut files = Vec::new();
-    for task in read(split_dir)? {
-        for trial in read(&task)? {
-            let file = trial.join("traj_data.json");
-            if file.is_file() {
-                files.push(file);
-            }
-        }
-    }
     if files.is_empty() {
         return Err(Error::Data {
-            path: split_dir.display().to_string(),
+            path: split.display().to_string(),
             message: "no <task>/<trial>/traj_data.json below it".into(),
         });
     }
-    Ok(files)
-}
-
-/// The `none`-context samples of a split: one per (trajectory, goal sentence).
-pub fn alfred_none_samples(
-    split_dir: &Path,
-) -> Result<Vec<(AlfredRecord, Vec<TrainingSample>)>, Error> {
+    let mut stats = ConversionStats::default();
     let mut out = Vec::new();
-    let mut skipped = 0usize;
-    for file in alfred_trajectory_files(split_dir)? {
-        match read_alfred_record(&file)? {
-            Some(record) => {
-                let samples = record
-                    .goals
-                    .iter()
-                    .map(|g| TrainingSample {
-                        goal: g.clone(),
-                        context: String::new(),
-                        plan: record.plan.clone(),
-                    })
-                    .collect();
-                out.push((record, samples));
-            }
-            None => skipped += 1,
+    let started = std::time::Instant::now();
+    for (n, file) in files.iter().enumerate() {
+        stats.trajectories += 1;
+        if n % 500 == 0 {
+            log::info!(
+                "{}: samples of trajectory {n}/{} ({:.0} s)",
+                split.display(),
+                files.len(),
+                started.elapsed().as_secs_f64()
+            );
         }
+        let trajectory = match Trajectory::load(file) {
+            Ok(t) => t,
+            Err(e) => {
+                log::warn!("skipped: {e}");
+                stats.failed += 1;
+                continue;
+            }
+        };
+        let (plan, task) = match (trajectory.expert_subgoals(file), trajectory.dataset_task()) {
+            (Ok(p), Some(t)) if !p.is_empty() => (p, t),
+            (Err(issue), _) => {
+                log::debug!("{issue}");
+                stats.unusable_plans += 1;
+                continue;
+            }
+            _ => {
+                stats.unusable_plans += 1;
+                continue;
+            }
+        };
+        let task_goal = if options.goals {
+            match crate::alfred::goal::dataset_goal(&task) {
+                Ok(g) => Some(g),
+                Err(e) => {
+                    log::debug!("{}: {e}", file.display());
+                    stats.unusable_plans += 1;
+                    continue;
+                }
+            }
+        } else {
+            None
+        };
+        let scene = match (&mut library, options.context) {
+            (_, ContextMode::None) | (None, _) => None,
+            (Some(lib), _) => match lib.world_of(file, &trajectory) {
+                Ok(w) => Some(w.scene()),
+                Err(e) => {
+                    log::warn!("skipped: {e}");
+                    stats.failed += 1;
+                    continue;
+                }
+            },
+        };
+        let mut samples = Vec::new();
+        for sentence in trajectory.goal_sentences() {
+            let context = match &scene {
+                None => String::new(),
+                Some(scene) => match options
+                    .source
+                    .context(scene, &sentence, options.context, None)
+                {
+                    Ok(c) => c.text,
+                    Err(refusal) => {
+                        stats.no_target += 1;
+                        log::debug!("{}: {}", file.display(), refusal.reason);
+                        match options.missing_target {
+                            MissingTarget::Empty => String::new(),
+                            MissingTarget::Oracle => options
+                                .source
+                                .context(
+                                    scene,
+                                    &sentence,
+                                    options.context,
+                                    Some(&task.params.object_target),
+                                )
+                                .map(|c| c.text)
+                                .unwrap_or_default(),
+                            MissingTarget::Skip => {
+                                stats.skipped += 1;
+                                continue;
+                            }
+                        }
+                    }
+                },
+            };
+            samples.push(TrainingSample {
+                sentence,
+                context,
+                task_goal: task_goal.clone(),
+                plan: plan.clone(),
+            });
+        }
+        stats.samples += samples.len();
+        out.push(TrajectorySamples {
+            file: file.clone(),
+            samples,
+        });
     }
     log::info!(
-        "{}: {} trajectories read, {skipped} skipped (plans the format cannot write)",
-        split_dir.display(),
-        out.len()
+        "{}: {} trajectories read, {} unusable, {} failed, in {:.1} s",
+        split.display(),
+        stats.trajectories,
+        stats.unusable_plans,
+        stats.failed,
+        started.elapsed().as_secs_f64()
     );
-    Ok(out)
+    Ok((out, stats))
 }
 
 #[cfg(test)]
@@ -345,32 +360,58 @@ mod tests {
     }
 
     #[test]
-    fn reads_a_record_and_skips_noop() {
+    fn samples_carry_the_task_goal_before_the_plan() {
         let dir = std::env::temp_dir().join(format!("roblm-sample-{}", std::process::id()));
         let trial = dir.join("task/trial_1");
         std::fs::create_dir_all(&trial).unwrap();
         let file = trial.join("traj_data.json");
         std::fs::write(
             &file,
-            r#"{"turk_annotations": {"anns": [{"task_desc": "Put  the Apple away. "}]},
+            r#"{"task_type": "pick_and_place_simple",
+                "pddl_params": {"object_target": "Apple", "parent_target": "Fridge"},
+                "turk_annotations": {"anns": [{"task_desc": "Put  the Apple away. "}]},
                 "plan": {"high_pddl": [
-                  {"discrete_action": {"action": "GotoLocation", "args": ["fridge"]}},
-                  {"discrete_action": {"action": "PutObject", "args": ["apple", "fridge"]}},
-                  {"discrete_action": {"action": "NoOp", "args": []}}]},
-                "scene": {"scene_num": 3}, "images": []}"#,
+                  {"discrete_action": {"action": "GotoLocation", "args": ["fridge"]}, "planner_action": {"action": "GotoLocation"}},
+                  {"discrete_action": {"action": "PutObject", "args": ["apple", "fridge"]}, "planner_action": {"action": "PutObject"}},
+                  {"discrete_action": {"action": "NoOp", "args": []}, "planner_action": {"action": "End"}}]},
+                "scene": {"floor_plan": "FloorPlan3", "scene_num": 3,
+                  "init_action": {"x": 0, "z": 0, "rotation": 0, "horizon": 30}, "object_poses": []},
+                "images": []}"#,
         )
         .unwrap();
-        let record = read_alfred_record(&file).unwrap().unwrap();
-        assert_eq!(record.plan.len(), 2);
-        assert_eq!(record.trial, "trial_1");
-        let samples = alfred_none_samples(&dir).unwrap();
+        let plain = alfred_samples(&dir, None, &SampleOptions::default()).unwrap();
+        assert_eq!(plain.1.samples, 1);
         assert_eq!(
-            samples[0].1[0].text(),
+            plain.0[0].samples[0].text(),
             "put the apple away. <BOS> 0.GotoLocation(fridge) 1.PutObject(apple,fridge) <EOS>"
         );
-        std::fs::write(&file, r#"{"turk_annotations": {"anns": []}}"#).unwrap();
-        let err = read_alfred_record(&file).unwrap_err().to_string();
-        assert!(err.contains("plan.high_pddl"), "{err}");
+        let goals = SampleOptions {
+            goals: true,
+            ..Default::default()
+        };
+        let (records, _) = alfred_samples(&dir, None, &goals).unwrap();
+        assert_eq!(
+            records[0].samples[0].text(),
+            "put the apple away. <BOS> inReceptacle(apple,fridge) !opened(*receptacle) ; \
+             0.GotoLocation(fridge) 1.PutObject(apple,fridge) <EOS>"
+        );
+        // A graph context needs the worlds.
+        let graph = SampleOptions {
+            context: ContextMode::Graph,
+            ..Default::default()
+        };
+        assert!(alfred_samples(&dir, None, &graph).is_err());
+        // An unlabelled trajectory has no sample.
+        std::fs::write(
+            &file,
+            r#"{"turk_annotations": {"anns": [{"task_desc": "x"}]},
+                "scene": {"floor_plan": "FloorPlan3", "scene_num": 3,
+                  "init_action": {"x": 0, "z": 0, "rotation": 0, "horizon": 30}, "object_poses": []}}"#,
+        )
+        .unwrap();
+        let (records, stats) = alfred_samples(&dir, None, &SampleOptions::default()).unwrap();
+        assert!(records.is_empty());
+        assert_eq!(stats.unusable_plans, 1);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

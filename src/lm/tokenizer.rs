@@ -80,6 +80,21 @@ impl PlanTokenizer {
         })
     }
 
+    /// With `tokens` added as whole tokens of the vocabulary (not special: they decode
+    /// as text), where missing: the goal language's predicates (`inReceptacle(`), so a
+    /// goal costs a few tokens. Their embeddings start untrained.
+    pub fn with_added_tokens(mut self, tokens: &[String]) -> Self {
+        let missing: Vec<AddedToken> = tokens
+            .iter()
+            .filter(|t| self.inner.token_to_id(t).is_none())
+            .map(|t| AddedToken::from(t.clone(), false).normalized(false))
+            .collect();
+        if !missing.is_empty() {
+            self.inner.add_tokens(&missing);
+        }
+        self
+    }
+
     /// Loads a `tokenizer.json`.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, Error> {
         let path = path.as_ref();

@@ -1,8 +1,10 @@
 //! The planner's [`World`] over a rebuilt ALFRED trajectory: subgoals are compiled with
 //! ALFRED's subgoal semantics by an [`Episode`] (instances bound along the chain, goals
-//! already true are no candidates, `GotoLocation` goes where the next subgoal acts), the
-//! native solver searches goal views over one grounding per trajectory, and the task goal
-//! is the trajectory's own (`pddl_params`) when required.
+//! already true are no candidates, `GotoLocation` goes where the next subgoal acts), goals
+//! read from requests over the world's instances, and the native solver searches goal
+//! views over one grounding per trajectory. The trajectory's labelled task
+//! ([`AlfredWorld::dataset_goal`]) is never read when planning; it scores results, or is
+//! given to the planner for an oracle comparison.
 //!
 //! ```no_run
 //! use std::path::Path;
@@ -13,16 +15,18 @@
 //! use roblm::solver::NativeSolver;
 //! let mut lib = Library::new(Path::new("../shared/alfred/layouts"));
 //! let world = lib.world(Path::new("TRAJ/traj_data.json")).unwrap();
-//! let world = AlfredWorld::new(world).unwrap().with_task_goal(true);
+//! let world = AlfredWorld::new(world).unwrap();
 //! let planner = Planner::new(RuleProposer::new(), NativeSolver::new(SearchConfig::default()));
 //! let report = planner.plan(&world, &PlanRequest::new("put a clean apple on the table")).unwrap();
+//! println!("read {:?}", report.read_goal.map(|g| g.to_string()));
 //! println!("{}", world.robot_json(&report.steps));
 //! ```
 
 use serde_json::{json, Value};
 
 use crate::alfred::{Episode, Goal};
-use crate::pddl::ast::PlanStep;
+use crate::goal::Goal as RequestGoal;
+use crate::pddl::ast::{Condition, PlanStep};
 use crate::pddl::{Domain, Plan, Problem};
 use crate::scene::Scene;
 use crate::subgoal::Subgoal;
@@ -39,13 +43,10 @@ pub struct AlfredWorld {
     scene: Scene,
     context: ContextSource,
     target: Option<String>,
-    task_goal: bool,
 }
 
 impl AlfredWorld {
-    /// The world of a rebuilt trajectory at its initial state. Without
-    /// [`with_task_goal`](Self::with_task_goal), a request is achieved when every subgoal
-    /// of a proposal is reached.
+    /// The world of a rebuilt trajectory at its initial state.
     pub fn new(world: crate::alfred::World) -> Result<Self, crate::alfred::Error> {
         let scene = world.scene();
         Ok(AlfredWorld {
@@ -53,14 +54,7 @@ impl AlfredWorld {
             scene,
             context: ContextSource::default(),
             target: None,
-            task_goal: false,
         })
-    }
-
-    /// Whether the trajectory's task goal must hold at the end (and is the fallback's goal).
-    pub fn with_task_goal(mut self, required: bool) -> Self {
-        self.task_goal = required;
-        self
     }
 
     /// The context's target type, instead of the one found in the goal sentence (the
@@ -86,9 +80,12 @@ impl AlfredWorld {
         &self.scene
     }
 
-    /// The trajectory's task goal from the initial state (whether or not it is required).
-    pub fn task_goal_problem(&self) -> Problem {
-        self.initial.task_problem()
+    /// The trajectory's labelled task as a goal, and compiled over this world, when the
+    /// trajectory has one: to score a plan afterwards, or to give the planner the
+    /// dataset's answer ([`PlanRequest::require_goal`](super::PlanRequest::require_goal),
+    /// oracle).
+    pub fn dataset_goal(&self) -> Option<Result<(RequestGoal, Condition), crate::alfred::Error>> {
+        self.initial.dataset_goal()
     }
 
     /// What a robot executes for `steps` (from the initial state): one object per step
@@ -166,25 +163,18 @@ impl World for AlfredWorld {
         Ok((goal, problem))
     }
 
-    fn has_task_goal(&self) -> bool {
-        self.task_goal
+    fn compile_goal(&self, goal: &RequestGoal) -> Result<Condition, Refusal> {
+        self.initial
+            .compile_goal(goal)
+            .map_err(|e| Refusal::new(e.to_string()))
     }
 
-    fn task_problem(&self, state: &Episode) -> Problem {
-        let mut p = state.task_problem();
-        if !self.task_goal {
-            p.goal = crate::pddl::ast::Condition::And(Vec::new());
-        }
-        p
+    fn goal_problem(&self, state: &Episode, goal: &Condition) -> Problem {
+        state.problem_to(goal)
     }
 
-    fn ground_view(&self, state: &Episode, goal: Option<&Goal>) -> Option<Task> {
-        let condition = match goal {
-            Some(g) => &g.condition,
-            None if self.task_goal => state.task_goal(),
-            None => return None,
-        };
-        match state.goal_view(condition) {
+    fn ground_view(&self, state: &Episode, goal: &Condition) -> Option<Task> {
+        match state.goal_view(goal) {
             Ok(t) => Some(t),
             Err(e) => {
                 log::debug!("no goal view ({e}); the solver grounds the problem");

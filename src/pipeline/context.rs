@@ -77,10 +77,15 @@ impl ContextSource {
             .collect::<BTreeSet<_>>()
             .into_iter()
             .collect();
+        let goal_vocabulary = Some(crate::household::goal_vocabulary(
+            &scene_types,
+            Knowledge::builtin(),
+        ));
         let mut out = GroundingContext {
             text: String::new(),
             target: None,
             scene_types,
+            goal_vocabulary,
         };
         if mode == ContextMode::None {
             return Ok(out);

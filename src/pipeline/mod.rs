@@ -1,37 +1,44 @@
-//! The neuro-symbolic planner: subgoals to small PDDL problems to one chained,
-//! validated plan; and its evaluation on ALFRED.
+//! The neuro-symbolic planner: a request's goal read, subgoals to small PDDL problems to
+//! one chained plan validated against that goal; and its evaluation on ALFRED.
 //!
-//! - [`Planner`] asks a [`SubgoalProposer`](crate::SubgoalProposer) for ranked subgoal
-//!   sequences, compiles each subgoal into a PDDL problem of a [`World`], solves it with a
+//! - [`Planner`] asks a [`SubgoalProposer`](crate::SubgoalProposer) for ranked candidates,
+//!   each the goal it read from the request and subgoals that serve it. It compiles the
+//!   goal and each subgoal with a [`World`], solves each subgoal with a
 //!   [`SymbolicSolver`](crate::SymbolicSolver) from the current state, applies the
-//!   sub-plan and chains; when a subgoal cannot be reached it tries the next candidate,
-//!   then falls back to solving the remaining task goal directly. Of the candidates that
-//!   reach the goal it returns the one grounded as written, with the fewest sub-plan
-//!   steps its subgoals did not say ([`Selection`]). Every plan it returns has been
-//!   re-checked by the world's validator.
-//! - [`World`] is what the planner plans in: a household PDDL problem ([`PddlWorld`]),
-//!   or any other domain that can compile subgoals into goals; [`context`] writes the
-//!   proposer's context.
-//! - [`trace`] holds the result: the full ground plan, the subgoals, each sub-plan with
-//!   its solve statistics, timings, and which path was taken.
-//! - [`eval`] holds the paper's metrics (action, argument and full-plan accuracy; task
-//!   success per task type and per subgoal type), the whole-task baselines and the report.
+//!   sub-plan and chains. It accepts a candidate only when the chained plan reaches the
+//!   candidate's own goal; when a subgoal cannot be reached it tries the next candidate,
+//!   then falls back to solving the best-read goal directly ([`Selection`] says which
+//!   accepted candidate wins). Every plan it returns has been re-checked by the world's
+//!   validator. A goal given with the request ([`PlanRequest::require_goal`]) replaces
+//!   the goals read: that is how a dataset's answer is planned for, as an oracle.
+//! - [`World`] is what the planner plans in: a rebuilt ALFRED trajectory
+//!   ([`AlfredWorld`]), a household PDDL problem ([`PddlWorld`]), or any other domain
+//!   that can compile goals and subgoals; [`context`] writes the proposer's context.
+//! - [`trace`] holds the result: the goal read and where the checked goal came from, the
+//!   full ground plan, the subgoals, each sub-plan with its solve statistics, timings,
+//!   and which path was taken.
+//! - [`eval`] holds the goal-blind evaluation (task success scored against the
+//!   dataset's goal afterwards, goal accuracy), the paper's metrics (action, argument
+//!   and full-plan accuracy; success per task type and per subgoal type), the
+//!   whole-task baselines and the report.
 //! - [`plot`] draws report accuracies as grouped bars (SVG).
 //! - [`rules`] is a keyword-based proposer that needs no language model.
 //!
 //! ```
 //! use roblm::pipeline::{PlanRequest, PlannerOptions, ContextMode};
 //! let request = PlanRequest::new("put a washed apple on the table").context(ContextMode::Graph);
-//! assert_eq!(request.goal, "put a washed apple on the table");
-//! assert_eq!(PlannerOptions::default().candidates, 3);
+//! assert_eq!(request.sentence, "put a washed apple on the table");
+//! assert_eq!(PlannerOptions::default().candidates, 8);
 //! ```
 
 mod alfred_world;
+mod chain;
 pub mod context;
 pub mod eval;
 mod pddl_world;
 mod planner;
 pub mod plot;
+mod request;
 pub mod rules;
 #[cfg(test)]
 mod toy;
@@ -41,8 +48,11 @@ mod world;
 pub use alfred_world::AlfredWorld;
 pub use context::{tools_for, ContextSource, ModelContext, SLICING_TOOLS};
 pub use pddl_world::{PddlGoal, PddlState, PddlWorld};
-pub use planner::{PlanBudget, PlanRequest, Planner, PlannerOptions, Selection};
-pub use trace::{Attempt, AttemptFailure, PlanPath, PlanReport, PlanStatus, SubPlan, Timings};
+pub use planner::{Planner, PlannerOptions, Selection};
+pub use request::{PlanBudget, PlanRequest};
+pub use trace::{
+    Attempt, AttemptFailure, GoalSource, PlanPath, PlanReport, PlanStatus, SubPlan, Timings,
+};
 pub use world::{ContextMode, GroundingContext, Refusal, World};
 
 /// Errors of this module: bad input or a broken component. A request that cannot be

@@ -5,14 +5,20 @@
 //! Subgoals compile into ground disjunctive goals over the instances of the named types
 //! (`PickupObject(apple)` = holding one of the apples), bound along the chain as in the
 //! ALFRED world: once an instance is picked, placed, heated..., later subgoals naming its
-//! type mean it. Types are the problem's `otype`/`rtype` objects (`AppleType`).
+//! type mean it. Types are the problem's `otype`/`rtype` objects (`AppleType`). Goals
+//! read from requests compile over the same instances; the problem's own `:goal` is
+//! planned for only when a request requires it ([`PddlWorld::problem_goal`]). The problem
+//! is grounded once, on first use, and the native solver searches goal views over it.
 
 use std::collections::{BTreeMap, BTreeSet};
+use std::sync::{Arc, OnceLock};
 
+use crate::goal::{compile, CompileOptions, Goal as RequestGoal, ProblemScope};
 use crate::pddl::ast::{Atom, Condition, Name, PlanStep, Span, Term};
 use crate::pddl::{Domain, Plan, Problem};
 use crate::scene::Scene;
 use crate::subgoal::{Subgoal, SubgoalAction};
+use crate::task::Task;
 use crate::validate;
 
 use super::context::ContextSource;
@@ -32,6 +38,9 @@ pub struct PddlWorld {
     type_of: BTreeMap<String, String>,
     /// Lower-case type -> the spelling of its type object (`AppleType`).
     type_objects: BTreeMap<String, String>,
+    /// The problem grounded once (with an empty goal), on first use; `None` when it
+    /// cannot be grounded.
+    ground: Arc<OnceLock<Option<Arc<Task>>>>,
 }
 
 /// A chain state: the validator's state and the bindings made so far.
@@ -86,6 +95,7 @@ impl PddlWorld {
             context: ContextSource::default(),
             type_of: BTreeMap::new(),
             type_objects: BTreeMap::new(),
+            ground: Arc::new(OnceLock::new()),
         };
         for o in w.problem.objects.iter().chain(&w.domain.constants) {
             let n = o.name.as_str();
@@ -107,6 +117,45 @@ impl PddlWorld {
     pub fn with_context(mut self, context: ContextSource) -> Self {
         self.context = context;
         self
+    }
+
+    /// The problem's own `:goal`, for a request that requires it
+    /// ([`PlanRequest::require_goal`](super::PlanRequest::require_goal)).
+    pub fn problem_goal(&self) -> &Condition {
+        &self.problem.goal
+    }
+
+    /// The problem grounded with an empty goal, once.
+    fn grounded(&self) -> Option<&Task> {
+        self.ground
+            .get_or_init(|| {
+                let p = Problem {
+                    goal: Condition::And(Vec::new()),
+                    ..self.problem.clone()
+                };
+                match Task::ground(&self.domain, &p) {
+                    Ok(t) => Some(Arc::new(t)),
+                    Err(e) => {
+                        log::debug!("no grounding of the problem ({e}); solvers read problems");
+                        None
+                    }
+                }
+            })
+            .as_deref()
+    }
+
+    /// Lower-case type -> the instances of that type.
+    fn type_instances(&self) -> BTreeMap<String, Vec<String>> {
+        let mut out: BTreeMap<String, Vec<String>> = BTreeMap::new();
+        for (name, t) in &self.type_of {
+            let spelled = self
+                .exec
+                .object(name)
+                .map(|o| self.exec.object_name(o).original().to_string())
+                .unwrap_or_else(|| name.clone());
+            out.entry(t.clone()).or_default().push(spelled);
+        }
+        out
     }
 
     fn facts(&self, state: &validate::State) -> BTreeSet<Fact> {
@@ -349,14 +398,39 @@ impl World for PddlWorld {
         ))
     }
 
-    fn has_task_goal(&self) -> bool {
-        !matches!(&self.problem.goal, Condition::And(c) if c.is_empty())
+    fn compile_goal(&self, goal: &RequestGoal) -> Result<Condition, Refusal> {
+        let mut scope = ProblemScope::new(
+            &self.domain,
+            &self.exec,
+            self.exec.initial_state(),
+            self.type_instances(),
+        );
+        if let Some(task) = self.grounded() {
+            scope = scope.with_grounding(task);
+        }
+        compile(goal, &scope, &CompileOptions::default()).map_err(|e| Refusal::new(e.to_string()))
     }
 
-    fn task_problem(&self, s: &PddlState) -> Problem {
+    fn goal_problem(&self, s: &PddlState, goal: &Condition) -> Problem {
         Problem {
             init: self.exec.to_init(&s.state),
+            goal: goal.clone(),
             ..self.problem.clone()
+        }
+    }
+
+    fn ground_view(&self, s: &PddlState, goal: &Condition) -> Option<Task> {
+        let task = self.grounded()?;
+        let atoms: Vec<Atom> = s.state.facts().map(|f| self.exec.to_atom(f)).collect();
+        let view = task
+            .with_initial_atoms(atoms.iter())
+            .and_then(|t| t.with_goal(goal));
+        match view {
+            Ok(v) => Some(v),
+            Err(e) => {
+                log::debug!("no goal view ({e}); the solver grounds the problem");
+                None
+            }
         }
     }
 

@@ -1,39 +1,45 @@
-//! The [`Planner`]: proposals chained into one validated plan, the one grounded with the
-//! fewest detours chosen ([`Selection`]), with fallback.
+//! The [`Planner`]: proposals read a goal from the request and subgoals that serve it;
+//! each is chained into a validated plan and accepted only when that plan reaches the
+//! goal it was proposed with; the best-ranked accepted one is returned ([`Selection`]);
+//! when none is, the best-read goal is solved directly ([`PlannerOptions::fallback`]).
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use log::{debug, info, warn};
 
-use super::trace::{Attempt, AttemptFailure, PlanPath, PlanReport, PlanStatus, SubPlan, Timings};
-use super::world::{ContextMode, GroundingContext, World};
+use super::chain::{resume, Chain, Clock, SolveEnd, Solves};
+use super::request::PlanRequest;
+use super::trace::{
+    Attempt, AttemptFailure, GoalSource, PlanPath, PlanReport, PlanStatus, SubPlan, Timings,
+};
+use super::world::{GroundingContext, World};
 use super::Error;
-use crate::pddl::ast::PlanStep;
+use crate::goal::Goal;
+use crate::pddl::ast::Condition;
 use crate::pddl::Problem;
-use crate::search::{Budget, CancelToken, Limit, Outcome};
-use crate::solver::{Error as SolverError, SymbolicSolver};
-use crate::subgoal::{ProposalRequest, Subgoal, SubgoalProposer};
-use crate::task::Task;
+use crate::solver::SymbolicSolver;
+use crate::subgoal::{ProposalRequest, SubgoalProposer};
 
 /// How the planner behaves. The defaults suit ALFRED.
 #[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct PlannerOptions {
     /// How many of the proposer's candidates to try, best first.
     pub candidates: usize,
-    /// Whether to solve the remaining task goal directly when no candidate reaches it.
+    /// Whether to solve the goal directly (the one given with the request, else the
+    /// best-read one) when no candidate reaches it.
     pub fallback: bool,
     /// Whether each sub-plan is validated against its subgoal problem before it is
     /// applied (the chained plan is always validated).
     pub validate_sub_plans: bool,
-    /// Which of the proposals that reach the goal is returned.
+    /// Which of the accepted candidates is returned.
     pub selection: Selection,
 }
 
 impl Default for PlannerOptions {
     fn default() -> Self {
         PlannerOptions {
-            candidates: 3,
+            candidates: 8,
             fallback: true,
             validate_sub_plans: true,
             selection: Selection::default(),
@@ -41,103 +47,47 @@ impl Default for PlannerOptions {
     }
 }
 
-/// Which of the proposals that reach the goal the planner returns.
+impl PlannerOptions {
+    /// With this many candidates tried.
+    pub fn with_candidates(mut self, n: usize) -> Self {
+        self.candidates = n.max(1);
+        self
+    }
+
+    /// With or without the fallback.
+    pub fn with_fallback(mut self, fallback: bool) -> Self {
+        self.fallback = fallback;
+        self
+    }
+
+    /// With this selection.
+    pub fn with_selection(mut self, selection: Selection) -> Self {
+        self.selection = selection;
+        self
+    }
+}
+
+/// Which of the accepted candidates (those whose chained plan reaches their goal) the
+/// planner returns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Selection {
-    /// The best-ranked one; the candidates after it are not tried.
-    First,
-    /// The one whose sub-plans took the fewest detours ([`World::detour`]: steps the
-    /// subgoals did not say, such as a move before a pickup because the proposal went
-    /// where the object is not), the better-ranked one on ties. The first proposal
-    /// without detour ends the search, so a proposal grounded as it was written costs
-    /// nothing more than with [`Selection::First`].
+    /// The best-ranked one (the proposer's order), the one with fewer detours among
+    /// candidates of exactly equal score ([`World::detour`]); the candidates after it are
+    /// not tried.
     #[default]
+    BestScore,
+    /// Of the candidates that serve the same goal as the best-scored accepted one, the
+    /// one whose sub-plans took the fewest detours (steps the subgoals did not say, such
+    /// as a move before a pickup because the proposal went where the object is not),
+    /// the better-ranked on ties. The first without detour ends the search.
     LeastDetour,
 }
 
-/// The proposal that reached the goal with the fewest detours so far: its chain (an
-/// index into the planner's chains), detours and validated cost.
-struct Reached {
-    chain: usize,
-    detour: usize,
-    cost: u64,
-}
-
-/// Limits on one request. The default is unlimited.
-#[derive(Debug, Clone, Default)]
-pub struct PlanBudget {
-    /// Wall-clock limit for the whole request (context, proposals, every solve).
-    pub total: Option<Duration>,
-    /// Wall-clock limit for each solve (a subgoal or the fallback).
-    pub per_solve: Option<Duration>,
-    /// Node-expansion limit for each solve.
-    pub expansions_per_solve: Option<u64>,
-    /// Cooperative cancellation, passed to every solve.
-    pub cancel: Option<CancelToken>,
-}
-
-impl PlanBudget {
-    /// No limits.
-    pub fn unlimited() -> Self {
-        Self::default()
-    }
-    /// With a limit for the whole request.
-    pub fn with_total(mut self, limit: Duration) -> Self {
-        self.total = Some(limit);
-        self
-    }
-    /// With a limit for each solve.
-    pub fn with_per_solve(mut self, limit: Duration) -> Self {
-        self.per_solve = Some(limit);
-        self
-    }
-    /// With an expansion limit for each solve.
-    pub fn with_expansions_per_solve(mut self, n: u64) -> Self {
-        self.expansions_per_solve = Some(n);
-        self
-    }
-    /// With a cancellation token.
-    pub fn with_cancel(mut self, token: CancelToken) -> Self {
-        self.cancel = Some(token);
-        self
-    }
-}
-
-/// One request: a goal sentence, the context mode and the budget.
-#[derive(Debug, Clone, Default)]
-pub struct PlanRequest {
-    /// The goal sentence.
-    pub goal: String,
-    /// Which context the proposer reads.
-    pub context: ContextMode,
-    /// Limits.
-    pub budget: PlanBudget,
-}
-
-impl PlanRequest {
-    /// A request with no context and no limits.
-    pub fn new(goal: impl Into<String>) -> Self {
-        PlanRequest {
-            goal: goal.into(),
-            ..Default::default()
-        }
-    }
-    /// With a context mode.
-    pub fn context(mut self, mode: ContextMode) -> Self {
-        self.context = mode;
-        self
-    }
-    /// With a budget.
-    pub fn budget(mut self, budget: PlanBudget) -> Self {
-        self.budget = budget;
-        self
-    }
-}
-
-/// The neuro-symbolic planner: a [`SubgoalProposer`] proposes subgoal sequences, each
-/// subgoal becomes a small problem of the [`World`], a [`SymbolicSolver`] solves it from
-/// the current state, and the sub-plans are chained into one plan that the world
-/// validates from the initial state.
+/// The neuro-symbolic planner: a [`SubgoalProposer`] reads the request's goal and
+/// proposes subgoal sequences that serve it, each subgoal becomes a small problem of the
+/// [`World`], a [`SymbolicSolver`] solves it from the current state, and the sub-plans
+/// are chained into one plan that the world validates from the initial state against
+/// the goal the candidate was proposed with.
 ///
 /// Generic over both parts; `Planner<dyn SubgoalProposer, dyn SymbolicSolver>` (from
 /// [`Planner::from_boxes`]) picks them at run time.
@@ -145,8 +95,6 @@ pub struct Planner<P: ?Sized, S: ?Sized> {
     proposer: Box<P>,
     solver: Box<S>,
     options: PlannerOptions,
-    /// Set once the solver refused a ground view: later solves read problems.
-    views_unsupported: AtomicBool,
 }
 
 impl<P: SubgoalProposer, S: SymbolicSolver> Planner<P, S> {
@@ -156,38 +104,72 @@ impl<P: SubgoalProposer, S: SymbolicSolver> Planner<P, S> {
     }
 }
 
-/// What a chain reached: its state after each subgoal and the sub-plans so far.
-struct Chain<St> {
-    /// The attempt (proposal rank) it belongs to.
-    attempt: usize,
-    subgoals: Vec<Subgoal>,
-    /// `states[i]` is the state after `i` subgoals (`states[0]` the initial one).
-    states: Vec<St>,
-    sub_plans: Vec<SubPlan>,
+/// A candidate whose chained plan reached its goal.
+struct Accepted {
+    chain: usize,
+    target: Option<usize>,
+    score: f64,
+    detour: usize,
+    cost: u64,
 }
 
-/// Where a solve ended, for the chaining loop.
-enum SolveEnd {
-    Solved(SubPlan),
-    Failed(SubPlan, AttemptFailure),
-    Stopped(SubPlan),
+/// A goal a candidate must reach, compiled once per request.
+struct Target {
+    /// The goal as read (`None`: given with the request).
+    goal: Option<Goal>,
+    /// Its compiled form, or why the world refused it.
+    compiled: Result<(Condition, Problem), String>,
 }
 
-struct Clock {
-    start: Instant,
-    deadline: Option<Instant>,
-    cancel: Option<CancelToken>,
+/// The goals of one request: the given one first when there is one, then each distinct
+/// goal read, in the order candidates named them.
+#[derive(Default)]
+struct Targets {
+    list: Vec<Target>,
 }
 
-impl Clock {
-    fn stop_reason(&self) -> Option<PlanStatus> {
-        if self.cancel.as_ref().is_some_and(|c| c.is_cancelled()) {
-            return Some(PlanStatus::Cancelled);
+impl Targets {
+    fn given<W: World>(&mut self, world: &W, initial: &W::State, goal: &Condition) {
+        let problem = world.goal_problem(initial, goal);
+        self.list.push(Target {
+            goal: None,
+            compiled: Ok((goal.clone(), problem)),
+        });
+    }
+
+    /// The index of a read goal, compiling it the first time it is seen.
+    fn read<W: World>(&mut self, world: &W, initial: &W::State, goal: &Goal) -> usize {
+        if let Some(i) = self
+            .list
+            .iter()
+            .position(|t| t.goal.as_ref().is_some_and(|g| g.equivalent(goal)))
+        {
+            return i;
         }
-        if self.deadline.is_some_and(|d| Instant::now() >= d) {
-            return Some(PlanStatus::OutOfTime);
-        }
-        None
+        let compiled = world
+            .compile_goal(goal)
+            .map(|c| {
+                let p = world.goal_problem(initial, &c);
+                (c, p)
+            })
+            .map_err(|r| r.reason);
+        self.list.push(Target {
+            goal: Some(goal.clone()),
+            compiled,
+        });
+        self.list.len() - 1
+    }
+
+    fn problem(&self, i: usize) -> Option<&Problem> {
+        self.list.get(i)?.compiled.as_ref().ok().map(|(_, p)| p)
+    }
+
+    fn condition(&self, i: usize) -> Option<&Condition> {
+        self.list.get(i)?.compiled.as_ref().ok().map(|(c, _)| c)
+    }
+
+    fn goal(&self, i: usize) -> Option<&Goal> {
+        self.list.get(i)?.goal.as_ref()
     }
 }
 
@@ -198,7 +180,6 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
             proposer,
             solver,
             options: PlannerOptions::default(),
-            views_unsupported: AtomicBool::new(false),
         }
     }
 
@@ -228,42 +209,26 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
     /// `Ok` whether or not the request was achieved (see [`PlanReport::status`]); `Err`
     /// only when the proposer or the solver is broken.
     pub fn plan<W: World>(&self, world: &W, request: &PlanRequest) -> Result<PlanReport, Error> {
-        let start = Instant::now();
-        let clock = Clock {
-            start,
-            deadline: request.budget.total.map(|d| start + d),
-            cancel: request.budget.cancel.clone(),
-        };
+        let clock = Clock::new(&request.budget);
         let mut timings = Timings::default();
-        let mut report = PlanReport {
-            goal: request.goal.clone(),
-            status: PlanStatus::NotAchieved(String::new()),
-            path: PlanPath::None,
-            context: String::new(),
-            target: None,
-            proposals: Vec::new(),
-            attempts: Vec::new(),
-            subgoals: Vec::new(),
-            sub_plans: Vec::new(),
-            steps: Vec::new(),
-            cost: 0,
-            detour: 0,
-            timings,
-        };
+        let mut report = PlanReport::new(&request.sentence);
+        let given = request.required_goal.is_some();
 
-        // The context; without it, a world with a task goal can still be planned for.
+        // The context; without it, a request with a given goal can still be planned for.
         let t = Instant::now();
-        let context = match world.context(&request.goal, request.context) {
+        let context = match world.context(&request.sentence, request.context) {
             Ok(c) => Some(c),
-            Err(refusal) if world.has_task_goal() => {
+            Err(refusal) if given => {
                 warn!(
                     "no {} context: {refusal}; proposing without one",
                     request.context
                 );
+                report.context_refusal = Some(refusal.reason);
                 None
             }
             Err(refusal) => {
                 timings.context_s = t.elapsed().as_secs_f64();
+                report.context_refusal = Some(refusal.reason.clone());
                 return Ok(finish(
                     report,
                     PlanStatus::NotAchieved(refusal.reason),
@@ -272,60 +237,71 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                 ));
             }
         };
-        let context_refusal = context.is_none();
+        let context_refused = context.is_none();
         let context = context.unwrap_or_else(GroundingContext::default);
         timings.context_s = t.elapsed().as_secs_f64();
         report.context = context.text.clone();
         report.target = context.target.clone();
 
         // The candidates.
+        let wanted = self.options.candidates.max(1);
         let t = Instant::now();
         let proposals = self
             .proposer
             .propose(&ProposalRequest {
-                goal: request.goal.clone(),
-                context: context.text.clone(),
-                scene_types: context.scene_types.clone(),
-                max_candidates: self.options.candidates.max(1),
+                goal: request.sentence.clone(),
+                context: context.text,
+                scene_types: context.scene_types,
+                goal_vocabulary: context.goal_vocabulary,
+                max_candidates: wanted,
             })
             .map_err(|source| Error::Proposer {
                 name: self.proposer.name().to_string(),
                 source,
             })?;
         timings.propose_s = t.elapsed().as_secs_f64();
-        report.proposals = proposals
-            .into_iter()
-            .take(self.options.candidates.max(1))
-            .collect();
+        report.proposals = proposals.into_iter().take(wanted).collect();
         debug!(
             "{} proposals for {:?}",
             report.proposals.len(),
-            request.goal
+            request.sentence
         );
 
         let initial = world.initial_state();
-        let task = {
-            let t = Instant::now();
-            let p = world.task_problem(&initial);
-            timings.compile_s += t.elapsed().as_secs_f64();
-            p
+        let mut targets = Targets::default();
+        let t = Instant::now();
+        if let Some(goal) = &request.required_goal {
+            targets.given(world, &initial, goal);
+        }
+        timings.compile_s += t.elapsed().as_secs_f64();
+        let solves = Solves {
+            solver: &*self.solver,
+            ground_views: self.solver.accepts_ground_tasks(),
+            validate_sub_plans: self.options.validate_sub_plans,
+            budget: &request.budget,
+            clock: &clock,
         };
+        let mut unchecked: Option<Problem> = None;
         let mut chains: Vec<Chain<W::State>> = Vec::new();
-        let mut tried: Vec<&[Subgoal]> = Vec::new();
-        let mut best: Option<Reached> = None;
+        let mut attempt_targets: Vec<Option<usize>> = Vec::new();
+        let mut accepted: Vec<Accepted> = Vec::new();
+        let proposals = report.proposals.clone();
 
-        for (k, proposal) in report.proposals.iter().enumerate() {
+        for (k, proposal) in proposals.iter().enumerate() {
             if let Some(stop) = clock.stop_reason() {
-                if best.is_some() {
+                if !accepted.is_empty() {
                     break;
                 }
                 return Ok(finish(report, stop, timings, &clock));
             }
-            if !proposal.subgoals.is_empty() && tried.contains(&proposal.subgoals.as_slice()) {
+            if proposals[..k]
+                .iter()
+                .any(|p| p.subgoals == proposal.subgoals && p.goal == proposal.goal)
+                && !proposal.subgoals.is_empty()
+            {
                 debug!("proposal {k} repeats an earlier one; skipped");
                 continue;
             }
-            tried.push(&proposal.subgoals);
             let mut attempt = Attempt {
                 index: k,
                 proposal: proposal.clone(),
@@ -334,87 +310,50 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                 failure: None,
                 detour: None,
             };
+            // The goal this candidate must reach.
+            let target = if given {
+                Some(0)
+            } else if let Some(goal) = &proposal.goal {
+                let t = Instant::now();
+                let i = targets.read(world, &initial, goal);
+                timings.compile_s += t.elapsed().as_secs_f64();
+                if let Err(reason) = &targets.list[i].compiled {
+                    attempt.failure = Some(AttemptFailure::GoalRefused(reason.clone()));
+                    report.attempts.push(attempt);
+                    continue;
+                }
+                Some(i)
+            } else {
+                None
+            };
+            // With `LeastDetour`, once a goal is served only its candidates compete.
+            if let Some(first) = accepted.first() {
+                if self.options.selection == Selection::LeastDetour && first.target != target {
+                    debug!("proposal {k} serves another goal; skipped");
+                    continue;
+                }
+            }
             if proposal.subgoals.is_empty() {
                 attempt.failure = Some(AttemptFailure::Empty);
                 report.attempts.push(attempt);
                 continue;
             }
-            // Reuse the longest prefix an earlier chain already reached.
             let (mut chain, reused) = resume(&chains, &proposal.subgoals, &initial, k);
-            attempt.reached = reused;
-            let mut stopped = None;
-            for i in reused..proposal.subgoals.len() {
-                let subgoal = &proposal.subgoals[i];
-                let Some(state) = chain.states.last() else {
-                    break;
-                };
-                let t = Instant::now();
-                let compiled = world.compile(state, subgoal, proposal.subgoals.get(i + 1));
-                timings.compile_s += t.elapsed().as_secs_f64();
-                let (goal, problem) = match compiled {
-                    Ok(c) => c,
-                    Err(refusal) => {
-                        attempt.failure = Some(AttemptFailure::Refused {
-                            at: i,
-                            reason: refusal.reason,
-                        });
-                        break;
-                    }
-                };
-                let view = self.view(world, state, Some(&goal), &mut timings);
-                match self.solve(
-                    world,
-                    &problem,
-                    view,
-                    Some(subgoal),
-                    i,
-                    &request.budget,
-                    &clock,
-                    &mut timings,
-                )? {
-                    SolveEnd::Solved(sub_plan) => {
-                        let t = Instant::now();
-                        let next = world.advance(state, Some(&goal), &sub_plan.steps);
-                        timings.compile_s += t.elapsed().as_secs_f64();
-                        match next {
-                            Ok(next) => {
-                                chain.states.push(next);
-                                chain.subgoals.push(subgoal.clone());
-                                chain.sub_plans.push(sub_plan);
-                                attempt.reached = i + 1;
-                            }
-                            Err(refusal) => {
-                                attempt.sub_plans.push(sub_plan);
-                                attempt.failure = Some(AttemptFailure::InvalidSubPlan {
-                                    at: i,
-                                    reason: refusal.reason,
-                                });
-                                break;
-                            }
-                        }
-                    }
-                    SolveEnd::Failed(sub_plan, failure) => {
-                        attempt.sub_plans.push(sub_plan);
-                        attempt.failure = Some(failure);
-                        break;
-                    }
-                    SolveEnd::Stopped(sub_plan) => {
-                        attempt.sub_plans.push(sub_plan);
-                        attempt.failure = Some(AttemptFailure::Stopped);
-                        stopped = clock.stop_reason();
-                        break;
-                    }
-                }
-            }
-            // The attempt's own record: its reached sub-plans, then the failing solve.
-            let mut own = chain.sub_plans.clone();
-            own.append(&mut attempt.sub_plans);
-            attempt.sub_plans = own;
-
+            let end = solves.extend(world, &mut chain, &proposal.subgoals, reused, &mut timings)?;
+            attempt.reached = chain.subgoals.len();
+            attempt.sub_plans = chain.sub_plans.clone();
+            attempt.sub_plans.extend(end.failed);
+            attempt.failure = end.failure;
             if attempt.failure.is_none() {
-                let steps = concat(&chain.sub_plans);
+                let steps = chain.steps();
                 let t = Instant::now();
-                let checked = world.check_plan(&task, &steps);
+                let problem = match target.and_then(|i| targets.problem(i)) {
+                    Some(p) => p,
+                    None => unchecked.get_or_insert_with(|| {
+                        world.goal_problem(&initial, &Condition::And(Vec::new()))
+                    }),
+                };
+                let checked = world.check_plan(problem, &steps);
                 timings.validate_s += t.elapsed().as_secs_f64();
                 match checked {
                     Ok(cost) => {
@@ -425,55 +364,91 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                             .map(|(g, p)| world.detour(g, &p.steps))
                             .sum();
                         info!(
-                            "proposal {k} reached the goal with {} actions, {detour} of them detours",
+                            "proposal {k} reached its goal with {} actions, {detour} of them detours",
                             steps.len()
                         );
                         attempt.detour = Some(detour);
-                        report.attempts.push(attempt);
-                        chains.push(chain);
-                        if best.as_ref().is_none_or(|b| detour < b.detour) {
-                            best = Some(Reached {
-                                chain: chains.len() - 1,
-                                detour,
-                                cost,
-                            });
-                        }
-                        if detour == 0 || self.options.selection == Selection::First {
-                            break;
-                        }
-                        continue;
+                        accepted.push(Accepted {
+                            chain: chains.len(),
+                            target,
+                            score: proposal.score,
+                            detour,
+                            cost,
+                        });
                     }
                     Err(refusal) => {
-                        attempt.failure = Some(AttemptFailure::TaskGoalMissed(refusal.reason));
+                        attempt.failure = Some(AttemptFailure::GoalMissed(refusal.reason));
                     }
                 }
             }
             report.attempts.push(attempt);
             chains.push(chain);
-            if let Some(stop) = stopped {
-                if best.is_some() {
+            attempt_targets.push(target);
+            if let Some(stop) = end.stopped {
+                if !accepted.is_empty() {
                     break;
                 }
                 return Ok(finish(report, stop, timings, &clock));
             }
-        }
-        if let Some(best) = best {
-            let chain = chains.swap_remove(best.chain);
-            return Ok(achieved(report, chain, best, timings, &clock));
+            if self.search_is_over(&accepted, proposals.get(k + 1).map(|p| p.score)) {
+                break;
+            }
         }
 
-        // Fallback: the task goal solved directly, after the deepest reached prefix, else
+        report.read_goal = best_read_goal(&report, &targets);
+        if let Some(best) = self.choose(&accepted) {
+            let a = &accepted[best];
+            let chain = chains.swap_remove(a.chain);
+            report.goal_source = match a.target {
+                _ if given => GoalSource::Given,
+                Some(i) => {
+                    report.read_goal = targets.goal(i).cloned();
+                    GoalSource::Read
+                }
+                None => GoalSource::Unchecked,
+            };
+            report.steps = chain.steps();
+            report.path = PlanPath::Proposal(chain.attempt);
+            report.subgoals = chain.subgoals;
+            report.sub_plans = chain.sub_plans;
+            report.cost = a.cost;
+            report.detour = a.detour;
+            return Ok(finish(report, PlanStatus::Achieved, timings, &clock));
+        }
+
+        // Fallback: the given goal, else the best-ranked goal read that the world could
+        // state, solved after the deepest prefix a candidate serving it reached, then
         // from the initial state.
-        if self.options.fallback && world.has_task_goal() {
-            let best = (0..chains.len())
+        let fallback_target = if given {
+            Some(0)
+        } else {
+            report
+                .proposals
+                .iter()
+                .filter_map(|p| p.goal.as_ref())
+                .find_map(|g| {
+                    targets.list.iter().position(|t| {
+                        t.compiled.is_ok() && t.goal.as_ref().is_some_and(|x| x.equivalent(g))
+                    })
+                })
+        };
+        let mut fell_back = false;
+        if let (true, Some(ti)) = (self.options.fallback, fallback_target) {
+            fell_back = true;
+            let deepest = (0..chains.len())
+                .filter(|&c| given || attempt_targets[c] == Some(ti))
                 .filter(|&c| chains[c].sub_plans.iter().any(|p| !p.steps.is_empty()))
                 .max_by_key(|&c| (chains[c].subgoals.len(), std::cmp::Reverse(c)));
-            let mut starts: Vec<Option<usize>> = best.into_iter().map(Some).collect();
+            let mut starts: Vec<Option<usize>> = deepest.into_iter().map(Some).collect();
             starts.push(None);
             for from in starts {
                 if let Some(stop) = clock.stop_reason() {
                     return Ok(finish(report, stop, timings, &clock));
                 }
+                let (Some(goal), Some(problem)) = (targets.condition(ti), targets.problem(ti))
+                else {
+                    break;
+                };
                 let (state, prefix, kept, attempt_index) = match from {
                     Some(c) => {
                         let chain = &chains[c];
@@ -489,36 +464,30 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                     }
                     None => (&initial, Vec::new(), 0, None),
                 };
-                let t = Instant::now();
-                let problem = world.task_problem(state);
-                timings.compile_s += t.elapsed().as_secs_f64();
-                let view = self.view(world, state, None, &mut timings);
-                let SolveEnd::Solved(last) = self.solve(
-                    world,
-                    &problem,
-                    view,
-                    None,
-                    kept,
-                    &request.budget,
-                    &clock,
-                    &mut timings,
-                )?
+                let SolveEnd::Solved(last) =
+                    solves.solve_goal(world, state, goal, kept, &mut timings)?
                 else {
                     continue;
                 };
-                let mut sub_plans = prefix;
+                let mut sub_plans: Vec<SubPlan> = prefix;
                 sub_plans.push(last);
-                let steps = concat(&sub_plans);
+                let steps = super::chain::concat(&sub_plans);
                 let t = Instant::now();
-                let checked = world.check_plan(&task, &steps);
+                let checked = world.check_plan(problem, &steps);
                 timings.validate_s += t.elapsed().as_secs_f64();
                 match checked {
                     Ok(cost) => {
                         info!("fallback reached the goal with {} actions", steps.len());
-                        report.subgoals = chains
-                            .get(from.unwrap_or(usize::MAX))
+                        report.subgoals = from
+                            .and_then(|c| chains.get(c))
                             .map(|c| c.subgoals.clone())
                             .unwrap_or_default();
+                        report.goal_source = if given {
+                            GoalSource::Given
+                        } else {
+                            report.read_goal = targets.goal(ti).cloned();
+                            GoalSource::Read
+                        };
                         report.sub_plans = sub_plans;
                         report.steps = steps;
                         report.cost = cost;
@@ -533,11 +502,7 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
             }
         }
 
-        let reason = failure_reason(
-            &report,
-            context_refusal,
-            world.has_task_goal() && self.options.fallback,
-        );
+        let reason = failure_reason(&report, context_refused, fell_back);
         Ok(finish(
             report,
             PlanStatus::NotAchieved(reason),
@@ -546,170 +511,51 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
         ))
     }
 
-    /// The world's ground view of a solve, unless the solver has shown it cannot use one.
-    fn view<W: World>(
-        &self,
-        world: &W,
-        state: &W::State,
-        goal: Option<&W::Goal>,
-        timings: &mut Timings,
-    ) -> Option<Task> {
-        if self.views_unsupported.load(Ordering::Relaxed) {
-            return None;
+    /// Whether the candidates after the last tried need not be tried.
+    fn search_is_over(&self, accepted: &[Accepted], next_score: Option<f64>) -> bool {
+        let Some(first) = accepted.first() else {
+            return false;
+        };
+        match self.options.selection {
+            // Only an equally scored candidate could still win.
+            Selection::BestScore => next_score.is_none_or(|s| s != first.score),
+            Selection::LeastDetour => accepted.iter().any(|a| a.detour == 0),
         }
-        let t = Instant::now();
-        let view = world.ground_view(state, goal);
-        timings.compile_s += t.elapsed().as_secs_f64();
-        view
     }
 
-    /// One solve under the request's budget (on the ground `view` when given and the
-    /// solver takes ground tasks, else on `problem`); validates the plan against `problem`.
-    #[allow(clippy::too_many_arguments)]
-    fn solve<W: World>(
-        &self,
-        world: &W,
-        problem: &Problem,
-        view: Option<Task>,
-        subgoal: Option<&Subgoal>,
-        at: usize,
-        budget: &PlanBudget,
-        clock: &Clock,
-        timings: &mut Timings,
-    ) -> Result<SolveEnd, Error> {
-        let mut solve_budget = Budget::unlimited();
-        let remaining = clock
-            .deadline
-            .map(|d| d.saturating_duration_since(Instant::now()));
-        solve_budget.time = match (budget.per_solve, remaining) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        };
-        solve_budget.expansions = budget.expansions_per_solve;
-        solve_budget.cancel = budget.cancel.clone();
-        let t = Instant::now();
-        let on_view = match view {
-            Some(task) => match self.solver.solve_task(&task, &solve_budget) {
-                Err(SolverError::Unsupported(m)) => {
-                    debug!("{}: {m}; solving problems instead", self.solver.name());
-                    self.views_unsupported.store(true, Ordering::Relaxed);
-                    None
-                }
-                other => Some(other),
-            },
-            None => None,
-        };
-        let solved = match on_view {
-            Some(r) => r,
-            None => self.solver.solve(world.domain(), problem, &solve_budget),
-        }
-        .map_err(|source| Error::Solver {
-            name: self.solver.name().to_string(),
-            source,
-        })?;
-        timings.solve_s += t.elapsed().as_secs_f64();
-        let mut sub_plan = SubPlan {
-            subgoal: subgoal.cloned(),
-            outcome: solved.outcome.name(),
-            steps: Vec::new(),
-            cost: 0,
-            stats: solved.stats,
-        };
-        let plan = match solved.outcome {
-            Outcome::Solved(plan) => plan,
-            Outcome::Cancelled => return Ok(SolveEnd::Stopped(sub_plan)),
-            Outcome::BudgetExhausted(Limit::Time) if clock.stop_reason().is_some() => {
-                return Ok(SolveEnd::Stopped(sub_plan))
-            }
-            other => {
-                let outcome = other.name();
-                return Ok(SolveEnd::Failed(
-                    sub_plan,
-                    AttemptFailure::NotSolved { at, outcome },
-                ));
-            }
-        };
-        sub_plan.steps = plan.steps;
-        sub_plan.cost = plan.cost;
-        if self.options.validate_sub_plans {
-            let t = Instant::now();
-            let checked = world.check_plan(problem, &sub_plan.steps);
-            timings.validate_s += t.elapsed().as_secs_f64();
-            if let Err(refusal) = checked {
-                let failure = AttemptFailure::InvalidSubPlan {
-                    at,
-                    reason: refusal.reason,
-                };
-                return Ok(SolveEnd::Failed(sub_plan, failure));
-            }
-        }
-        Ok(SolveEnd::Solved(sub_plan))
+    /// The accepted candidate to return.
+    fn choose(&self, accepted: &[Accepted]) -> Option<usize> {
+        let first = accepted.first()?;
+        let contenders =
+            accepted
+                .iter()
+                .enumerate()
+                .filter(|(_, a)| match self.options.selection {
+                    Selection::BestScore => a.score == first.score,
+                    Selection::LeastDetour => a.target == first.target,
+                });
+        contenders
+            .min_by_key(|(i, a)| (a.detour, *i))
+            .map(|(i, _)| i)
     }
 }
 
-/// The longest prefix of `subgoals` an earlier chain reached, as a new chain.
-fn resume<St: Clone>(
-    chains: &[Chain<St>],
-    subgoals: &[Subgoal],
-    initial: &St,
-    attempt: usize,
-) -> (Chain<St>, usize) {
-    let mut best: Option<(&Chain<St>, usize)> = None;
-    for chain in chains {
-        let shared = chain
-            .subgoals
-            .iter()
-            .zip(subgoals)
-            .take_while(|(a, b)| a == b)
-            .count();
-        if shared > best.map_or(0, |(_, n)| n) {
-            best = Some((chain, shared));
-        }
-    }
-    match best {
-        Some((chain, n)) => (
-            Chain {
-                attempt,
-                subgoals: chain.subgoals[..n].to_vec(),
-                states: chain.states[..=n].to_vec(),
-                sub_plans: chain.sub_plans[..n].to_vec(),
-            },
-            n,
-        ),
-        None => (
-            Chain {
-                attempt,
-                subgoals: Vec::new(),
-                states: vec![initial.clone()],
-                sub_plans: Vec::new(),
-            },
-            0,
-        ),
-    }
-}
-
-fn concat(sub_plans: &[SubPlan]) -> Vec<PlanStep> {
-    sub_plans
+/// The best-ranked goal read that the world could state, else the best-ranked goal read.
+fn best_read_goal(report: &PlanReport, targets: &Targets) -> Option<Goal> {
+    let read: Vec<&Goal> = report
+        .proposals
         .iter()
-        .flat_map(|p| p.steps.iter().cloned())
-        .collect()
-}
-
-/// The report of a request achieved by the proposal of `chain` (the one `best` chose).
-fn achieved<St>(
-    mut report: PlanReport,
-    chain: Chain<St>,
-    best: Reached,
-    timings: Timings,
-    clock: &Clock,
-) -> PlanReport {
-    report.steps = concat(&chain.sub_plans);
-    report.path = PlanPath::Proposal(chain.attempt);
-    report.subgoals = chain.subgoals;
-    report.sub_plans = chain.sub_plans;
-    report.cost = best.cost;
-    report.detour = best.detour;
-    finish(report, PlanStatus::Achieved, timings, clock)
+        .filter_map(|p| p.goal.as_ref())
+        .collect();
+    read.iter()
+        .find(|g| {
+            targets
+                .list
+                .iter()
+                .any(|t| t.compiled.is_ok() && t.goal.as_ref().is_some_and(|x| x.equivalent(g)))
+        })
+        .or(read.first())
+        .map(|g| (*g).clone())
 }
 
 fn finish(
@@ -726,20 +572,25 @@ fn finish(
 
 /// Why nothing was achieved, from the best attempt.
 fn failure_reason(report: &PlanReport, context_refused: bool, fell_back: bool) -> String {
-    let best = report
-        .attempts
-        .iter()
-        .max_by_key(|a| (a.reached, std::cmp::Reverse(a.index)));
+    let best = report.attempts.iter().max_by_key(|a| {
+        (
+            a.reached,
+            a.failure
+                .as_ref()
+                .is_some_and(|f| !matches!(f, AttemptFailure::GoalRefused(_))),
+            std::cmp::Reverse(a.index),
+        )
+    });
     let mut reason = match best {
-        None if context_refused => "no context for the goal".to_string(),
-        None => "the proposer gave no subgoals".to_string(),
+        None if context_refused => "no context for the request".to_string(),
+        None => "the proposer gave no candidates".to_string(),
         Some(a) => match &a.failure {
             Some(f) => f.describe(&a.proposal.subgoals),
-            None => "no proposal reached the goal".to_string(),
+            None => "no candidate reached its goal".to_string(),
         },
     };
     if fell_back {
-        reason.push_str("; solving the task goal directly failed too");
+        reason.push_str("; solving the goal directly failed too");
     }
     reason
 }
@@ -747,36 +598,97 @@ fn failure_reason(report: &PlanReport, context_refused: bool, fell_back: bool) -
 #[cfg(test)]
 mod tests {
     use std::sync::atomic::Ordering;
+    use std::time::Duration;
 
     use super::*;
-    use crate::pipeline::toy::{FixedProposer, ToySolver, ToyWorld};
+    use crate::pipeline::toy::{holding, proposer, ToySolver, ToyWorld};
+    use crate::pipeline::{ContextMode, PlanBudget};
+    use crate::search::CancelToken;
+    use crate::subgoal::FixedProposer;
 
-    fn planner(
-        candidates: Vec<Vec<&'static str>>,
-        reachable: &[&str],
-    ) -> Planner<FixedProposer, ToySolver> {
-        Planner::new(FixedProposer(candidates), ToySolver::new(reachable))
+    type Candidates<'a> = &'a [(Option<&'a str>, &'a [&'a str])];
+
+    fn planner(candidates: Candidates, reachable: &[&str]) -> Planner<FixedProposer, ToySolver> {
+        Planner::new(proposer(candidates), ToySolver::new(reachable))
+    }
+
+    fn plan_of(r: &PlanReport) -> Vec<String> {
+        r.steps.iter().map(|s| s.to_string()).collect()
     }
 
     #[test]
-    fn the_best_proposal_is_chained_and_validated() {
-        let world = ToyWorld::new(&["apple", "knife"], Some(&["apple", "knife"]));
-        let p = planner(vec![vec!["knife", "apple"]], &["apple", "knife"]);
+    fn the_best_proposal_is_chained_and_checked_against_its_goal() {
+        let world = ToyWorld::new(&["apple", "knife"]);
+        let p = planner(
+            &[(Some("have(knife) have(apple)"), &["knife", "apple"])],
+            &["apple", "knife"],
+        );
         let r = p.plan(&world, &PlanRequest::new("slice an apple")).unwrap();
         assert_eq!(r.status, PlanStatus::Achieved);
         assert_eq!(r.path, PlanPath::Proposal(0));
-        assert_eq!(r.subgoals.len(), 2);
-        assert_eq!(r.sub_plans.len(), 2);
-        let plan: Vec<String> = r.steps.iter().map(|s| s.to_string()).collect();
-        assert_eq!(plan, ["(get knife)", "(get apple)"]);
+        assert_eq!(r.goal_source, GoalSource::Read);
+        assert_eq!(
+            r.read_goal.as_ref().map(|g| g.to_string()).as_deref(),
+            Some("have(knife) have(apple)")
+        );
+        assert_eq!(plan_of(&r), ["(get knife)", "(get apple)"]);
         assert_eq!(r.cost, 2);
         assert!(r.achieved_without_fallback());
+        assert!(r.attempts[0].served());
+    }
+
+    #[test]
+    fn a_chain_that_misses_its_own_goal_is_not_accepted() {
+        let world = ToyWorld::new(&["apple", "knife", "mug"]);
+        // The best candidate says it wants apple and knife but fetches the knife only;
+        // the second serves its goal.
+        let p = planner(
+            &[
+                (Some("have(apple) have(knife)"), &["knife"]),
+                (Some("have(mug)"), &["mug"]),
+            ],
+            &["apple", "knife", "mug"],
+        )
+        .with_options(PlannerOptions::default().with_fallback(false));
+        let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
+        assert!(matches!(
+            r.attempts[0].failure,
+            Some(AttemptFailure::GoalMissed(_))
+        ));
+        assert_eq!(r.path, PlanPath::Proposal(1));
+        assert_eq!(r.read_goal.unwrap().to_string(), "have(mug)");
+    }
+
+    #[test]
+    fn a_goal_the_world_cannot_state_is_refused_and_the_next_tried() {
+        let world = ToyWorld::new(&["apple"]);
+        let p = planner(
+            &[
+                (Some("have(sofa)"), &["apple"]),
+                (Some("have(apple)"), &["apple"]),
+            ],
+            &["apple"],
+        );
+        let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
+        assert_eq!(
+            r.attempts[0].failure,
+            Some(AttemptFailure::GoalRefused("no sofa in this scene".into()))
+        );
+        assert_eq!(r.path, PlanPath::Proposal(1));
+        // Nothing was solved for the refused one.
+        assert_eq!(p.solver().calls.load(Ordering::Relaxed), 1);
     }
 
     #[test]
     fn an_unsolvable_subgoal_moves_on_to_the_next_candidate() {
-        let world = ToyWorld::new(&["apple", "knife", "mug"], Some(&["apple"]));
-        let p = planner(vec![vec!["mug", "apple"], vec!["apple"]], &["apple"]);
+        let world = ToyWorld::new(&["apple", "knife", "mug"]);
+        let p = planner(
+            &[
+                (Some("have(apple)"), &["mug", "apple"]),
+                (Some("have(apple)"), &["apple"]),
+            ],
+            &["apple"],
+        );
         let r = p.plan(&world, &PlanRequest::new("get an apple")).unwrap();
         assert_eq!(r.path, PlanPath::Proposal(1));
         assert_eq!(
@@ -791,8 +703,8 @@ mod tests {
 
     #[test]
     fn a_refused_subgoal_is_recorded_with_the_reason() {
-        let world = ToyWorld::new(&["apple"], None);
-        let p = planner(vec![vec!["sofa"]], &["apple"]);
+        let world = ToyWorld::new(&["apple"]);
+        let p = planner(&[(None, &["sofa"])], &["apple"]);
         let r = p
             .plan(&world, &PlanRequest::new("sit on the sofa"))
             .unwrap();
@@ -805,11 +717,15 @@ mod tests {
     }
 
     #[test]
-    fn a_missed_task_goal_falls_back_after_the_deepest_prefix() {
-        let world = ToyWorld::new(&["apple", "knife", "mug"], Some(&["apple", "knife"]));
-        // The first reaches `knife` then fails; the second reaches everything but misses `apple`.
+    fn a_missed_goal_falls_back_after_the_deepest_prefix_serving_it() {
+        let world = ToyWorld::new(&["apple", "knife", "mug", "bread"]);
+        // The first reaches `knife` then fails on bread; the second reaches all its
+        // subgoals but misses the apple of its goal.
         let p = planner(
-            vec![vec!["knife", "bread"], vec!["knife"]],
+            &[
+                (Some("have(knife) have(apple)"), &["knife", "bread"]),
+                (Some("have(knife) have(apple)"), &["knife"]),
+            ],
             &["apple", "knife"],
         );
         let r = p.plan(&world, &PlanRequest::new("slice an apple")).unwrap();
@@ -824,74 +740,128 @@ mod tests {
         );
         assert!(matches!(
             r.attempts[1].failure,
-            Some(AttemptFailure::TaskGoalMissed(_))
+            Some(AttemptFailure::GoalMissed(_))
         ));
-        let plan: Vec<String> = r.steps.iter().map(|s| s.to_string()).collect();
-        assert_eq!(plan, ["(get knife)", "(get apple)"]);
+        assert_eq!(plan_of(&r), ["(get knife)", "(get apple)"]);
         assert_eq!(r.sub_plans.last().unwrap().subgoal, None);
+        assert_eq!(r.goal_source, GoalSource::Read);
     }
 
     #[test]
-    fn the_proposal_with_the_fewest_detours_is_returned() {
-        // All three reach the goal; the knife costs two detours, the cup none.
-        let world = ToyWorld::new(&["apple", "knife", "cup"], Some(&["apple"]))
-            .with_detour("knife", 2)
-            .with_detour("apple", 0);
-        let candidates = vec![vec!["knife", "apple"], vec!["cup", "apple"], vec!["apple"]];
-        let p = planner(candidates.clone(), &["apple", "knife", "cup"]);
+    fn the_fallback_solves_the_best_ranked_goal_the_world_can_state() {
+        let world = ToyWorld::new(&["apple", "mug"]);
+        let p = planner(
+            &[
+                (Some("have(sofa)"), &[]),
+                (Some("have(mug)"), &["apple"]),
+                (Some("have(apple)"), &["sofa"]),
+            ],
+            &["apple", "mug"],
+        );
         let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
-        assert_eq!(r.path, PlanPath::Proposal(1));
-        assert_eq!(r.detour, 0);
-        assert_eq!(r.subgoals[0].args[0], "cup");
-        // The first without detour ends the search: the third was not tried.
-        assert_eq!(r.attempts.len(), 2);
-        assert_eq!(r.attempts[0].detour, Some(2));
-        assert_eq!(r.attempts[1].detour, Some(0));
-        // The plan returned is the selected proposal's.
-        let plan: Vec<String> = r.steps.iter().map(|s| s.to_string()).collect();
-        assert_eq!(plan, ["(get cup)", "(get apple)"]);
+        assert_eq!(r.read_goal.as_ref().unwrap().to_string(), "have(mug)");
+        // After the prefix of the candidate that served the same goal.
+        assert_eq!(plan_of(&r), ["(get apple)", "(get mug)"]);
+        assert_eq!(
+            r.path,
+            PlanPath::Fallback {
+                from: Some(1),
+                kept: 1
+            }
+        );
+    }
 
-        // With `Selection::First`, the best-ranked one that reaches the goal.
-        let first = planner(candidates, &["apple", "knife", "cup"]).with_options(PlannerOptions {
-            selection: Selection::First,
-            ..Default::default()
-        });
-        let r = first.plan(&world, &PlanRequest::new("x")).unwrap();
+    #[test]
+    fn a_given_goal_replaces_the_goals_read() {
+        let world = ToyWorld::new(&["apple", "knife"]);
+        // The candidate reaches its own goal, but not the one given.
+        let p = planner(&[(Some("have(knife)"), &["knife"])], &["apple", "knife"]);
+        let request = PlanRequest::new("x").require_goal(holding(&["apple"]));
+        let r = p.plan(&world, &request).unwrap();
+        assert!(matches!(
+            r.attempts[0].failure,
+            Some(AttemptFailure::GoalMissed(_))
+        ));
+        assert_eq!(r.goal_source, GoalSource::Given);
+        assert_eq!(plan_of(&r), ["(get knife)", "(get apple)"]);
+        // The goal read is still reported.
+        assert_eq!(r.read_goal.as_ref().unwrap().to_string(), "have(knife)");
+    }
+
+    #[test]
+    fn proposals_without_goals_are_accepted_unchecked() {
+        let world = ToyWorld::new(&["apple"]);
+        let p = planner(&[(None, &["apple"])], &["apple"]);
+        let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
+        assert!(r.achieved_without_fallback());
+        assert_eq!(r.goal_source, GoalSource::Unchecked);
+        assert_eq!(r.read_goal, None);
+        // Without a goal read or given there is nothing to fall back to.
+        let p = planner(&[(None, &["sofa"])], &["apple"]);
+        let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
+        assert!(!r.achieved());
+        assert!(!r.failure_reason().unwrap().contains("directly"));
+    }
+
+    #[test]
+    fn the_best_scored_accepted_candidate_is_returned() {
+        let world = ToyWorld::new(&["apple", "knife", "cup"]).with_detour("knife", 2);
+        let p = planner(
+            &[
+                (Some("have(apple)"), &["knife", "apple"]),
+                (Some("have(apple)"), &["apple"]),
+            ],
+            &["apple", "knife", "cup"],
+        );
+        let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
         assert_eq!(r.path, PlanPath::Proposal(0));
+        assert_eq!(r.detour, 2);
+        // The second was not tried.
         assert_eq!(r.attempts.len(), 1);
     }
 
     #[test]
-    fn among_detours_the_least_and_then_the_best_ranked_wins() {
-        let world = ToyWorld::new(&["apple", "knife", "cup"], Some(&["apple"]))
+    fn least_detour_compares_candidates_of_the_same_goal() {
+        // All reach their goal; the knife costs two detours, the cup none, but the cup's
+        // candidate serves another goal.
+        let world = ToyWorld::new(&["apple", "knife", "cup"])
             .with_detour("knife", 2)
-            .with_detour("cup", 1)
-            .with_detour("apple", 1);
+            .with_detour("cup", 0);
         let p = planner(
-            vec![vec!["knife", "apple"], vec!["apple"], vec!["cup", "apple"]],
+            &[
+                (Some("have(apple)"), &["knife", "apple"]),
+                (Some("have(cup)"), &["cup"]),
+                (Some("have(apple)"), &["apple"]),
+                (Some("have(apple)"), &["apple", "knife"]),
+            ],
             &["apple", "knife", "cup"],
-        );
+        )
+        .with_options(PlannerOptions::default().with_selection(Selection::LeastDetour));
         let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
-        assert_eq!(r.status, PlanStatus::Achieved);
-        // Detours 3, 1, 2: the second.
-        assert_eq!(r.path, PlanPath::Proposal(1));
-        assert_eq!(r.detour, 1);
-        assert_eq!(r.attempts.len(), 3);
-        let plan: Vec<String> = r.steps.iter().map(|s| s.to_string()).collect();
-        assert_eq!(plan, ["(get apple)"]);
+        assert_eq!(r.path, PlanPath::Proposal(2));
+        assert_eq!(r.detour, 0);
+        assert_eq!(r.read_goal.unwrap().to_string(), "have(apple)");
+        // The other goal's candidate was skipped; the first without detour ended it.
+        assert_eq!(r.attempts.len(), 2);
+        assert_eq!(r.attempts[0].detour, Some(2));
+        assert_eq!(r.attempts[1].detour, Some(0));
     }
 
     #[test]
     fn a_proposal_with_detours_is_kept_when_the_budget_ends_the_search() {
-        let world = ToyWorld::new(&["apple", "knife"], Some(&["apple"])).with_detour("knife", 1);
+        let world = ToyWorld::new(&["apple", "knife"]).with_detour("knife", 1);
         let token = CancelToken::new();
         let mut solver = ToySolver::new(&["apple", "knife"]);
         // Cancelled in the second candidate's solve, after the first reached the goal.
         solver.cancel_after = Some((2, token.clone()));
         let p = Planner::new(
-            FixedProposer(vec![vec!["knife", "apple"], vec!["apple"]]),
+            proposer(&[
+                (Some("have(apple)"), &["knife", "apple"]),
+                (Some("have(apple)"), &["apple"]),
+            ]),
             solver,
-        );
+        )
+        .with_options(PlannerOptions::default().with_selection(Selection::LeastDetour));
         let request =
             PlanRequest::new("x").budget(PlanBudget::unlimited().with_cancel(token.clone()));
         let r = p.plan(&world, &request).unwrap();
@@ -904,27 +874,26 @@ mod tests {
 
     #[test]
     fn without_fallback_a_missed_goal_is_not_achieved() {
-        let world = ToyWorld::new(&["apple", "knife"], Some(&["apple", "knife"]));
-        let p = planner(vec![vec!["knife"]], &["apple", "knife"]).with_options(PlannerOptions {
-            fallback: false,
-            ..Default::default()
-        });
+        let world = ToyWorld::new(&["apple", "knife"]);
+        let p = planner(
+            &[(Some("have(apple) have(knife)"), &["knife"])],
+            &["apple", "knife"],
+        )
+        .with_options(PlannerOptions::default().with_fallback(false));
         let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
         assert!(!r.achieved());
-        assert!(r
-            .failure_reason()
-            .unwrap()
-            .contains("task goal not reached"));
+        assert!(r.failure_reason().unwrap().contains("goal not reached"));
     }
 
     #[test]
     fn shared_prefixes_are_solved_once_and_repeats_skipped() {
-        let world = ToyWorld::new(&["a", "b", "c", "d"], Some(&["a", "b", "d"]));
+        let world = ToyWorld::new(&["a", "b", "c", "d"]);
+        let g = Some("have(a) have(b) have(d)");
         let p = planner(
-            vec![
-                vec!["a", "b", "c"],
-                vec!["a", "b", "c"],
-                vec!["a", "b", "d"],
+            &[
+                (g, &["a", "b", "c"]),
+                (g, &["a", "b", "c"]),
+                (g, &["a", "b", "d"]),
             ],
             &["a", "b", "d"],
         );
@@ -939,10 +908,10 @@ mod tests {
 
     #[test]
     fn an_invalid_sub_plan_is_never_returned() {
-        let world = ToyWorld::new(&["apple"], Some(&["apple"]));
+        let world = ToyWorld::new(&["apple"]);
         let mut solver = ToySolver::new(&["apple"]);
         solver.lies = true;
-        let p = Planner::new(FixedProposer(vec![vec!["apple"]]), solver);
+        let p = Planner::new(proposer(&[(Some("have(apple)"), &["apple"])]), solver);
         let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
         assert!(!r.achieved());
         assert!(r.steps.is_empty());
@@ -953,9 +922,9 @@ mod tests {
     }
 
     #[test]
-    fn a_refused_context_without_a_task_goal_is_the_answer() {
-        let world = ToyWorld::new(&["apple"], None);
-        let p = planner(vec![vec!["apple"]], &["apple"]);
+    fn a_refused_context_without_a_given_goal_is_the_answer() {
+        let world = ToyWorld::new(&["apple"]);
+        let p = planner(&[(Some("have(apple)"), &["apple"])], &["apple"]);
         let r = p
             .plan(
                 &world,
@@ -970,23 +939,21 @@ mod tests {
     }
 
     #[test]
-    fn a_refused_context_with_a_task_goal_still_plans() {
-        let world = ToyWorld::new(&["apple"], Some(&["apple"]));
-        let p = planner(vec![vec!["apple"]], &["apple"]);
-        let r = p
-            .plan(
-                &world,
-                &PlanRequest::new("fetch the sofa").context(ContextMode::Graph),
-            )
-            .unwrap();
+    fn a_refused_context_with_a_given_goal_still_plans() {
+        let world = ToyWorld::new(&["apple"]);
+        let p = planner(&[(None, &["apple"])], &["apple"]);
+        let request = PlanRequest::new("fetch the sofa")
+            .context(ContextMode::Graph)
+            .require_goal(holding(&["apple"]));
+        let r = p.plan(&world, &request).unwrap();
         assert!(r.achieved_without_fallback());
         assert_eq!(r.context, "");
     }
 
     #[test]
     fn cancellation_stops_before_any_solve() {
-        let world = ToyWorld::new(&["apple"], Some(&["apple"]));
-        let p = planner(vec![vec!["apple"]], &["apple"]);
+        let world = ToyWorld::new(&["apple"]);
+        let p = planner(&[(Some("have(apple)"), &["apple"])], &["apple"]);
         let token = CancelToken::new();
         token.cancel();
         let request = PlanRequest::new("x").budget(PlanBudget::unlimited().with_cancel(token));
@@ -997,8 +964,8 @@ mod tests {
 
     #[test]
     fn a_spent_time_budget_is_out_of_time() {
-        let world = ToyWorld::new(&["apple"], Some(&["apple"]));
-        let p = planner(vec![vec!["apple"]], &["apple"]);
+        let world = ToyWorld::new(&["apple"]);
+        let p = planner(&[(Some("have(apple)"), &["apple"])], &["apple"]);
         let request =
             PlanRequest::new("x").budget(PlanBudget::unlimited().with_total(Duration::ZERO));
         let r = p.plan(&world, &request).unwrap();
@@ -1007,8 +974,8 @@ mod tests {
 
     #[test]
     fn empty_proposals_fall_back_from_the_start() {
-        let world = ToyWorld::new(&["apple"], Some(&["apple"]));
-        let p = planner(vec![vec![]], &["apple"]);
+        let world = ToyWorld::new(&["apple"]);
+        let p = planner(&[(Some("have(apple)"), &[])], &["apple"]);
         let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
         assert_eq!(r.attempts[0].failure, Some(AttemptFailure::Empty));
         assert_eq!(
@@ -1023,13 +990,14 @@ mod tests {
 
     #[test]
     fn boxed_parts_plan_the_same() {
-        let world = ToyWorld::new(&["apple"], Some(&["apple"]));
+        let world = ToyWorld::new(&["apple"]);
         let p: Planner<dyn SubgoalProposer, dyn SymbolicSolver> = Planner::from_boxes(
-            Box::new(FixedProposer(vec![vec!["apple"]])),
+            Box::new(proposer(&[(Some("have(apple)"), &["apple"])])),
             Box::new(ToySolver::new(&["apple"])),
         );
         let r = p.plan(&world, &PlanRequest::new("x")).unwrap();
         assert!(r.achieved_without_fallback());
         assert!(r.to_json()["plan"].is_array());
+        assert_eq!(r.to_json()["read_goal"], "have(apple)");
     }
 }

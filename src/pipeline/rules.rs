@@ -1,12 +1,14 @@
-//! A keyword-based [`SubgoalProposer`]: reads the goal sentence with a few rules, no
-//! language model. Useful without libtorch, as a baseline, and as the model for writing
-//! other proposers.
+//! A keyword-based [`SubgoalProposer`]: reads the request with a few rules, no language
+//! model. Useful without libtorch, as a baseline, and as the model for writing other
+//! proposers.
 //!
 //! It finds the types the sentence names (matching one to three words against the
 //! scene's types, with a few everyday synonyms and plurals), takes the first as the
-//! object and the last as the destination, and writes ALFRED's usual step pattern for
-//! the verbs it finds: clean (sink), heat (microwave), cool (fridge), slice (knife),
-//! look at under a lamp, two objects, an object inside a container.
+//! object and the last as the destination, and reads from the verbs and counts what is
+//! asked ([`Reading`]): clean (sink), heat (microwave), cool (fridge), slice (knife),
+//! look at under a lamp, two objects ("two", "both", "a pair", "a couple"), an object
+//! inside a container. The reading is the proposal's goal (a household goal) and
+//! ALFRED's usual step pattern for it its subgoals.
 //!
 //! ```
 //! use roblm::pipeline::rules::RuleProposer;
@@ -19,14 +21,21 @@
 //! };
 //! let best = &RuleProposer::new().propose(&request).unwrap()[0];
 //! assert_eq!(
-//!     best.text,
+//!     best.goal.as_ref().unwrap().to_string(),
+//!     "inReceptacle(apple,diningtable) isClean(apple) !opened(*receptacle)"
+//! );
+//! assert_eq!(
+//!     roblm::subgoal::format_plan(&best.subgoals),
 //!     "0.GotoLocation(apple) 1.PickupObject(apple) 2.GotoLocation(sinkbasin) 3.CleanObject(apple) \
 //!      4.GotoLocation(diningtable) 5.PutObject(apple,diningtable)"
 //! );
 //! ```
 
+use crate::goal::Goal;
+use crate::household::{HouseholdGoal, ObjectState};
+use crate::scene::knowledge::{Knowledge, Property};
 use crate::subgoal::{
-    format_plan, Proposal, ProposalRequest, ProposerError, Subgoal, SubgoalAction, SubgoalProposer,
+    Proposal, ProposalRequest, ProposerError, Subgoal, SubgoalAction, SubgoalProposer,
 };
 
 /// Everyday words for ALFRED types.
@@ -169,14 +178,13 @@ const HEAT: &[&str] = &[
     "cook",
     "cooked",
     "microwaved",
-    "microwave",
 ];
 const COOL: &[&str] = &["cool", "cooled", "cold", "chill", "chilled", "chilling"];
 const SLICE: &[&str] = &["slice", "sliced", "cut", "chop", "chopped", "slices"];
 const LOOK: &[&str] = &[
     "look", "examine", "inspect", "view", "read", "check", "study",
 ];
-const TWO: &[&str] = &["two", "both", "pair"];
+const TWO: &[&str] = &["two", "both", "pair", "couple", "second"];
 
 /// The keyword-based proposer. See the [module docs](self).
 #[derive(Debug, Clone, Default)]
@@ -188,30 +196,169 @@ impl RuleProposer {
         RuleProposer
     }
 
-    /// The subgoals the rules write for `goal` among `types` (lower-case; empty = all ALFRED types).
-    pub fn subgoals(&self, goal: &str, types: &[String]) -> Vec<Subgoal> {
+    /// What the rules read in `sentence` among `types` (lower-case; empty = all ALFRED
+    /// types); `None` when it names no object.
+    pub fn read(&self, sentence: &str, types: &[String]) -> Option<Reading> {
         // Every ALFRED type is recognised, so that a type the scene lacks reaches the
         // world, which says so ("no sofa in this scene"); a synonym prefers the scene's.
         let in_scene = |t: &str| types.is_empty() || types.iter().any(|s| s == t);
         let known = |t: &str| ALFRED_TYPES.contains(&t) || types.iter().any(|s| s == t);
-        let words: Vec<String> = goal
+        let words: Vec<String> = sentence
             .split(|c: char| !c.is_alphanumeric())
             .filter(|w| !w.is_empty())
             .map(str::to_lowercase)
             .collect();
-        let has = |set: &[&str]| words.iter().any(|w| set.contains(&w.as_str()));
-        let mentioned = mentioned_types(&words, &known, &in_scene);
+        let named = mentioned_types(&words, &known, &in_scene);
+        let mentioned: Vec<String> = named.iter().map(|(t, _)| t.clone()).collect();
+        let source = |t: &str| named.iter().any(|(n, s)| n == t && *s);
+        let put = words.iter().any(|w| w == "put" || w == "place");
+        // "Microwave the potato" heats it; "put the egg in the microwave" does not.
+        let microwave_verb = words.iter().any(|w| w == "microwave")
+            && !(put && mentioned.last().is_some_and(|t| t == "microwave"));
+        let has = |set: &[&str]| {
+            words.iter().any(|w| set.contains(&w.as_str())) || (microwave_verb && set == HEAT)
+        };
         let appliance = |t: &str| matches!(t, "sinkbasin" | "sink" | "microwave" | "fridge");
         let lamp = |t: &str| matches!(t, "desklamp" | "floorlamp");
-        let knife = |t: &str| matches!(t, "knife" | "butterknife");
+        // A knife is the tool of a slicing request, else an object like another.
+        let slicing = has(SLICE);
+        let knife = |t: &str| slicing && matches!(t, "knife" | "butterknife");
+        let knowledge = Knowledge::builtin();
+        let pickupable = |t: &str| knowledge.has(t, Property::Pickupable) != Some(false);
+        let container =
+            |t: &str| pickupable(t) && knowledge.has(t, Property::Receptacle) != Some(false);
         let movables: Vec<&str> = mentioned
             .iter()
             .map(String::as_str)
-            .filter(|t| !appliance(t) && !lamp(t) && !knife(t))
+            .filter(|t| !appliance(t) && !lamp(t) && !knife(t) && pickupable(t))
             .collect();
-        let Some(&object) = movables.first() else {
-            return Vec::new();
+        // Nothing one can pick up: the first thing named, so that the world can say
+        // what it lacks ("no sofa in this scene").
+        let object = movables
+            .first()
+            .copied()
+            .or_else(|| {
+                mentioned
+                    .iter()
+                    .map(String::as_str)
+                    .find(|t| !appliance(t) && !lamp(t) && !knife(t))
+            })?
+            .to_string();
+        let mut reading = Reading {
+            object: object.clone(),
+            count: 1,
+            states: Vec::new(),
+            destination: None,
+            via: None,
+            lamp: None,
+            knife: None,
         };
+        if has(LOOK) {
+            reading.lamp = Some(
+                mentioned
+                    .iter()
+                    .find(|t| lamp(t))
+                    .map(String::as_str)
+                    .or_else(|| ["desklamp", "floorlamp"].into_iter().find(|t| in_scene(t)))
+                    .unwrap_or("desklamp")
+                    .to_string(),
+            );
+            return Some(reading);
+        }
+        // The destination: the last type named after the object (an appliance too).
+        reading.destination = mentioned
+            .iter()
+            .map(String::as_str)
+            .rfind(|t| *t != object && !lamp(t) && !knife(t) && !source(t))
+            .filter(|t| !(appliance(t) && (has(CLEAN) || has(HEAT) || has(COOL)) && !put))
+            .map(str::to_string);
+        if slicing {
+            reading.states.push(ObjectState::Sliced);
+            reading.knife = Some(
+                mentioned
+                    .iter()
+                    .find(|t| knife(t))
+                    .map(String::as_str)
+                    .or_else(|| ["knife", "butterknife"].into_iter().find(|t| in_scene(t)))
+                    .unwrap_or("knife")
+                    .to_string(),
+            );
+        }
+        for (set, state) in [
+            (CLEAN, ObjectState::Clean),
+            (HEAT, ObjectState::Hot),
+            (COOL, ObjectState::Cool),
+        ] {
+            if has(set) {
+                reading.states.push(state);
+            }
+        }
+        // "a pencil in a mug on the desk": a movable container between the object and
+        // the destination.
+        let via = movables
+            .iter()
+            .skip(1)
+            .find(|t| Some(**t) != reading.destination.as_deref() && container(t) && !source(t))
+            .filter(|_| reading.destination.is_some());
+        if let Some(via) = via {
+            reading.via = Some(via.to_string());
+        } else if has(TWO) {
+            reading.count = 2;
+        }
+        Some(reading)
+    }
+
+    /// The subgoals the rules write for `sentence` among `types` (see [`read`](Self::read)).
+    pub fn subgoals(&self, sentence: &str, types: &[String]) -> Vec<Subgoal> {
+        self.read(sentence, types)
+            .map(|r| r.subgoals())
+            .unwrap_or_default()
+    }
+}
+
+/// What the rules read in a request: the object, how many, the states it must be in,
+/// where it goes (through which container), or the lamp to hold it under.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Reading {
+    /// The object's type.
+    pub object: String,
+    /// How many distinct objects.
+    pub count: u32,
+    /// States the object must be in (sliced first, then clean, hot, cool).
+    pub states: Vec<ObjectState>,
+    /// Where it goes.
+    pub destination: Option<String>,
+    /// The container it goes in on the way.
+    pub via: Option<String>,
+    /// The lamp to hold it under (a "look at" request).
+    pub lamp: Option<String>,
+    /// The knife that slices it.
+    pub knife: Option<String>,
+}
+
+impl Reading {
+    /// The household goal of the reading: hold the object under the lamp, put it (them)
+    /// at the destination, else hold it, in its states.
+    pub fn goal(&self) -> Goal {
+        let mut g = match (&self.lamp, &self.destination) {
+            (Some(lamp), _) => HouseholdGoal::look(&self.object, lamp),
+            (None, Some(d)) => {
+                let mut g = HouseholdGoal::place(&self.object, d).with_count(self.count);
+                if let Some(via) = &self.via {
+                    g = g.via(via);
+                }
+                g
+            }
+            (None, None) => HouseholdGoal::hold(&self.object),
+        };
+        for s in &self.states {
+            g = g.with_state(*s);
+        }
+        g.to_goal()
+    }
+
+    /// ALFRED's usual step pattern for the reading.
+    pub fn subgoals(&self) -> Vec<Subgoal> {
         let mut out = Vec::new();
         let go = |out: &mut Vec<Subgoal>, t: &str| {
             out.push(Subgoal::new(SubgoalAction::GotoLocation, &[t]))
@@ -219,66 +366,42 @@ impl RuleProposer {
         let act = |out: &mut Vec<Subgoal>, a: SubgoalAction, args: &[&str]| {
             out.push(Subgoal::new(a, args))
         };
-
-        if has(LOOK) {
-            let lamp_type = mentioned
-                .iter()
-                .find(|t| lamp(t))
-                .map(String::as_str)
-                .or_else(|| ["desklamp", "floorlamp"].into_iter().find(|t| in_scene(t)))
-                .unwrap_or("desklamp");
+        let object = self.object.as_str();
+        if let Some(lamp) = &self.lamp {
             go(&mut out, object);
             act(&mut out, SubgoalAction::PickupObject, &[object]);
-            go(&mut out, lamp_type);
-            act(&mut out, SubgoalAction::ToggleObject, &[lamp_type]);
+            go(&mut out, lamp);
+            act(&mut out, SubgoalAction::ToggleObject, &[lamp]);
             return out;
         }
-
-        // The destination: the last type named after the object (an appliance too).
-        let destination = mentioned
-            .iter()
-            .map(String::as_str)
-            .rfind(|t| *t != object && !lamp(t) && !knife(t))
-            .filter(|t| {
-                !(appliance(t)
-                    && (has(CLEAN) || has(HEAT) || has(COOL))
-                    && !words.iter().any(|w| w == "put" || w == "place"))
-            });
-        if has(SLICE) {
-            let k = mentioned
-                .iter()
-                .find(|t| knife(t))
-                .map(String::as_str)
-                .or_else(|| ["knife", "butterknife"].into_iter().find(|t| in_scene(t)))
-                .unwrap_or("knife");
+        if let Some(k) = &self.knife {
             go(&mut out, k);
             act(&mut out, SubgoalAction::PickupObject, &[k]);
             go(&mut out, object);
             act(&mut out, SubgoalAction::SliceObject, &[object]);
-            let drop = destination.unwrap_or("countertop");
+            let drop = self.destination.as_deref().unwrap_or("countertop");
             go(&mut out, drop);
             act(&mut out, SubgoalAction::PutObject, &[k, drop]);
         }
-        go(&mut out, object);
-        act(&mut out, SubgoalAction::PickupObject, &[object]);
-        if has(CLEAN) {
-            go(&mut out, "sinkbasin");
-            act(&mut out, SubgoalAction::CleanObject, &[object]);
-        }
-        if has(HEAT) {
-            go(&mut out, "microwave");
-            act(&mut out, SubgoalAction::HeatObject, &[object]);
-        }
-        if has(COOL) {
-            go(&mut out, "fridge");
-            act(&mut out, SubgoalAction::CoolObject, &[object]);
-        }
-        let Some(destination) = destination else {
+        let once = |out: &mut Vec<Subgoal>| {
+            go(out, object);
+            act(out, SubgoalAction::PickupObject, &[object]);
+            for (state, appliance, action) in [
+                (ObjectState::Clean, "sinkbasin", SubgoalAction::CleanObject),
+                (ObjectState::Hot, "microwave", SubgoalAction::HeatObject),
+                (ObjectState::Cool, "fridge", SubgoalAction::CoolObject),
+            ] {
+                if self.states.contains(&state) {
+                    go(out, appliance);
+                    act(out, action, &[object]);
+                }
+            }
+        };
+        once(&mut out);
+        let Some(destination) = self.destination.as_deref() else {
             return out;
         };
-        // "a pencil in a mug on the desk": the middle type is a container.
-        if movables.len() >= 3 && movables.last() == Some(&destination) {
-            let container = movables[1];
+        if let Some(container) = &self.via {
             go(&mut out, container);
             act(&mut out, SubgoalAction::PutObject, &[object, container]);
             act(&mut out, SubgoalAction::PickupObject, &[container]);
@@ -292,9 +415,8 @@ impl RuleProposer {
         }
         go(&mut out, destination);
         act(&mut out, SubgoalAction::PutObject, &[object, destination]);
-        if has(TWO) {
-            go(&mut out, object);
-            act(&mut out, SubgoalAction::PickupObject, &[object]);
+        for _ in 1..self.count {
+            once(&mut out);
             go(&mut out, destination);
             act(&mut out, SubgoalAction::PutObject, &[object, destination]);
         }
@@ -302,13 +424,14 @@ impl RuleProposer {
     }
 }
 
-/// The types a sentence names, in order of mention, without repeats.
+/// The types a sentence names, in order of mention, without repeats, each with whether
+/// it is named as where something comes from ("from the dresser").
 fn mentioned_types(
     words: &[String],
     known: &dyn Fn(&str) -> bool,
     in_scene: &dyn Fn(&str) -> bool,
-) -> Vec<String> {
-    let mut found: Vec<String> = Vec::new();
+) -> Vec<(String, bool)> {
+    let mut found: Vec<(String, bool)> = Vec::new();
     let mut i = 0;
     while i < words.len() {
         let mut matched = None;
@@ -340,8 +463,12 @@ fn mentioned_types(
         }
         match matched {
             Some((t, n)) => {
-                if !found.contains(&t) {
-                    found.push(t);
+                let source = words[i.saturating_sub(3)..i].iter().any(|w| w == "from")
+                    && !words[i.saturating_sub(3)..i]
+                        .iter()
+                        .any(|w| matches!(w.as_str(), "to" | "in" | "into" | "on" | "onto"));
+                if !found.iter().any(|(f, _)| *f == t) {
+                    found.push((t, source));
                 }
                 i += n;
             }
@@ -357,21 +484,23 @@ impl SubgoalProposer for RuleProposer {
     }
 
     fn propose(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError> {
-        let subgoals = self.subgoals(&request.goal, &request.scene_types);
-        if subgoals.is_empty() || request.max_candidates == 0 {
+        let Some(reading) = self.read(&request.goal, &request.scene_types) else {
+            return Ok(Vec::new());
+        };
+        if request.max_candidates == 0 {
             return Ok(Vec::new());
         }
-        Ok(vec![Proposal {
-            text: format_plan(&subgoals),
-            subgoals,
-            score: 0.0,
-        }])
+        Ok(vec![
+            Proposal::new(reading.subgoals(), 0.0).with_goal(reading.goal())
+        ])
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    use crate::subgoal::format_plan;
 
     fn text(goal: &str, types: &[&str]) -> String {
         let types: Vec<String> = types.iter().map(|s| s.to_string()).collect();
@@ -431,6 +560,63 @@ mod tests {
             &["bread", "knife", "diningtable"],
         );
         assert!(t.starts_with("0.GotoLocation(knife) 1.PickupObject(knife) 2.GotoLocation(bread) 3.SliceObject(bread)"));
+    }
+
+    fn goal(sentence: &str, types: &[&str]) -> String {
+        let types: Vec<String> = types.iter().map(|s| s.to_string()).collect();
+        RuleProposer::new()
+            .read(sentence, &types)
+            .map(|r| r.goal().to_string())
+            .unwrap_or_default()
+    }
+
+    #[test]
+    fn counts_states_and_lamps_are_read_into_the_goal() {
+        assert_eq!(
+            goal("Place a couple of pillows on the sofa", &["pillow", "sofa"]),
+            "inReceptacle(pillow,sofa) inReceptacle(pillow#2,sofa) !opened(*receptacle)"
+        );
+        assert_eq!(
+            goal("put both cds in the safe", &["cd", "safe"]),
+            "inReceptacle(cd,safe) inReceptacle(cd#2,safe) !opened(*receptacle)"
+        );
+        assert_eq!(
+            goal(
+                "Put a chilled slice of apple on the table",
+                &["apple", "knife", "diningtable", "fridge"]
+            ),
+            "inReceptacle(apple,diningtable) isSliced(apple) isCool(apple) !opened(*receptacle)"
+        );
+        assert_eq!(
+            goal("Examine a watch by the light of a lamp", &["watch", "floorlamp"]),
+            "holds(agent,watch) isToggled(floorlamp) objectAtLocation(floorlamp,location) atLocation(agent,location)"
+        );
+        assert_eq!(
+            goal(
+                "put a pencil in a mug on the desk",
+                &["pencil", "mug", "desk"]
+            ),
+            "inReceptacleObject(pencil,mug) inReceptacle(mug,desk) !opened(*receptacle)"
+        );
+        assert_eq!(goal("pick up the apple", &["apple"]), "holds(agent,apple)");
+    }
+
+    #[test]
+    fn sources_are_no_destinations_and_knives_are_objects_unless_slicing() {
+        assert_eq!(
+            goal(
+                "move the phone from the dresser to the bed",
+                &["cellphone", "dresser", "bed"]
+            ),
+            "inReceptacle(cellphone,bed) !opened(*receptacle)"
+        );
+        assert_eq!(
+            goal(
+                "Put a clean butter knife in a drawer.",
+                &["butterknife", "drawer", "sinkbasin"]
+            ),
+            "inReceptacle(butterknife,drawer) isClean(butterknife) !opened(*receptacle)"
+        );
     }
 
     #[test]

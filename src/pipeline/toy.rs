@@ -1,19 +1,19 @@
 //! A tiny world and solver for the planner's own tests: items to collect.
 //!
-//! The state is the set of items held; `PickupObject(x)` means "hold x"; the task goal
-//! is to hold every item of a list. The solver plans `(get x)` for each missing item it
-//! can reach, so tests can make subgoals unsolvable by leaving items out of reach.
+//! The state is the set of items held; `PickupObject(x)` means "hold x"; a goal such as
+//! `have(apple) have(knife)` is to hold those items (each type is one item). The solver
+//! plans `(get x)` for each missing item it can reach, so tests can make subgoals
+//! unsolvable by leaving items out of reach.
 
 use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use crate::goal::{Goal, Term as GoalTerm};
 use crate::pddl::ast::{Atom, Condition, InitElement, Name, PlanStep, Span, Term};
 use crate::pddl::{Domain, Problem};
 use crate::search::{Budget, CancelToken, Outcome, SolveReport, SolvedPlan, Stats};
 use crate::solver::{Error as SolverError, SymbolicSolver};
-use crate::subgoal::{
-    Proposal, ProposalRequest, ProposerError, Subgoal, SubgoalAction, SubgoalProposer,
-};
+use crate::subgoal::{FixedProposer, Subgoal, SubgoalAction};
 
 use super::world::{ContextMode, GroundingContext, Refusal, World};
 
@@ -47,24 +47,44 @@ fn init_items(p: &Problem) -> BTreeSet<String> {
         .collect()
 }
 
-/// Items in a world; the task is to hold `task` (when given).
+/// Holding every item of `items`, as a PDDL goal.
+pub(crate) fn holding(items: &[&str]) -> Condition {
+    Condition::And(items.iter().map(|i| Condition::Atom(have(i))).collect())
+}
+
+/// Candidates in rank order: each a goal text (or none) and the items to pick up.
+pub(crate) fn proposer(candidates: &[(Option<&str>, &[&str])]) -> FixedProposer {
+    FixedProposer::with_goals(
+        candidates
+            .iter()
+            .map(|(goal, items)| {
+                let goal = goal.map(|g| g.parse::<Goal>().unwrap_or_else(|e| panic!("{g}: {e}")));
+                let subgoals = items
+                    .iter()
+                    .map(|i| Subgoal::new(SubgoalAction::PickupObject, &[i]))
+                    .collect();
+                (goal, subgoals)
+            })
+            .collect(),
+    )
+}
+
+/// Items in a world.
 pub(crate) struct ToyWorld {
     pub domain: Domain,
     pub items: Vec<String>,
-    pub task: Option<Vec<String>>,
     /// Detours counted for a subgoal on each item (see [`World::detour`]).
     pub detours: Vec<(String, usize)>,
 }
 
 impl ToyWorld {
-    pub fn new(items: &[&str], task: Option<&[&str]>) -> Self {
+    pub fn new(items: &[&str]) -> Self {
         ToyWorld {
             domain: Domain {
                 name: Name::new("toy"),
                 ..Default::default()
             },
             items: items.iter().map(|s| s.to_string()).collect(),
-            task: task.map(|t| t.iter().map(|s| s.to_string()).collect()),
             detours: Vec::new(),
         }
     }
@@ -125,6 +145,7 @@ impl World for ToyWorld {
             text: format!("near {target}"),
             target: Some(target),
             scene_types: self.items.clone(),
+            goal_vocabulary: None,
         })
     }
 
@@ -142,12 +163,29 @@ impl World for ToyWorld {
         Ok((item, problem))
     }
 
-    fn has_task_goal(&self) -> bool {
-        self.task.is_some()
+    fn compile_goal(&self, goal: &Goal) -> Result<Condition, Refusal> {
+        let mut items = Vec::new();
+        for l in &goal.literals {
+            let item = match l.args.as_slice() {
+                [GoalTerm::Some { type_name, .. }] | [GoalTerm::Named(type_name)] => type_name,
+                _ => return Err(Refusal::new(format!("`{l}` is not a toy goal"))),
+            };
+            if l.negated || !l.predicate.eq_ignore_ascii_case("have") {
+                return Err(Refusal::new(format!("`{l}` is not a toy goal")));
+            }
+            if !self.items.contains(item) {
+                return Err(Refusal::new(format!("no {item} in this scene")));
+            }
+            items.push(item.clone());
+        }
+        Ok(Condition::And(
+            items.iter().map(|i| Condition::Atom(have(i))).collect(),
+        ))
     }
 
-    fn task_problem(&self, state: &Self::State) -> Problem {
-        self.problem(state, self.task.as_deref().unwrap_or_default())
+    fn goal_problem(&self, state: &Self::State, goal: &Condition) -> Problem {
+        let items = goal_items(goal);
+        self.problem(state, &items)
     }
 
     fn advance(
@@ -256,31 +294,5 @@ impl SymbolicSolver for ToySolver {
             outcome,
             stats: Stats::default(),
         })
-    }
-}
-
-/// Returns fixed candidates, parsed from `PickupObject(x) ...` lists.
-pub(crate) struct FixedProposer(pub Vec<Vec<&'static str>>);
-
-impl SubgoalProposer for FixedProposer {
-    fn name(&self) -> &str {
-        "fixed"
-    }
-
-    fn propose(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError> {
-        Ok(self
-            .0
-            .iter()
-            .take(request.max_candidates)
-            .enumerate()
-            .map(|(k, items)| Proposal {
-                subgoals: items
-                    .iter()
-                    .map(|i| Subgoal::new(SubgoalAction::PickupObject, &[i]))
-                    .collect(),
-                score: -(k as f64),
-                text: items.join(" "),
-            })
-            .collect())
     }
 }

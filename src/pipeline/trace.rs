@@ -1,8 +1,10 @@
-//! What the planner returns: the chained plan, every attempt with its sub-plans and
-//! solve statistics, which path was taken, and timings.
+//! What the planner returns: the chained plan, the goal it reaches and where that goal
+//! came from, every attempt with its sub-plans and solve statistics, which path was
+//! taken, and timings.
 
 use serde_json::{json, Value};
 
+use crate::goal::Goal;
 use crate::pddl::ast::PlanStep;
 use crate::search::Stats;
 use crate::subgoal::{Proposal, Subgoal};
@@ -11,7 +13,8 @@ use crate::subgoal::{Proposal, Subgoal};
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum PlanStatus {
-    /// The validated plan achieves the request (the task goal when known, else every subgoal).
+    /// The validated plan achieves the request: it reaches the goal read from it (or
+    /// given with it; for proposers that read no goal, every subgoal).
     Achieved,
     /// No candidate and no fallback reached the goal; the reason says why.
     NotAchieved(String),
@@ -43,8 +46,8 @@ impl PlanStatus {
 pub enum PlanPath {
     /// Every subgoal of proposal `k` (0 = the proposer's best) was reached.
     Proposal(usize),
-    /// The task goal was solved directly after the first `kept` subgoals of proposal
-    /// `from` (`kept` 0 and `from` `None`: from the initial state).
+    /// The goal was solved directly after the first `kept` subgoals of proposal `from`
+    /// (`kept` 0 and `from` `None`: from the initial state).
     Fallback {
         /// The proposal whose reached prefix was kept.
         from: Option<usize>,
@@ -75,10 +78,36 @@ impl PlanPath {
     }
 }
 
-/// One solve: a subgoal (or the task goal, for a fallback) and what the solver did.
+/// Which goal the returned plan was checked against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GoalSource {
+    /// The goal the proposer read from the request ([`PlanReport::read_goal`]).
+    Read,
+    /// The goal given with the request ([`PlanRequest::required_goal`](super::PlanRequest)).
+    Given,
+    /// None: the proposer reads no goal, so the plan reaches its subgoals unchecked.
+    Unchecked,
+    /// No plan was returned.
+    #[default]
+    None,
+}
+
+impl GoalSource {
+    /// `read`, `given`, `unchecked` or `none`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            GoalSource::Read => "read",
+            GoalSource::Given => "given",
+            GoalSource::Unchecked => "unchecked",
+            GoalSource::None => "none",
+        }
+    }
+}
+
+/// One solve: a subgoal (or the goal itself, for a fallback) and what the solver did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SubPlan {
-    /// The subgoal; `None` for the task goal of a fallback.
+    /// The subgoal; `None` for the goal of a fallback.
     pub subgoal: Option<Subgoal>,
     /// The solver's outcome name (`solved`, `unsolvable`, `time-limit`...).
     pub outcome: &'static str,
@@ -96,6 +125,8 @@ pub struct SubPlan {
 pub enum AttemptFailure {
     /// The proposal had no subgoals (e.g. unparseable text).
     Empty,
+    /// The world cannot state the goal the proposal read ("no sofa in this scene").
+    GoalRefused(String),
     /// The world refused subgoal `at` (its index): unknown type, nothing to act on...
     Refused {
         /// Index of the subgoal.
@@ -117,13 +148,27 @@ pub enum AttemptFailure {
         /// The validator's reason.
         reason: String,
     },
-    /// Every subgoal was reached but the chained plan misses the task goal.
-    TaskGoalMissed(String),
+    /// Every subgoal was reached but the chained plan misses the goal.
+    GoalMissed(String),
     /// The time budget ran out or the caller cancelled during this attempt.
     Stopped,
 }
 
 impl AttemptFailure {
+    /// A short name of the kind of failure (`goal refused`, `subgoal refused`, `not
+    /// solved`, `invalid sub-plan`, `goal missed`, `empty`, `stopped`), for tallies.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            AttemptFailure::Empty => "empty",
+            AttemptFailure::GoalRefused(_) => "goal refused",
+            AttemptFailure::Refused { .. } => "subgoal refused",
+            AttemptFailure::NotSolved { .. } => "not solved",
+            AttemptFailure::InvalidSubPlan { .. } => "invalid sub-plan",
+            AttemptFailure::GoalMissed(_) => "goal missed",
+            AttemptFailure::Stopped => "stopped",
+        }
+    }
+
     /// A sentence for people.
     pub fn describe(&self, subgoals: &[Subgoal]) -> String {
         let name = |at: &usize| {
@@ -134,12 +179,13 @@ impl AttemptFailure {
         };
         match self {
             AttemptFailure::Empty => "the proposal has no subgoals".to_string(),
+            AttemptFailure::GoalRefused(r) => format!("goal refused: {r}"),
             AttemptFailure::Refused { at, reason } => format!("{}: {reason}", name(at)),
             AttemptFailure::NotSolved { at, outcome } => format!("{}: {outcome}", name(at)),
             AttemptFailure::InvalidSubPlan { at, reason } => {
                 format!("{}: invalid sub-plan: {reason}", name(at))
             }
-            AttemptFailure::TaskGoalMissed(r) => format!("task goal not reached: {r}"),
+            AttemptFailure::GoalMissed(r) => format!("goal not reached: {r}"),
             AttemptFailure::Stopped => "stopped".to_string(),
         }
     }
@@ -163,6 +209,13 @@ pub struct Attempt {
     pub detour: Option<usize>,
 }
 
+impl Attempt {
+    /// Whether the candidate's chained plan reached its goal.
+    pub fn served(&self) -> bool {
+        self.failure.is_none() && self.detour.is_some()
+    }
+}
+
 /// Seconds spent in each stage of one request.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Timings {
@@ -170,7 +223,7 @@ pub struct Timings {
     pub context_s: f64,
     /// Asking the proposer.
     pub propose_s: f64,
-    /// Compiling subgoals into problems and advancing states.
+    /// Compiling goals and subgoals into problems and advancing states.
     pub compile_s: f64,
     /// In the solver (sub-plans and fallback).
     pub solve_s: f64,
@@ -182,15 +235,25 @@ pub struct Timings {
 
 /// Everything about one planning request.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct PlanReport {
-    /// The goal sentence.
-    pub goal: String,
+    /// The request sentence.
+    pub sentence: String,
+    /// The goal read from the request: the one the returned plan reaches (a serving
+    /// candidate's, or the fallback's); when nothing was returned, or the goal was
+    /// given, the best-ranked goal read that the world could state (else the
+    /// best-ranked one read).
+    pub read_goal: Option<Goal>,
+    /// Which goal the returned plan was checked against.
+    pub goal_source: GoalSource,
     /// How it ended.
     pub status: PlanStatus,
     /// Which path produced [`steps`](Self::steps).
     pub path: PlanPath,
     /// The context text the proposer read.
     pub context: String,
+    /// Why the world wrote no context, when it refused one ("no sofa in this scene").
+    pub context_refusal: Option<String>,
     /// The target type of the context, when one was determined.
     pub target: Option<String>,
     /// The proposer's candidates, best first.
@@ -213,6 +276,28 @@ pub struct PlanReport {
 }
 
 impl PlanReport {
+    /// An empty report for `sentence`, nothing achieved yet.
+    pub fn new(sentence: &str) -> Self {
+        PlanReport {
+            sentence: sentence.to_string(),
+            read_goal: None,
+            goal_source: GoalSource::None,
+            status: PlanStatus::NotAchieved(String::new()),
+            path: PlanPath::None,
+            context: String::new(),
+            context_refusal: None,
+            target: None,
+            proposals: Vec::new(),
+            attempts: Vec::new(),
+            subgoals: Vec::new(),
+            sub_plans: Vec::new(),
+            steps: Vec::new(),
+            cost: 0,
+            detour: 0,
+            timings: Timings::default(),
+        }
+    }
+
     /// True when the request was achieved.
     pub fn achieved(&self) -> bool {
         self.status.is_achieved()
@@ -236,13 +321,17 @@ impl PlanReport {
     /// The report as JSON (for logs and `--json` outputs).
     pub fn to_json(&self) -> Value {
         json!({
-            "goal": self.goal,
+            "sentence": self.sentence,
+            "read_goal": self.read_goal.as_ref().map(|g| g.to_string()),
+            "goal_source": self.goal_source.name(),
             "status": self.status.name(),
             "reason": self.failure_reason(),
             "path": self.path.describe(),
             "context": self.context,
+            "context_refusal": self.context_refusal,
             "target": self.target,
             "proposals": self.proposals.iter().map(|p| json!({
+                "goal": p.goal.as_ref().map(|g| g.to_string()),
                 "text": p.text,
                 "score": p.score,
                 "subgoals": p.subgoals.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
@@ -251,6 +340,7 @@ impl PlanReport {
                 "index": a.index,
                 "reached": a.reached,
                 "failure": a.failure.as_ref().map(|f| f.describe(&a.proposal.subgoals)),
+                "served": a.served(),
                 "detour": a.detour,
             })).collect::<Vec<_>>(),
             "subgoals": self.subgoals.iter().map(|s| s.to_string()).collect::<Vec<_>>(),

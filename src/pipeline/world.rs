@@ -1,14 +1,16 @@
 //! The [`World`] trait: what the planner plans in.
 //!
-//! A world owns a PDDL domain and one task's initial state; it compiles subgoals into
-//! problems from a chain state, advances the chain by a plan, and validates plans. The
-//! planner knows nothing else about it, so the same chaining and fallback logic serves
-//! the ALFRED household world and any other domain.
+//! A world owns a PDDL domain and one task's initial state; it writes the proposer's
+//! context, compiles the goals read from requests and the subgoals that serve them into
+//! PDDL goals and problems from a chain state, advances the chain by a plan, and
+//! validates plans. The planner knows nothing else about it, so the same chaining,
+//! goal checking and fallback serve the ALFRED household world and any other domain.
 
 use std::fmt;
 use std::str::FromStr;
 
-use crate::pddl::ast::PlanStep;
+use crate::goal::{Goal, GoalVocabulary};
+use crate::pddl::ast::{Condition, PlanStep};
 use crate::pddl::{Domain, Problem};
 use crate::subgoal::Subgoal;
 use crate::task::Task;
@@ -76,6 +78,9 @@ pub struct GroundingContext {
     pub target: Option<String>,
     /// Lower-case object types present in the scene, for proposers that constrain output.
     pub scene_types: Vec<String>,
+    /// What goals in this world may say, for proposers that read goals and constrain
+    /// them to goals the world can state.
+    pub goal_vocabulary: Option<GoalVocabulary>,
 }
 
 /// Why a world refused a subgoal, a context or a plan. An answer, not an error: the
@@ -101,8 +106,8 @@ impl fmt::Display for Refusal {
     }
 }
 
-/// What the planner plans in: a domain, one task's initial state, subgoal compilation,
-/// chaining and plan validation.
+/// What the planner plans in: a domain, one task's initial state, goal and subgoal
+/// compilation, chaining and plan validation.
 ///
 /// `State` is the state of a chain: the PDDL state plus whatever the world tracks along
 /// it (in ALFRED, which instance each type name is bound to).
@@ -134,17 +139,19 @@ pub trait World {
         next: Option<&Subgoal>,
     ) -> Result<(Self::Goal, Problem), Refusal>;
 
-    /// True when the world knows the task goal (the ALFRED task, or a problem's goal).
-    fn has_task_goal(&self) -> bool;
+    /// Compiles a goal read from a request into a PDDL goal over the world's instances
+    /// (see [`goal::compile`](crate::goal::compile)); a refusal says why the world cannot
+    /// state it ("no sofa in this scene").
+    fn compile_goal(&self, goal: &Goal) -> Result<Condition, Refusal>;
 
-    /// The problem from `state` to the task goal (`(and)` when the goal is unknown).
-    fn task_problem(&self, state: &Self::State) -> Problem;
+    /// The problem of reaching `goal` (a condition over the world's instances) from
+    /// `state`.
+    fn goal_problem(&self, state: &Self::State, goal: &Condition) -> Problem;
 
-    /// The ground task of the problem `compile` (or, with `goal` `None`, `task_problem`)
-    /// gives from `state`, when the world can build it without grounding again (a goal
-    /// view over one grounding). Solvers of ground tasks then search it; `None` (the
-    /// default) lets every solver read the problem.
-    fn ground_view(&self, state: &Self::State, goal: Option<&Self::Goal>) -> Option<Task> {
+    /// The ground task of reaching `goal` from `state`, when the world can build it
+    /// without grounding again (a goal view over one grounding). Solvers of ground tasks
+    /// then search it; `None` (the default) lets every solver read the problem.
+    fn ground_view(&self, state: &Self::State, goal: &Condition) -> Option<Task> {
         let _ = (state, goal);
         None
     }

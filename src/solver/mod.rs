@@ -46,6 +46,13 @@ pub trait SymbolicSolver: Send + Sync {
         budget: &Budget,
     ) -> Result<SolveReport, Error>;
 
+    /// Whether [`solve_task`](Self::solve_task) takes ground tasks. Callers that can
+    /// hand over a ground task (a goal view over one grounding) ask this first; solvers
+    /// that read PDDL text (an external planner) answer `false`, the default.
+    fn accepts_ground_tasks(&self) -> bool {
+        false
+    }
+
     /// Solves an already ground task (or a goal view of one: see
     /// [`Task::with_goal`] and [`Task::with_initial_atoms`]) without grounding again.
     ///

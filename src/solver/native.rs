@@ -85,6 +85,10 @@ impl SymbolicSolver for NativeSolver {
         Ok(report)
     }
 
+    fn accepts_ground_tasks(&self) -> bool {
+        true
+    }
+
     fn solve_task(&self, task: &Task, budget: &Budget) -> Result<SolveReport, Error> {
         search::solve(task, &self.config, budget)
     }

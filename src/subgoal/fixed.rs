@@ -1,23 +1,32 @@
-//! [`FixedProposer`]: a proposer that returns subgoal sequences given in advance.
+//! [`FixedProposer`]: a proposer that returns candidates given in advance.
 //!
 //! Useful to replay a known plan (an expert's, a cached model output) through the
 //! planner, to script candidates in tests, or as the last resort of a chain of proposers.
+//! A candidate may carry the goal it serves (proposal text `GOAL ; PLAN`).
 
 use super::{
-    format_plan, parse_plan, PlanParseError, Proposal, ProposalRequest, ProposerError, Subgoal,
+    parse_proposal, Proposal, ProposalParseError, ProposalRequest, ProposerError, Subgoal,
     SubgoalProposer,
 };
+use crate::goal::Goal;
 
 /// Proposes the same ranked candidates for every request: the first is the best, and
 /// at most the request's `max_candidates` are returned.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct FixedProposer {
-    candidates: Vec<Vec<Subgoal>>,
+    candidates: Vec<(Option<Goal>, Vec<Subgoal>)>,
 }
 
 impl FixedProposer {
-    /// Candidates in rank order.
+    /// Subgoal sequences in rank order, without goals.
     pub fn new(candidates: Vec<Vec<Subgoal>>) -> Self {
+        FixedProposer {
+            candidates: candidates.into_iter().map(|c| (None, c)).collect(),
+        }
+    }
+
+    /// Candidates in rank order, each with the goal it serves (if any).
+    pub fn with_goals(candidates: Vec<(Option<Goal>, Vec<Subgoal>)>) -> Self {
         FixedProposer { candidates }
     }
 
@@ -26,19 +35,20 @@ impl FixedProposer {
         FixedProposer::new(vec![subgoals])
     }
 
-    /// Candidates written as plan text (`0.GotoLocation(fridge) 1.PickupObject(apple)`),
+    /// Candidates written as proposal text (`0.GotoLocation(fridge) 1.CoolObject(apple)`,
+    /// or with its goal: `isCool(apple) ; 0.GotoLocation(fridge) 1.CoolObject(apple)`),
     /// in rank order; the first text that does not parse is the error.
-    pub fn from_texts<S: AsRef<str>>(texts: &[S]) -> Result<Self, PlanParseError> {
+    pub fn from_texts<S: AsRef<str>>(texts: &[S]) -> Result<Self, ProposalParseError> {
         let candidates = texts
             .iter()
-            .map(|t| parse_plan(t.as_ref()))
+            .map(|t| parse_proposal(t.as_ref()))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(FixedProposer::new(candidates))
+        Ok(FixedProposer { candidates })
     }
 
-    /// The candidates, in rank order.
-    pub fn candidates(&self) -> &[Vec<Subgoal>] {
-        &self.candidates
+    /// The candidates' subgoals, in rank order.
+    pub fn candidates(&self) -> Vec<&[Subgoal]> {
+        self.candidates.iter().map(|(_, s)| s.as_slice()).collect()
     }
 }
 
@@ -53,10 +63,12 @@ impl SubgoalProposer for FixedProposer {
             .iter()
             .take(request.max_candidates)
             .enumerate()
-            .map(|(rank, subgoals)| Proposal {
-                subgoals: subgoals.clone(),
-                score: -(rank as f64),
-                text: format_plan(subgoals),
+            .map(|(rank, (goal, subgoals))| {
+                let p = Proposal::new(subgoals.clone(), -(rank as f64));
+                match goal {
+                    Some(g) => p.with_goal(g.clone()),
+                    None => p,
+                }
             })
             .collect())
     }
@@ -69,9 +81,8 @@ mod tests {
     fn request(max_candidates: usize) -> ProposalRequest {
         ProposalRequest {
             goal: "chill an apple".into(),
-            context: String::new(),
-            scene_types: Vec::new(),
             max_candidates,
+            ..Default::default()
         }
     }
 
@@ -79,14 +90,20 @@ mod tests {
     fn returns_the_candidates_in_rank_order_up_to_the_limit() {
         let p = FixedProposer::from_texts(&[
             "0.GotoLocation(fridge) 1.CoolObject(apple)",
-            "0.PickupObject(apple)",
+            "isCool(apple) ; 0.PickupObject(apple)",
             "0.GotoLocation(countertop)",
         ])
         .unwrap();
         let out = p.propose(&request(2)).unwrap();
         assert_eq!(out.len(), 2);
         assert_eq!(out[0].text, "0.GotoLocation(fridge) 1.CoolObject(apple)");
+        assert_eq!(out[0].goal, None);
         assert_eq!(out[1].subgoals, p.candidates()[1]);
+        assert_eq!(out[1].text, "isCool(apple) ; 0.PickupObject(apple)");
+        assert_eq!(
+            out[1].goal.as_ref().map(|g| g.to_string()).as_deref(),
+            Some("isCool(apple)")
+        );
         assert!(out[0].score > out[1].score);
     }
 
@@ -95,5 +112,6 @@ mod tests {
         assert!(
             FixedProposer::from_texts(&["0.GotoLocation(fridge", "0.PickupObject(apple)"]).is_err()
         );
+        assert!(FixedProposer::from_texts(&["isCool(apple ; 0.PickupObject(apple)"]).is_err());
     }
 }

@@ -7,6 +7,8 @@
 
 use std::fmt;
 
+use crate::goal::{Goal, GoalVocabulary};
+
 /// The eight ALFRED high-level actions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum SubgoalAction {
@@ -104,15 +106,39 @@ impl fmt::Display for Subgoal {
     }
 }
 
-/// A ranked candidate sequence from a proposer.
+/// A ranked candidate from a proposer: the goal it read from the request (when it reads
+/// goals) and the subgoals that serve it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Proposal {
+    /// The goal the proposer read from the request, if it reads goals. The planner
+    /// accepts the proposal only when its chained plan reaches this goal.
+    pub goal: Option<Goal>,
     /// The subgoals in order.
     pub subgoals: Vec<Subgoal>,
-    /// The proposer's score (higher is better; for a language model, the log-probability).
+    /// The proposer's score of goal and subgoals together (higher is better; for a
+    /// language model, the log-probability).
     pub score: f64,
-    /// The raw text the subgoals were parsed from, if any.
+    /// The raw text the proposal was parsed from, if any.
     pub text: String,
+}
+
+impl Proposal {
+    /// A proposal of subgoals alone, with its score; the text is the plan's.
+    pub fn new(subgoals: Vec<Subgoal>, score: f64) -> Self {
+        Proposal {
+            goal: None,
+            text: format_plan(&subgoals),
+            subgoals,
+            score,
+        }
+    }
+
+    /// With the goal it serves (the text becomes `GOAL ; PLAN`).
+    pub fn with_goal(mut self, goal: Goal) -> Self {
+        self.text = format_proposal(Some(&goal), &self.subgoals);
+        self.goal = Some(goal);
+        self
+    }
 }
 
 /// What a proposer is asked.
@@ -124,6 +150,9 @@ pub struct ProposalRequest {
     pub context: String,
     /// Lower-case types present in the scene, for proposers that constrain their output.
     pub scene_types: Vec<String>,
+    /// The literal forms the world's goals may take, for proposers that read goals and
+    /// constrain their output to goals the world can state.
+    pub goal_vocabulary: Option<GoalVocabulary>,
     /// How many candidates to return at most.
     pub max_candidates: usize,
 }
@@ -149,7 +178,12 @@ pub trait SubgoalProposer: Send {
 mod fixed;
 mod parse;
 mod prefix;
+mod proposal;
 
 pub use fixed::FixedProposer;
 pub use parse::{format_plan, parse_plan, PlanParseError};
 pub use prefix::{PlanGrammar, PrefixCursor, PrefixState};
+pub use proposal::{
+    format_proposal, parse_proposal, ProposalCursor, ProposalGrammar, ProposalParseError,
+    GOAL_SEPARATOR,
+};

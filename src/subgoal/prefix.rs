@@ -260,7 +260,7 @@ impl PlanGrammar {
         text.bytes().all(|b| self.feed_byte(cursor, b))
     }
 
-    fn feed_byte(&self, cursor: &mut PrefixCursor, b: u8) -> bool {
+    pub(crate) fn feed_byte(&self, cursor: &mut PrefixCursor, b: u8) -> bool {
         // Plans are ASCII.
         if !b.is_ascii() {
             return false;

@@ -6,8 +6,8 @@ use std::time::Duration;
 use clap::Subcommand;
 
 use roblm::alfred::check::{check_split, CheckOptions};
-use roblm::alfred::problem::task_problem;
-use roblm::alfred::Library;
+use roblm::alfred::{Episode, Library};
+use roblm::goal::Goal;
 use roblm::search::{Budget, SearchConfig};
 
 use crate::exit;
@@ -21,12 +21,17 @@ pub struct AlfredArgs {
 
 #[derive(Debug, Subcommand)]
 enum AlfredCommand {
-    /// Write a trajectory's initial state and task goal as a PDDL problem of the
-    /// household domain. The floor-plan map comes from `train` beside the trajectory's
-    /// split folder and from that split, never from the trajectory's own plan.
+    /// Write a trajectory's initial state and a goal as a PDDL problem of the household
+    /// domain: the trajectory's labelled task goal, or `--goal`. The floor-plan map comes
+    /// from `train` beside the trajectory's split folder and from that split, never from
+    /// the trajectory's own plan.
     Convert {
-        /// A `traj_data.json` inside `<split>/<task>/<trial>/`.
+        /// A `traj_data.json` inside `<split>/<task>/<trial>/` (or `<split>/<trial>/`).
         traj_data_json: PathBuf,
+        /// The goal, in the goal language (`inReceptacle(apple,fridge) !opened(*receptacle)`);
+        /// default: the trajectory's task goal (`pddl_params`), which unlabelled files lack.
+        #[arg(long, value_name = "GOAL")]
+        goal: Option<String>,
         /// The folder of `FloorPlan<N>-layout.npy`, `-openable.json`, `-objects.json`.
         #[arg(long)]
         layouts: PathBuf,
@@ -47,10 +52,11 @@ pub fn run(args: AlfredArgs) -> u8 {
     match args.command {
         AlfredCommand::Convert {
             traj_data_json,
+            goal,
             layouts,
             out,
             domain_out,
-        } => convert(traj_data_json, layouts, out, domain_out),
+        } => convert(traj_data_json, goal, layouts, out, domain_out),
         AlfredCommand::Check(a) => check(a),
     }
 }
@@ -68,19 +74,49 @@ fn write(path: &PathBuf, text: &str) -> Result<(), String> {
 
 fn convert(
     file: PathBuf,
+    goal: Option<String>,
     layouts: PathBuf,
     out: Option<PathBuf>,
     domain_out: Option<PathBuf>,
 ) -> u8 {
+    let fail = |e: String| {
+        eprintln!("error: {e}");
+        exit::BAD_INPUT
+    };
+    let goal = match goal.as_deref().map(str::parse::<Goal>).transpose() {
+        Ok(g) => g,
+        Err(e) => return fail(format!("--goal: {e}")),
+    };
     let mut lib = Library::new(&layouts);
     let world = match lib.world(&file) {
         Ok(w) => w,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return exit::BAD_INPUT;
-        }
+        Err(e) => return fail(e.to_string()),
     };
-    let problem = task_problem(&world, &world.initial_state());
+    let sizes = (
+        world.locations.len(),
+        world.receptacles.len(),
+        world.objects.len(),
+    );
+    let episode = match Episode::new(world) {
+        Ok(e) => e,
+        Err(e) => return fail(e.to_string()),
+    };
+    let problem = match goal {
+        Some(g) => match episode.compile_goal(&g) {
+            Ok(c) => episode.problem_to(&c),
+            Err(e) => return fail(format!("--goal {g}: {e}")),
+        },
+        None => match episode.dataset_problem() {
+            Some(Ok(p)) => p,
+            Some(Err(e)) => return fail(format!("{}: {e}", file.display())),
+            None => {
+                return fail(format!(
+                    "{}: an unlabelled trajectory has no task goal; give --goal",
+                    file.display()
+                ))
+            }
+        },
+    };
     let text = roblm::pddl::write_problem(&problem);
     if let Some(d) = domain_out {
         if let Err(e) = write(&d, roblm::alfred::domain_text()) {
@@ -97,9 +133,9 @@ fn convert(
             eprintln!(
                 "{}: {} locations, {} receptacles, {} objects",
                 path.display(),
-                world.locations.len(),
-                world.receptacles.len(),
-                world.objects.len()
+                sizes.0,
+                sizes.1,
+                sizes.2
             );
         }
         None => print!("{text}"),

@@ -22,9 +22,13 @@ use crate::plan::{
 /// Evaluate the planner on an ALFRED split.
 ///
 /// Every annotation of every trajectory (or of `--limit` trajectories spread over the
-/// split) is one sample: its goal sentence is planned for in the rebuilt world, which
-/// requires the trajectory's task goal. The baselines solve each trajectory's whole task
-/// goal once.
+/// split) is one sample: its goal sentence is planned for in the rebuilt world as a robot
+/// would be asked, the planner reading the goal itself; afterwards the returned plan is
+/// validated against the trajectory's task goal (`pddl_params`), which scores it.
+/// `--oracle-goal` gives the planner that goal instead (an oracle, labelled so). An
+/// unlabelled split (ALFRED's tests_seen, tests_unseen) reports how many requests got a
+/// plan serving the goal read, and why the others did not. The baselines solve each
+/// trajectory's whole task goal once.
 #[derive(Debug, clap::Args)]
 pub struct EvalArgs {
     /// Model folder (config.json, model.safetensors, tokenizer.json), or `rules`.
@@ -39,9 +43,17 @@ pub struct EvalArgs {
     /// The context the model reads: none, scene, graph or full (default: the model's own).
     #[arg(long, value_name = "MODE")]
     pub context: Option<String>,
-    /// The context's target from `pddl_params` instead of the goal sentence.
+    /// The context's target from `pddl_params` instead of the goal sentence (oracle).
     #[arg(long)]
     pub oracle_target: bool,
+    /// Give the planner each trajectory's task goal instead of the goal it reads
+    /// (oracle): candidates must reach it and the fallback solves it.
+    #[arg(long)]
+    pub oracle_goal: bool,
+    /// Only the trajectories a training run holds out for validation (a stable 5% of a
+    /// labelled split: scenes' requests the models never trained on).
+    #[arg(long)]
+    pub held_out: bool,
     /// The solver for the subgoals.
     #[arg(long, value_enum, default_value = "native")]
     pub solver: SolverChoice,
@@ -52,11 +64,11 @@ pub struct EvalArgs {
     /// At most N trajectories, spread evenly over the split (all their annotations).
     #[arg(long, value_name = "N")]
     pub limit: Option<usize>,
-    /// Candidate subgoal sequences to try per sample.
-    #[arg(long, default_value_t = 3, value_name = "N")]
+    /// Candidates (goal and subgoals) to try per sample, best first.
+    #[arg(long, default_value_t = 8, value_name = "N")]
     pub candidates: usize,
-    /// Which of the candidates that reach the goal is returned.
-    #[arg(long, value_enum, default_value = "least-detour", value_name = "HOW")]
+    /// Which of the candidates that reach their goal is returned.
+    #[arg(long, value_enum, default_value = "best", value_name = "HOW")]
     pub selection: SelectionChoice,
     /// Time limit for each sample's planning request, in seconds.
     #[arg(long, default_value_t = 60.0, value_name = "SECS")]
@@ -88,8 +100,11 @@ pub struct EvalArgs {
     #[arg(long, default_value_t = 1, value_name = "N")]
     pub threads: i32,
     /// GPT-2 decoding: beams per sample (1: greedy decoding, one candidate).
-    #[arg(long, default_value_t = 4, value_name = "N")]
+    #[arg(long, default_value_t = 8, value_name = "N")]
     pub beams: usize,
+    /// GPT-2 candidates ranked by their goal first (see `roblm plan --help`).
+    #[arg(long)]
+    pub rank_by_goal: bool,
     /// No progress lines on stderr.
     #[arg(long, short)]
     pub quiet: bool,
@@ -181,30 +196,6 @@ fn baselines(arg: Option<&str>) -> Result<Vec<Box<dyn SymbolicSolver>>, Failure>
     Ok(out)
 }
 
-/// The proposer of `--model`, a GPT-2 decoding with `beams` beams (greedy for 1).
-#[cfg(feature = "lm")]
-fn proposer(model: &str, beams: usize) -> Result<Box<dyn roblm::SubgoalProposer>, Failure> {
-    use roblm::lm::{Decoding, Gpt2Proposer, ProposerOptions};
-    let dir = std::path::Path::new(model);
-    if model == "rules" || !dir.is_dir() {
-        return load_proposer(model);
-    }
-    let mut options = ProposerOptions::default();
-    if beams <= 1 {
-        options.decoding = Decoding::Greedy;
-    } else if let Decoding::Beam { beams: b, .. } = &mut options.decoding {
-        *b = beams;
-    }
-    let p = Gpt2Proposer::load(dir, options)
-        .map_err(|e| (exit::BAD_INPUT, format!("--model {model}: {e}")))?;
-    Ok(Box::new(p))
-}
-
-#[cfg(not(feature = "lm"))]
-fn proposer(model: &str, _beams: usize) -> Result<Box<dyn roblm::SubgoalProposer>, Failure> {
-    load_proposer(model)
-}
-
 /// How a model folder's training contexts were written (its `roblm.json`, read by
 /// [`ModelContext::load`]; absent `context_source` fields take their defaults), else the
 /// default style.
@@ -251,17 +242,25 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
     }
     let mode = context_mode(args.context.as_deref(), model)?;
     crate::plan::set_lm_threads(args.threads);
-    let proposer = proposer(model, args.beams)?;
+    let proposer = load_proposer(
+        model,
+        crate::plan::Decode {
+            beams: args.beams,
+            rank_by_goal: args.rank_by_goal,
+        },
+    )?;
     let solver = make_solver(args.solver)?;
     let baselines = baselines(args.baselines.as_deref())?;
-    let planner = Planner::from_boxes(proposer, solver).with_options(PlannerOptions {
-        candidates: args.candidates.max(1),
-        selection: args.selection.into(),
-        ..Default::default()
-    });
+    let planner = Planner::from_boxes(proposer, solver).with_options(
+        PlannerOptions::default()
+            .with_candidates(args.candidates)
+            .with_selection(args.selection.into()),
+    );
     let options = EvalOptions {
         context: mode,
         oracle_target: args.oracle_target,
+        oracle_goal: args.oracle_goal,
+        held_out: args.held_out,
         limit: args.limit,
         sample_time: Some(seconds("--time-limit", args.time_limit)?),
         solve_time: Some(seconds("--solve-time-limit", args.solve_time_limit)?),

@@ -92,10 +92,10 @@ mod imp {
 mod imp {
     use super::*;
     use roblm::lm::generate::{Decoding, GenerateOptions, Generator};
-    use roblm::lm::proposer::recorded_prompt_limit;
+    use roblm::lm::proposer::ModelRecord;
     use roblm::lm::sample::encode_prompt;
     use roblm::lm::{Gpt2, PlanTokenizer};
-    use roblm::subgoal::PlanGrammar;
+    use roblm::subgoal::{PlanGrammar, ProposalGrammar};
 
     fn load(dir: &std::path::Path) -> Result<(Gpt2, PlanTokenizer), roblm::lm::Error> {
         let model = Gpt2::load(dir, roblm::lm::default_device())?;
@@ -148,11 +148,13 @@ mod imp {
                 .split_once("<SEP>")
                 .unwrap_or((&args.prompt, ""));
             // Cut as in training and in the proposer.
-            let limit = recorded_prompt_limit(&args.model)?.unwrap_or_else(|| {
-                (model.config().n_positions as usize)
-                    .saturating_sub(args.max_new_tokens)
-                    .max(2)
-            });
+            let limit = ModelRecord::load(&args.model)?
+                .max_prompt_tokens
+                .unwrap_or_else(|| {
+                    (model.config().n_positions as usize)
+                        .saturating_sub(args.max_new_tokens)
+                        .max(2)
+                });
             encode_prompt(&tokenizer, goal, context, Some(limit))?.0
         } else {
             tokenizer.encode(&args.prompt)?
@@ -177,11 +179,18 @@ mod imp {
         } else {
             Decoding::Greedy
         };
+        let goals = ModelRecord::load(&args.model)?.goals;
         let grammar = args.constrain.as_deref().map(|types| {
-            if types == "any" {
+            let plan = if types == "any" {
                 PlanGrammar::any_types()
             } else {
                 PlanGrammar::new(types.split(',').map(str::trim).filter(|t| !t.is_empty()))
+            };
+            // A model that writes goals writes one first; any goal text is allowed.
+            if goals {
+                ProposalGrammar::goal_then_plan(roblm::goal::GoalGrammar::any(), plan)
+            } else {
+                ProposalGrammar::plan(plan)
             }
         });
         let texts = grammar

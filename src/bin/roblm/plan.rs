@@ -9,8 +9,8 @@ use std::time::Duration;
 use roblm::alfred::{Library, Trajectory};
 use roblm::pipeline::rules::RuleProposer;
 use roblm::pipeline::{
-    AlfredWorld, ContextMode, ModelContext, PddlWorld, PlanBudget, PlanReport, PlanRequest,
-    Planner, PlannerOptions, Selection, World,
+    AlfredWorld, ContextMode, GoalSource, ModelContext, PddlWorld, PlanBudget, PlanReport,
+    PlanRequest, Planner, PlannerOptions, Selection, World,
 };
 use roblm::scene::from_pddl::{decode_location, scene_from_problem};
 use roblm::scene::{Knowledge, Scene};
@@ -30,20 +30,22 @@ pub enum SolverChoice {
     FastDownward,
 }
 
-/// Which of the candidates that reach the goal is returned.
+/// Which of the candidates that reach their goal is returned.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum SelectionChoice {
-    /// The best-ranked one.
-    First,
-    /// The one whose sub-plans took the fewest steps its subgoals did not say (a move
-    /// before a pickup...), the better-ranked on ties.
+    /// The best-ranked one (the proposer's score).
+    #[value(alias = "first")]
+    Best,
+    /// Of those serving the best-ranked one's goal, the one whose sub-plans took the
+    /// fewest steps its subgoals did not say (a move before a pickup...), the
+    /// better-ranked on ties.
     LeastDetour,
 }
 
 impl From<SelectionChoice> for Selection {
     fn from(c: SelectionChoice) -> Self {
         match c {
-            SelectionChoice::First => Selection::First,
+            SelectionChoice::Best => Selection::BestScore,
             SelectionChoice::LeastDetour => Selection::LeastDetour,
         }
     }
@@ -86,14 +88,23 @@ pub struct PlanArgs {
     /// The solver for the subgoals.
     #[arg(long, value_enum, default_value = "native")]
     pub solver: SolverChoice,
-    /// Also require the trajectory's own task goal (`pddl_params`) and fall back to it.
+    /// Give the planner the task's own goal (the trajectory's `pddl_params`, or the
+    /// problem's `:goal`) instead of the goal it reads from the request: an oracle, for
+    /// comparison. Candidates must reach it and the fallback solves it.
     #[arg(long)]
     pub task_goal: bool,
-    /// Candidate subgoal sequences to try.
-    #[arg(long, default_value_t = 3, value_name = "N")]
+    /// Candidates (goal and subgoals) to try, best first.
+    #[arg(long, default_value_t = 8, value_name = "N")]
     pub candidates: usize,
-    /// Which of the candidates that reach the goal is returned.
-    #[arg(long, value_enum, default_value = "least-detour", value_name = "HOW")]
+    /// GPT-2 decoding: beams (1: greedy decoding, one candidate).
+    #[arg(long, default_value_t = 8, value_name = "N")]
+    pub beams: usize,
+    /// GPT-2 candidates ranked by their goal first (the probability of all candidates
+    /// reading it), then by their own probability.
+    #[arg(long)]
+    pub rank_by_goal: bool,
+    /// Which of the candidates that reach their goal is returned.
+    #[arg(long, value_enum, default_value = "best", value_name = "HOW")]
     pub selection: SelectionChoice,
     /// libtorch CPU threads for the GPT-2 (the shipped models' kernels are too small to
     /// share out; more threads only spin, so raise it for a large model only).
@@ -118,8 +129,18 @@ pub fn set_lm_threads(threads: i32) {
     let _ = threads;
 }
 
-/// The proposer named by `--model`: `rules`, or a model folder (feature `lm`).
-pub fn load_proposer(model: &str) -> Result<Box<dyn SubgoalProposer>, Failure> {
+/// How a GPT-2 proposer decodes and ranks (the CLI's `--beams` and `--rank-by-goal`).
+#[derive(Debug, Clone, Copy)]
+pub struct Decode {
+    /// Beams (1: greedy).
+    pub beams: usize,
+    /// Rank candidates by their goal first.
+    pub rank_by_goal: bool,
+}
+
+/// The proposer named by `--model`: `rules`, or a model folder (feature `lm`) decoding
+/// as `decode` says.
+pub fn load_proposer(model: &str, decode: Decode) -> Result<Box<dyn SubgoalProposer>, Failure> {
     if model == "rules" {
         return Ok(Box::new(RuleProposer::new()));
     }
@@ -130,19 +151,28 @@ pub fn load_proposer(model: &str) -> Result<Box<dyn SubgoalProposer>, Failure> {
             format!("--model {model}: no such folder (or use `rules`)"),
         ));
     }
-    load_model(dir)
+    load_model(dir, decode)
 }
 
 #[cfg(feature = "lm")]
-fn load_model(dir: &Path) -> Result<Box<dyn SubgoalProposer>, Failure> {
-    use roblm::lm::{Gpt2Proposer, ProposerOptions};
-    let proposer = Gpt2Proposer::load(dir, ProposerOptions::default())
+fn load_model(dir: &Path, decode: Decode) -> Result<Box<dyn SubgoalProposer>, Failure> {
+    use roblm::lm::{Decoding, Gpt2Proposer, ProposerOptions};
+    let mut options = ProposerOptions {
+        rank_by_goal: decode.rank_by_goal,
+        ..ProposerOptions::default()
+    };
+    if decode.beams <= 1 {
+        options.decoding = Decoding::Greedy;
+    } else if let Decoding::Beam { beams: b, .. } = &mut options.decoding {
+        *b = decode.beams;
+    }
+    let proposer = Gpt2Proposer::load(dir, options)
         .map_err(|e| (exit::BAD_INPUT, format!("--model {}: {e}", dir.display())))?;
     Ok(Box::new(proposer))
 }
 
 #[cfg(not(feature = "lm"))]
-fn load_model(dir: &Path) -> Result<Box<dyn SubgoalProposer>, Failure> {
+fn load_model(dir: &Path, _decode: Decode) -> Result<Box<dyn SubgoalProposer>, Failure> {
     Err((
         exit::UNSUPPORTED,
         format!(
@@ -206,7 +236,8 @@ fn run_inner(args: &PlanArgs) -> Result<u8, Failure> {
     run_problem(args, mode)
 }
 
-/// `--traj T --layouts L`: the rebuilt ALFRED world; `--task-goal` adds its task goal.
+/// `--traj T --layouts L`: the rebuilt ALFRED world; `--task-goal` gives the planner its
+/// task goal (an oracle).
 fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
     let (Some(traj), Some(layouts)) = (&args.traj, &args.layouts) else {
@@ -229,12 +260,24 @@ fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
         .map_err(|e| bad(e.to_string()))?;
     let world = AlfredWorld::new(world)
         .map_err(|e| bad(e.to_string()))?
-        .with_task_goal(args.task_goal)
         .with_context(crate::eval::context_source(&args.model)?);
-    let report = plan_in(&world, args, goal, mode)?;
+    let required = if args.task_goal {
+        match world.dataset_goal() {
+            Some(Ok((_, c))) => Some(c),
+            Some(Err(e)) => return Err(bad(format!("--task-goal: {e}"))),
+            None => {
+                return Err(bad(format!(
+                    "--task-goal: {} is unlabelled (no task_type or pddl_params)",
+                    traj.display()
+                )))
+            }
+        }
+    } else {
+        None
+    };
+    let report = plan_in(&world, args, goal, mode, required)?;
     let extra = json!({
         "floor_plan": world.episode().world().floor_plan,
-        "task_type": trajectory.task_type.as_str(),
         "locations": world.locations_json(&report.steps),
     });
     finish(
@@ -252,7 +295,8 @@ fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     )
 }
 
-/// `--domain D --problem P [--scene S.json]`: the problem's goal is the task goal.
+/// `--domain D --problem P [--scene S.json]`; `--task-goal` gives the planner the
+/// problem's own goal.
 fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
     let (Some(d), Some(p)) = (&args.domain, &args.problem) else {
@@ -280,7 +324,8 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     let world = PddlWorld::new(domain, problem, scene)
         .map_err(|e| bad(e.to_string()))?
         .with_context(crate::eval::context_source(&args.model)?);
-    let report = plan_in(&world, args, goal, mode)?;
+    let required = args.task_goal.then(|| world.problem_goal().clone());
+    let report = plan_in(&world, args, goal, mode, required)?;
     let actions = || {
         report
             .steps
@@ -312,22 +357,32 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
 fn plan_in<W: World>(
     world: &W,
     args: &PlanArgs,
-    goal: String,
+    sentence: String,
     mode: ContextMode,
+    required: Option<roblm::pddl::ast::Condition>,
 ) -> Result<PlanReport, Failure> {
     set_lm_threads(args.threads);
-    let proposer = load_proposer(&args.model)?;
+    let proposer = load_proposer(
+        &args.model,
+        Decode {
+            beams: args.beams,
+            rank_by_goal: args.rank_by_goal,
+        },
+    )?;
     let solver = make_solver(args.solver)?;
-    let planner = Planner::from_boxes(proposer, solver).with_options(PlannerOptions {
-        candidates: args.candidates.max(1),
-        selection: args.selection.into(),
-        ..Default::default()
-    });
+    let planner = Planner::from_boxes(proposer, solver).with_options(
+        PlannerOptions::default()
+            .with_candidates(args.candidates)
+            .with_selection(args.selection.into()),
+    );
     let mut budget = PlanBudget::unlimited();
     if let Some(t) = args.time_limit {
         budget = budget.with_total(Duration::from_secs_f64(t.max(0.0)));
     }
-    let request = PlanRequest::new(goal).context(mode).budget(budget);
+    let mut request = PlanRequest::new(sentence).context(mode).budget(budget);
+    if let Some(goal) = required {
+        request = request.require_goal(goal);
+    }
     planner
         .plan(world, &request)
         .map_err(|e| (exit::EXTERNAL, e.to_string()))
@@ -363,7 +418,7 @@ fn finish(
 fn text(report: &PlanReport, mode: ContextMode) -> String {
     use std::fmt::Write as _;
     let mut out = String::new();
-    let _ = writeln!(out, "goal: {}", report.goal);
+    let _ = writeln!(out, "request: {}", report.sentence);
     let _ = writeln!(
         out,
         "context ({mode}): {}",
@@ -376,6 +431,14 @@ fn text(report: &PlanReport, mode: ContextMode) -> String {
     for (k, p) in report.proposals.iter().enumerate() {
         let _ = writeln!(out, "proposal {k} (score {:.3}): {}", p.score, p.text);
     }
+    let _ = writeln!(
+        out,
+        "goal read: {}",
+        report
+            .read_goal
+            .as_ref()
+            .map_or("-".to_string(), |g| g.to_string())
+    );
     for a in &report.attempts {
         if let Some(f) = &a.failure {
             let _ = writeln!(
@@ -416,9 +479,14 @@ fn text(report: &PlanReport, mode: ContextMode) -> String {
         }
     }
     if report.achieved() {
+        let checked = match report.goal_source {
+            GoalSource::Read => "the goal read",
+            GoalSource::Given => "the task goal given (oracle)",
+            _ => "its subgoals only",
+        };
         let _ = writeln!(
             out,
-            "plan (validated, {} actions, cost {}, {}):",
+            "plan (validated against {checked}, {} actions, cost {}, {}):",
             report.steps.len(),
             report.cost,
             report.path.describe()
@@ -443,7 +511,9 @@ fn text(report: &PlanReport, mode: ContextMode) -> String {
 
 fn robot_json(report: &PlanReport, actions: Vec<serde_json::Value>) -> serde_json::Value {
     json!({
-        "goal": report.goal,
+        "request": report.sentence,
+        "read_goal": report.read_goal.as_ref().map(|g| g.to_string()),
+        "goal_source": report.goal_source.name(),
         "achieved": report.achieved(),
         "reason": report.failure_reason(),
         "path": report.path.describe(),

@@ -17,6 +17,8 @@ use crate::exit;
 /// write its context with the planner's own code, so the model reads at planning time
 /// the text it was trained on. A graph-context sample whose goal sentence names no type
 /// of its scene gets what the planner does then (`--missing-target empty`: no context).
+/// With `--goals` the model learns to write the task's goal (from `pddl_params`) before
+/// the plan, `GOAL ; PLAN`, and the goal language's predicates become tokens.
 #[derive(Debug, clap::Args)]
 pub struct TrainArgs {
     /// ALFRED split folder (`.../json_2.1.0/train`).
@@ -93,6 +95,10 @@ pub struct TrainArgs {
     /// relation of a `--condensed` context is one token.
     #[arg(long)]
     graph_tokens: bool,
+    /// Samples write the task's goal before the plan (`GOAL ; PLAN`); the household goal
+    /// predicates (`inReceptacle(`...) become tokens.
+    #[arg(long)]
+    goals: bool,
     /// Extra special tokens (e.g. Graph2NL symbols), comma-separated.
     #[arg(long, value_name = "TOKENS", value_delimiter = ',')]
     special_tokens: Vec<String>,
@@ -108,8 +114,7 @@ pub struct TrainArgs {
 }
 
 /// What a graph-context sample gets when its goal names no type of the scene.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum MissingTarget {
     /// No context (the planner's behaviour).
     Empty,
@@ -139,11 +144,9 @@ mod imp {
     use std::path::Path;
 
     use super::*;
-    use roblm::alfred::{Library, Trajectory};
-    use roblm::lm::sample::{
-        alfred_none_samples, alfred_trajectory_files, read_alfred_record, AlfredRecord,
-        EncodedSample,
-    };
+    use roblm::alfred::dataset::is_held_out;
+    use roblm::alfred::Library;
+    use roblm::lm::sample::{alfred_samples, EncodedSample, SampleOptions, TrajectorySamples};
     use roblm::lm::{Gpt2, Gpt2Config, PlanTokenizer, TrainOptions, Trainer, TrainingSample};
     use roblm::pipeline::{ContextMode, ContextSource, ModelContext};
     use serde_json::json;
@@ -178,122 +181,12 @@ mod imp {
         }
     }
 
-    /// Trial folders hashed into a stable 5% validation share.
-    fn held_out(record: &AlfredRecord) -> bool {
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for b in record.trial.bytes() {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x0100_0000_01b3);
+    fn missing(m: MissingTarget) -> roblm::lm::MissingTarget {
+        match m {
+            MissingTarget::Empty => roblm::lm::MissingTarget::Empty,
+            MissingTarget::Oracle => roblm::lm::MissingTarget::Oracle,
+            MissingTarget::Skip => roblm::lm::MissingTarget::Skip,
         }
-        h % 20 == 0
-    }
-
-    /// A trajectory and its samples (one per goal sentence).
-    type Records = (AlfredRecord, Vec<TrainingSample>);
-
-    /// What converting a split into context samples did.
-    #[derive(Debug, Default, serde::Serialize)]
-    struct ContextStats {
-        /// Trajectories read.
-        trajectories: usize,
-        /// Trajectories whose plan the sample format cannot write.
-        unusable_plans: usize,
-        /// Trajectories whose file or world failed to load (skipped).
-        failed: usize,
-        /// Samples written.
-        samples: usize,
-        /// Graph-context samples whose goal named no type of the scene.
-        no_target: usize,
-        /// Of those, left out (`--missing-target skip`).
-        skipped: usize,
-    }
-
-    /// A split's samples with the context `mode` written by `source` on each rebuilt world.
-    fn context_samples(
-        split: &Path,
-        library: &mut Library,
-        mode: ContextMode,
-        source: &ContextSource,
-        missing: MissingTarget,
-    ) -> Result<(Vec<Records>, ContextStats), Failure> {
-        let files = alfred_trajectory_files(split)?;
-        let mut stats = ContextStats::default();
-        let mut out = Vec::new();
-        let started = std::time::Instant::now();
-        for (n, file) in files.iter().enumerate() {
-            stats.trajectories += 1;
-            if n % 500 == 0 {
-                log::info!(
-                    "{}: context of trajectory {n}/{} ({:.0} s)",
-                    split.display(),
-                    files.len(),
-                    started.elapsed().as_secs_f64()
-                );
-            }
-            let record = match read_alfred_record(file) {
-                Ok(Some(r)) => r,
-                Ok(None) => {
-                    stats.unusable_plans += 1;
-                    continue;
-                }
-                Err(e) => {
-                    log::warn!("skipped: {e}");
-                    stats.failed += 1;
-                    continue;
-                }
-            };
-            let world =
-                Trajectory::load(file).and_then(|t| library.world_of(file, &t).map(|w| (t, w)));
-            let (trajectory, world) = match world {
-                Ok(x) => x,
-                Err(e) => {
-                    log::warn!("skipped: {e}");
-                    stats.failed += 1;
-                    continue;
-                }
-            };
-            let scene = world.scene();
-            let mut samples = Vec::new();
-            for goal in &record.goals {
-                let context = match source.context(&scene, goal, mode, None) {
-                    Ok(c) => c.text,
-                    Err(refusal) => {
-                        stats.no_target += 1;
-                        log::debug!("{}: {}", file.display(), refusal.reason);
-                        match missing {
-                            MissingTarget::Empty => String::new(),
-                            MissingTarget::Oracle => source
-                                .context(
-                                    &scene,
-                                    goal,
-                                    mode,
-                                    Some(&trajectory.pddl_params.object_target),
-                                )
-                                .map(|c| c.text)
-                                .unwrap_or_default(),
-                            MissingTarget::Skip => {
-                                stats.skipped += 1;
-                                continue;
-                            }
-                        }
-                    }
-                };
-                samples.push(TrainingSample {
-                    goal: goal.clone(),
-                    context,
-                    plan: record.plan.clone(),
-                });
-            }
-            stats.samples += samples.len();
-            out.push((record, samples));
-        }
-        log::info!(
-            "{}: contexts of {} trajectories in {:.1} s",
-            split.display(),
-            files.len(),
-            started.elapsed().as_secs_f64()
-        );
-        Ok((out, stats))
     }
 
     /// Encodes samples with the prompt limit; drops those still too long for the model.
@@ -355,49 +248,46 @@ mod imp {
         if args.graph_tokens {
             specials.extend(roblm::graph2nl::relations::triple_tokens());
         }
+        let options = SampleOptions {
+            context: mode,
+            source: source.clone(),
+            missing_target: missing(args.missing_target),
+            goals: args.goals,
+        };
         let mut stats = serde_json::Map::new();
-        let mut read =
-            |dir: &Path, name: &str| -> Result<Vec<(AlfredRecord, Vec<TrainingSample>)>, Failure> {
-                match (&mut library, mode) {
-                    (Some(library), m) if m != ContextMode::None => {
-                        let (records, s) =
-                            context_samples(dir, library, mode, &source, args.missing_target)?;
-                        eprintln!(
-                        "{}: {} trajectories, {} samples; {} unusable plans, {} failed worlds, \
-                         {} goals without a target in the scene ({} skipped)",
-                        dir.display(),
-                        s.trajectories,
-                        s.samples,
-                        s.unusable_plans,
-                        s.failed,
-                        s.no_target,
-                        s.skipped
-                    );
-                        stats.insert(name.to_string(), json!(s));
-                        Ok(records)
-                    }
-                    _ => Ok(alfred_none_samples(dir)?),
-                }
-            };
+        let mut read = |dir: &Path, name: &str| -> Result<Vec<TrajectorySamples>, Failure> {
+            let (records, s) = alfred_samples(dir, library.as_mut(), &options)?;
+            eprintln!(
+                "{}: {} trajectories, {} samples; {} unusable plans, {} failed worlds, \
+                 {} goals without a target in the scene ({} skipped)",
+                dir.display(),
+                s.trajectories,
+                s.samples,
+                s.unusable_plans,
+                s.failed,
+                s.no_target,
+                s.skipped
+            );
+            stats.insert(name.to_string(), json!(s));
+            Ok(records)
+        };
         let records = read(&args.split, "train")?;
-        let (train_samples, valid_samples): (Vec<TrainingSample>, Vec<TrainingSample>) =
-            match &args.valid {
-                Some(dir) => (
-                    records.into_iter().flat_map(|(_, s)| s).collect(),
-                    read(dir, "valid")?
-                        .into_iter()
-                        .flat_map(|(_, s)| s)
-                        .collect(),
-                ),
-                None => {
-                    let (valid, train): (Vec<_>, Vec<_>) =
-                        records.into_iter().partition(|(r, _)| held_out(r));
-                    (
-                        train.into_iter().flat_map(|(_, s)| s).collect(),
-                        valid.into_iter().flat_map(|(_, s)| s).collect(),
-                    )
-                }
-            };
+        let flatten = |r: Vec<TrajectorySamples>| -> Vec<TrainingSample> {
+            r.into_iter().flat_map(|t| t.samples).collect()
+        };
+        let (train_samples, valid_samples) = match &args.valid {
+            Some(dir) => (flatten(records), flatten(read(dir, "valid")?)),
+            None => {
+                let (valid, train): (Vec<_>, Vec<_>) =
+                    records.into_iter().partition(|t| is_held_out(&t.file));
+                (flatten(train), flatten(valid))
+            }
+        };
+        let goal_tokens = if args.goals {
+            roblm::household::goal_tokens()
+        } else {
+            Vec::new()
+        };
         let device = roblm::lm::default_device();
         let (mut model, tokenizer, default_lr) = match &args.init {
             Some(dir) => {
@@ -406,6 +296,7 @@ mod imp {
                     tokenizer =
                         PlanTokenizer::from_tokenizer(tokenizer.inner().clone(), &specials)?;
                 }
+                let tokenizer = tokenizer.with_added_tokens(&goal_tokens);
                 let model = Gpt2::load_for_vocab(dir, tokenizer.vocab_size() as i64, device)?;
                 (model, tokenizer, 5e-5)
             }
@@ -421,7 +312,8 @@ mod imp {
                     train_samples.iter().map(|s| s.text()),
                     args.vocab_size,
                     &specials,
-                )?;
+                )?
+                .with_added_tokens(&goal_tokens);
                 let vocab = tokenizer.vocab_size() as i64;
                 let config = match &args.config {
                     Some(file) => Gpt2Config {
@@ -488,8 +380,9 @@ mod imp {
             Ok(serde_json::Value::Object(m)) => m,
             _ => serde_json::Map::new(),
         };
-        info.insert("missing_target".into(), json!(args.missing_target));
+        info.insert("missing_target".into(), json!(missing(args.missing_target)));
         info.insert("max_prompt_tokens".into(), json!(max_prompt));
+        info.insert("goals".into(), json!(args.goals));
         info.insert(
             "prompts_cut".into(),
             json!({"train": train_cut, "valid": valid_cut}),

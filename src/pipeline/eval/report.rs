@@ -8,7 +8,8 @@ use std::fmt::Write as _;
 use serde::{Deserialize, Serialize};
 
 use super::metrics::{Accuracy, Rate};
-use crate::pipeline::trace::{AttemptFailure, PlanPath, PlanReport};
+use crate::goal::Goal;
+use crate::pipeline::trace::{AttemptFailure, PlanPath, PlanReport, PlanStatus};
 use crate::subgoal::{format_plan, Subgoal, SubgoalAction};
 
 /// A whole-task baseline's result on one sample.
@@ -25,61 +26,99 @@ pub struct BaselineRun {
 /// Everything the report needs about one evaluated sample.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SampleOutcome {
-    /// The ALFRED task type.
+    /// The ALFRED task type (`unlabelled` for a trajectory without one).
     pub task_type: String,
-    /// The expert's subgoals.
+    /// The expert's subgoals (empty for an unlabelled trajectory).
     pub expert: Vec<Subgoal>,
     /// The proposer's best candidate.
     pub predicted: Vec<Subgoal>,
-    /// The candidate the planner returned a plan for (with
-    /// [`Selection::LeastDetour`](crate::pipeline::Selection::LeastDetour) not always the
-    /// best one); the best candidate when the plan came from the fallback or none came.
+    /// The candidate the planner returned a plan for; the best candidate when the plan
+    /// came from the fallback or none came.
     pub selected: Vec<Subgoal>,
-    /// Whether the chained plan reached the task goal.
-    pub achieved: bool,
-    /// Whether a proposal reached it without falling back.
-    pub achieved_without_fallback: bool,
+    /// Whether the planner returned a plan (one that reaches the goal it read, or the
+    /// goal it was given).
+    pub planned: bool,
+    /// Whether a candidate's chain did, without falling back.
+    pub planned_without_fallback: bool,
+    /// Whether the returned plan reaches the dataset's task goal, checked afterwards by
+    /// the validator (`None` for an unlabelled trajectory).
+    pub task_success: Option<bool>,
+    /// The same, for plans of a candidate's chain without fallback.
+    pub task_success_no_fallback: Option<bool>,
+    /// Whether the goal read is the dataset's, as goals (`None` without a label or
+    /// without a goal read).
+    pub goal_correct: Option<bool>,
+    /// The goal read from the request (goal-language text).
+    pub read_goal: Option<String>,
+    /// The dataset's task goal (goal-language text).
+    pub dataset_goal: Option<String>,
+    /// How the request ended: `planned`, or what stopped it (`goal refused`,
+    /// `subgoal refused`, `not solved`, `goal missed`, `no context`, `out of time`...).
+    pub outcome: String,
+    /// The planner's reason when nothing was planned.
+    pub reason: Option<String>,
     /// The best candidate's subgoals as far as they were attempted, each with whether it was reached.
     pub subgoals: Vec<(SubgoalAction, bool)>,
     /// Seconds the planner took (context, proposals, solves, validation).
     pub seconds: f64,
     /// The baselines on the same sample.
     pub baselines: Vec<BaselineRun>,
-    /// The goal sentence.
+    /// The request sentence.
     pub goal: String,
     /// The trajectory file the sample comes from (set by the evaluation).
     pub file: String,
-    /// Every candidate the proposer returned, best first, as plan text.
+    /// Every candidate the proposer returned, best first, as proposal text.
     pub candidates: Vec<String>,
-    /// Why each tried candidate missed the task goal, in the order tried.
+    /// For each candidate: whether its chained plan reached its goal (`None`: not tried).
+    pub served: Vec<Option<bool>>,
+    /// Why each tried candidate missed its goal, in the order tried.
     pub misses: Vec<String>,
     /// How the plan was reached: `proposal K`, `fallback`, or `none`.
     pub path: String,
 }
 
+/// What the dataset says of a sample, for scoring the planner's result afterwards.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scoring {
+    /// The task type.
+    pub task_type: String,
+    /// The expert's subgoals.
+    pub expert: Vec<Subgoal>,
+    /// The task goal.
+    pub dataset_goal: Goal,
+    /// Whether the planner's plan reaches it (validated from the initial state).
+    pub reached: bool,
+}
+
 impl SampleOutcome {
-    /// The sample as one JSON object (for a per-sample log): goal, task type, file, the
-    /// expert's and the candidates' subgoals, why candidates missed, how it ended.
+    /// The sample as one JSON object (for a per-sample log): the request, task type,
+    /// file, the expert's and the candidates' subgoals, the goal read and the dataset's,
+    /// which candidates served their goal and why the others missed, how it ended.
     pub fn to_json(&self) -> serde_json::Value {
         serde_json::json!({
             "file": self.file,
             "task_type": self.task_type,
             "goal": self.goal,
+            "read_goal": self.read_goal,
+            "dataset_goal": self.dataset_goal,
+            "goal_correct": self.goal_correct,
             "expert": format_plan(&self.expert),
             "candidates": self.candidates,
+            "served": self.served,
             "selected": format_plan(&self.selected),
             "misses": self.misses,
-            "achieved": self.achieved,
-            "achieved_without_fallback": self.achieved_without_fallback,
+            "planned": self.planned,
+            "task_success": self.task_success,
+            "task_success_no_fallback": self.task_success_no_fallback,
+            "outcome": self.outcome,
+            "reason": self.reason,
             "path": self.path,
             "seconds": self.seconds,
         })
     }
-}
 
-impl SampleOutcome {
-    /// The outcome of a planner run.
-    pub fn from_plan(task_type: &str, expert: Vec<Subgoal>, report: &PlanReport) -> Self {
+    /// The outcome of a planner run, scored against the dataset when it has a label.
+    pub fn from_plan(report: &PlanReport, scoring: Option<&Scoring>) -> Self {
         let best = report.attempts.iter().find(|a| a.index == 0);
         let predicted = report
             .proposals
@@ -105,19 +144,43 @@ impl SampleOutcome {
                 subgoals.push((s.action, false));
             }
         }
+        let planned = report.achieved();
+        let without = report.achieved_without_fallback();
+        let served = (0..report.proposals.len())
+            .map(|k| {
+                report
+                    .attempts
+                    .iter()
+                    .find(|a| a.index == k)
+                    .map(|a| a.served())
+            })
+            .collect();
         SampleOutcome {
-            task_type: task_type.to_string(),
-            expert,
+            task_type: scoring.map_or("unlabelled".to_string(), |s| s.task_type.clone()),
+            expert: scoring.map(|s| s.expert.clone()).unwrap_or_default(),
             predicted,
             selected,
-            achieved: report.achieved(),
-            achieved_without_fallback: report.achieved_without_fallback(),
+            planned,
+            planned_without_fallback: without,
+            task_success: scoring.map(|s| planned && s.reached),
+            task_success_no_fallback: scoring.map(|s| without && s.reached),
+            goal_correct: scoring.and_then(|s| {
+                report
+                    .read_goal
+                    .as_ref()
+                    .map(|g| g.equivalent(&s.dataset_goal))
+            }),
+            read_goal: report.read_goal.as_ref().map(|g| g.to_string()),
+            dataset_goal: scoring.map(|s| s.dataset_goal.to_string()),
+            outcome: outcome_of(report),
+            reason: report.failure_reason(),
             subgoals,
             seconds: report.timings.total_s,
             baselines: Vec::new(),
-            goal: report.goal.clone(),
+            goal: report.sentence.clone(),
             file: String::new(),
             candidates: report.proposals.iter().map(|p| p.text.clone()).collect(),
+            served,
             misses: report
                 .attempts
                 .iter()
@@ -132,6 +195,31 @@ impl SampleOutcome {
                 PlanPath::None => "none".to_string(),
             },
         }
+    }
+}
+
+/// `planned`, or a short name for what stopped the request.
+fn outcome_of(report: &PlanReport) -> String {
+    match &report.status {
+        PlanStatus::Achieved => return "planned".to_string(),
+        PlanStatus::OutOfTime => return "out of time".to_string(),
+        PlanStatus::Cancelled => return "cancelled".to_string(),
+        _ => {}
+    }
+    if report.proposals.is_empty() {
+        return if report.context_refusal.is_some() {
+            "no context".to_string()
+        } else {
+            "no candidates".to_string()
+        };
+    }
+    let best = report
+        .attempts
+        .iter()
+        .max_by_key(|a| (a.reached, std::cmp::Reverse(a.index)));
+    match best.and_then(|a| a.failure.as_ref()) {
+        Some(f) => f.kind().to_string(),
+        None => "not planned".to_string(),
     }
 }
 
@@ -157,10 +245,14 @@ pub struct GroupReport {
     /// Full-plan accuracy of the proposal the planner returned.
     #[serde(default)]
     pub selected_full_plan_accuracy: f64,
-    /// Share of samples whose chained plan reached the task goal.
+    /// Share of samples whose returned plan reaches the dataset's task goal, checked
+    /// afterwards (in an oracle run the planner was given that goal).
     pub task_success: f64,
-    /// The same, counting only plans reached without fallback.
+    /// The same, counting only plans of a candidate's chain, without fallback.
     pub task_success_no_fallback: f64,
+    /// Share of samples whose goal read is the dataset's task goal.
+    #[serde(default)]
+    pub goal_accuracy: f64,
 }
 
 /// One subgoal type's success (the paper's Table 2).
@@ -196,10 +288,18 @@ pub struct EvalReport {
     pub solver: String,
     /// Where the context's target came from: `extracted` (goal text) or `oracle` (`pddl_params`).
     pub target: String,
+    /// Which goal the planner checked candidates against: `read` (from the request:
+    /// goal-blind, the default) or `oracle` (the dataset's, given to the planner).
+    #[serde(default)]
+    pub goal: String,
     /// The split folder.
     pub split: String,
     /// Samples evaluated.
     pub samples: usize,
+    /// Of those, samples with a dataset label (task type, parameters, expert plan);
+    /// the accuracies and successes are over these.
+    #[serde(default)]
+    pub labelled: usize,
     /// Samples skipped (bad data, conversion failures), not in `samples`.
     pub skipped: usize,
     /// Action accuracy.
@@ -221,10 +321,33 @@ pub struct EvalReport {
     pub selected_full_plan_accuracy: f64,
     /// Per-action accuracy (the paper's Table 3).
     pub per_action_accuracy: BTreeMap<String, f64>,
-    /// Task success.
+    /// Share of samples the planner returned a plan for: one reaching the goal it read
+    /// (or was given). Known without labels.
+    #[serde(default)]
+    pub planned: f64,
+    /// The same, without falling back.
+    #[serde(default)]
+    pub planned_no_fallback: f64,
+    /// Share of labelled samples whose returned plan reaches the dataset's task goal,
+    /// checked afterwards (goal-blind unless [`goal`](Self::goal) is `oracle`).
     pub task_success: f64,
-    /// Task success without fallback.
+    /// The same, counting only plans of a candidate's chain, without fallback.
     pub task_success_no_fallback: f64,
+    /// Share of labelled samples whose goal read equals the dataset's task goal (as
+    /// goals: literal order and instance numbering do not matter).
+    #[serde(default)]
+    pub goal_accuracy: f64,
+    /// In an oracle run only: the share of samples for which a candidate (or, for the
+    /// first figure, the fallback) reached the dataset's goal when the planner was
+    /// given it: what earlier reports called task success.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oracle_selection_success: Option<f64>,
+    /// See [`oracle_selection_success`](Self::oracle_selection_success).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oracle_selection_success_no_fallback: Option<f64>,
+    /// How the samples ended: `planned`, or what stopped them, with counts.
+    #[serde(default)]
+    pub outcomes: BTreeMap<String, usize>,
     /// Samples per second of the planner (everything but the baselines).
     pub plans_per_s: f64,
     /// The planner's total seconds.
@@ -243,25 +366,34 @@ struct Group {
     selected: Accuracy,
     success: Rate,
     no_fallback: Rate,
+    goal: Rate,
+    samples: usize,
 }
 
 impl Group {
     fn add(&mut self, s: &SampleOutcome) {
+        self.samples += 1;
+        let Some(success) = s.task_success else {
+            return;
+        };
         self.accuracy.add(&s.predicted, &s.expert);
         self.selected.add(&s.selected, &s.expert);
-        self.success.add(s.achieved);
-        self.no_fallback.add(s.achieved_without_fallback);
+        self.success.add(success);
+        self.no_fallback
+            .add(s.task_success_no_fallback == Some(true));
+        self.goal.add(s.goal_correct == Some(true));
     }
 
     fn report(&self) -> GroupReport {
         GroupReport {
-            samples: self.success.total,
+            samples: self.samples,
             action_accuracy: self.accuracy.actions.value(),
             argument_accuracy: self.accuracy.arguments.value(),
             full_plan_accuracy: self.accuracy.full.value(),
             selected_full_plan_accuracy: self.selected.full.value(),
             task_success: self.success.value(),
             task_success_no_fallback: self.no_fallback.value(),
+            goal_accuracy: self.goal.value(),
         }
     }
 }
@@ -276,17 +408,23 @@ fn per_second(samples: usize, seconds: f64) -> f64 {
 }
 
 impl EvalReport {
-    /// The report over `outcomes`; the descriptive fields (`model`, `context`...) are left
-    /// for the caller to fill.
-    pub fn from_outcomes(outcomes: &[SampleOutcome], skipped: usize) -> Self {
+    /// The report over `outcomes`; `oracle` when the planner was given the dataset's
+    /// goals. The descriptive fields (`model`, `context`...) are left for the caller.
+    pub fn from_outcomes(outcomes: &[SampleOutcome], skipped: usize, oracle: bool) -> Self {
         let mut all = Group::default();
         let mut by_type: BTreeMap<String, Group> = BTreeMap::new();
         let mut by_subgoal: BTreeMap<SubgoalAction, Rate> = BTreeMap::new();
         let mut baselines: BTreeMap<String, (Rate, f64)> = BTreeMap::new();
+        let mut planned = Rate::default();
+        let mut planned_no_fallback = Rate::default();
+        let mut ends: BTreeMap<String, usize> = BTreeMap::new();
         let mut seconds = 0.0;
         for s in outcomes {
             all.add(s);
             by_type.entry(s.task_type.clone()).or_default().add(s);
+            planned.add(s.planned);
+            planned_no_fallback.add(s.planned_without_fallback);
+            *ends.entry(s.outcome.clone()).or_default() += 1;
             for (action, hit) in &s.subgoals {
                 by_subgoal.entry(*action).or_default().add(*hit);
             }
@@ -299,7 +437,9 @@ impl EvalReport {
         }
         let g = all.report();
         EvalReport {
-            samples: g.samples,
+            goal: if oracle { "oracle" } else { "read" }.to_string(),
+            samples: outcomes.len(),
+            labelled: all.success.total,
             skipped,
             action_accuracy: g.action_accuracy,
             argument_accuracy: g.argument_accuracy,
@@ -313,9 +453,15 @@ impl EvalReport {
                 .iter()
                 .map(|(a, r)| (a.as_str().to_string(), r.value()))
                 .collect(),
+            planned: planned.value(),
+            planned_no_fallback: planned_no_fallback.value(),
             task_success: g.task_success,
             task_success_no_fallback: g.task_success_no_fallback,
-            plans_per_s: per_second(g.samples, seconds),
+            goal_accuracy: g.goal_accuracy,
+            oracle_selection_success: oracle.then_some(g.task_success),
+            oracle_selection_success_no_fallback: oracle.then_some(g.task_success_no_fallback),
+            outcomes: ends,
+            plans_per_s: per_second(outcomes.len(), seconds),
             seconds,
             by_task_type: by_type
                 .iter()
@@ -347,77 +493,125 @@ impl EvalReport {
         }
     }
 
+    /// Whether the planner was given the dataset's goals (an oracle run).
+    pub fn is_oracle(&self) -> bool {
+        self.goal == "oracle"
+    }
+
     /// The report as one JSON object.
     pub fn to_json(&self) -> serde_json::Value {
         serde_json::to_value(self).unwrap_or_default()
     }
 
-    /// The report as markdown tables.
+    /// The report as markdown tables. In an oracle run every success is labelled so.
     pub fn to_markdown(&self) -> String {
         let mut out = String::new();
-        let _ = writeln!(
+        let oracle = if self.is_oracle() { " (oracle)" } else { "" };
+        let _ =
+            writeln!(
             out,
-            "Model `{}`, context `{}`, target {}, solver `{}`, split `{}`: {} samples ({} skipped).\n",
-            self.model, self.context, self.target, self.solver, self.split, self.samples, self.skipped
+            "Model `{}`, context `{}`, target {}, goal {}, solver `{}`, split `{}`: {} samples \
+             ({} labelled, {} skipped).\n",
+            self.model,
+            self.context,
+            self.target,
+            if self.goal.is_empty() { "-" } else { &self.goal },
+            self.solver,
+            self.split,
+            self.samples,
+            self.labelled,
+            self.skipped
         );
-        out.push_str("| task type | samples | action acc. | argument acc. | full-plan acc. | full-plan acc. (selected) | success | success w/o fallback |\n");
-        out.push_str("|---|---:|---:|---:|---:|---:|---:|---:|\n");
-        let row = |out: &mut String, name: &str, g: &GroupReport| {
+        if self.labelled > 0 {
             let _ = writeln!(
                 out,
-                "| {name} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |",
-                g.samples,
-                g.action_accuracy,
-                g.argument_accuracy,
-                g.full_plan_accuracy,
-                g.selected_full_plan_accuracy,
-                g.task_success,
-                g.task_success_no_fallback
+                "| task type | samples | action acc. | argument acc. | full-plan acc. | full-plan acc. (selected) | goal acc. | success{oracle} | success w/o fallback{oracle} |"
             );
-        };
-        for (t, g) in &self.by_task_type {
-            row(&mut out, t, g);
-        }
-        let overall = GroupReport {
-            samples: self.samples,
-            action_accuracy: self.action_accuracy,
-            argument_accuracy: self.argument_accuracy,
-            full_plan_accuracy: self.full_plan_accuracy,
-            selected_full_plan_accuracy: self.selected_full_plan_accuracy,
-            task_success: self.task_success,
-            task_success_no_fallback: self.task_success_no_fallback,
-        };
-        row(&mut out, "**all**", &overall);
-
-        out.push_str(
-            "\n| subgoal | attempted | success | per-action acc. |\n|---|---:|---:|---:|\n",
-        );
-        for action in SubgoalAction::ALL {
-            let name = action.as_str();
-            let sub = self.by_subgoal.get(name);
-            let acc = self.per_action_accuracy.get(name);
-            if sub.is_none() && acc.is_none() {
-                continue;
+            out.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+            let row = |out: &mut String, name: &str, g: &GroupReport| {
+                let _ = writeln!(
+                    out,
+                    "| {name} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |",
+                    g.samples,
+                    g.action_accuracy,
+                    g.argument_accuracy,
+                    g.full_plan_accuracy,
+                    g.selected_full_plan_accuracy,
+                    g.goal_accuracy,
+                    g.task_success,
+                    g.task_success_no_fallback
+                );
+            };
+            for (t, g) in &self.by_task_type {
+                row(&mut out, t, g);
             }
-            let _ = writeln!(
-                out,
-                "| {name} | {} | {} | {} |",
-                sub.map_or(0, |s| s.attempted),
-                sub.map_or("-".to_string(), |s| format!("{:.3}", s.success)),
-                acc.map_or("-".to_string(), |a| format!("{a:.3}")),
-            );
+            let overall = GroupReport {
+                samples: self.samples,
+                action_accuracy: self.action_accuracy,
+                argument_accuracy: self.argument_accuracy,
+                full_plan_accuracy: self.full_plan_accuracy,
+                selected_full_plan_accuracy: self.selected_full_plan_accuracy,
+                goal_accuracy: self.goal_accuracy,
+                task_success: self.task_success,
+                task_success_no_fallback: self.task_success_no_fallback,
+            };
+            row(&mut out, "**all**", &overall);
+            out.push('\n');
         }
 
-        out.push_str("\n| planner | success | plans/s | seconds |\n|---|---:|---:|---:|\n");
         let _ = writeln!(
             out,
-            "| roblm pipeline ({}) | {:.3} | {:.2} | {:.1} |",
-            self.solver, self.task_success, self.plans_per_s, self.seconds
+            "Planned (a plan reaching the goal read{}): {:.3} of the samples, {:.3} without fallback.\n",
+            if self.is_oracle() { ", here the dataset's" } else { "" },
+            self.planned,
+            self.planned_no_fallback
+        );
+        out.push_str("| outcome | samples |\n|---|---:|\n");
+        for (name, n) in &self.outcomes {
+            let _ = writeln!(out, "| {name} | {n} |");
+        }
+
+        if self.labelled > 0 {
+            out.push_str(
+                "\n| subgoal | attempted | success | per-action acc. |\n|---|---:|---:|---:|\n",
+            );
+            for action in SubgoalAction::ALL {
+                let name = action.as_str();
+                let sub = self.by_subgoal.get(name);
+                let acc = self.per_action_accuracy.get(name);
+                if sub.is_none() && acc.is_none() {
+                    continue;
+                }
+                let _ = writeln!(
+                    out,
+                    "| {name} | {} | {} | {} |",
+                    sub.map_or(0, |s| s.attempted),
+                    sub.map_or("-".to_string(), |s| format!("{:.3}", s.success)),
+                    acc.map_or("-".to_string(), |a| format!("{a:.3}")),
+                );
+            }
+        }
+
+        let _ = writeln!(
+            out,
+            "\n| planner | success | plans/s | seconds |\n|---|---:|---:|---:|"
+        );
+        let _ = writeln!(
+            out,
+            "| roblm pipeline ({}){oracle} | {} | {:.2} | {:.1} |",
+            self.solver,
+            if self.labelled > 0 {
+                format!("{:.3}", self.task_success)
+            } else {
+                "-".to_string()
+            },
+            self.plans_per_s,
+            self.seconds
         );
         for (name, b) in &self.baselines {
             let _ = writeln!(
                 out,
-                "| {name} on the whole task | {:.3} | {:.2} | {:.1} |",
+                "| {name} on the whole task (oracle goal) | {:.3} | {:.2} | {:.1} |",
                 b.success, b.plans_per_s, b.seconds
             );
         }
@@ -430,7 +624,9 @@ mod tests {
     use super::*;
     use crate::subgoal::SubgoalAction::*;
 
-    fn sample(task: &str, right: bool, achieved: bool, fallback: bool) -> SampleOutcome {
+    /// A labelled sample: the best candidate right or not, the planner's plan reaching
+    /// the dataset's goal or not, through the fallback or not.
+    fn sample(task: &str, right: bool, success: bool, fallback: bool) -> SampleOutcome {
         let expert = vec![
             Subgoal::new(GotoLocation, &["fridge"]),
             Subgoal::new(PickupObject, &["apple"]),
@@ -440,7 +636,7 @@ mod tests {
             predicted[1].args[0] = "tomato".into();
         }
         // The planner returned the expert's plan wherever it reached the goal.
-        let selected = if achieved && !fallback {
+        let selected = if success && !fallback {
             expert.clone()
         } else {
             predicted.clone()
@@ -450,8 +646,12 @@ mod tests {
             expert,
             predicted,
             selected,
-            achieved,
-            achieved_without_fallback: achieved && !fallback,
+            planned: true,
+            planned_without_fallback: !fallback,
+            task_success: Some(success),
+            task_success_no_fallback: Some(success && !fallback),
+            goal_correct: Some(success),
+            outcome: "planned".into(),
             subgoals: vec![(GotoLocation, true), (PickupObject, right)],
             seconds: 0.5,
             baselines: vec![
@@ -462,10 +662,21 @@ mod tests {
                 },
                 BaselineRun {
                     solver: "native".into(),
-                    solved: achieved,
+                    solved: success,
                     seconds: 0.1,
                 },
             ],
+            ..Default::default()
+        }
+    }
+
+    fn unlabelled(planned: bool) -> SampleOutcome {
+        SampleOutcome {
+            task_type: "unlabelled".into(),
+            planned,
+            planned_without_fallback: planned,
+            outcome: if planned { "planned" } else { "goal refused" }.into(),
+            seconds: 0.5,
             ..Default::default()
         }
     }
@@ -485,6 +696,7 @@ mod tests {
                 sample("look_at_obj_in_light", true, true, false),
             ],
             1,
+            false,
         )
     }
 
@@ -492,13 +704,18 @@ mod tests {
     fn overall_and_per_type_numbers() {
         let r = report();
         assert_eq!(r.samples, 4);
+        assert_eq!(r.labelled, 4);
         assert_eq!(r.skipped, 1);
+        assert_eq!(r.goal, "read");
         assert_eq!(r.action_accuracy, 1.0);
         assert_eq!(r.argument_accuracy, 0.5);
         assert_eq!(r.full_plan_accuracy, 0.5);
         assert_eq!(r.selected_full_plan_accuracy, 0.5);
         assert_eq!(r.task_success, 0.75);
         assert_eq!(r.task_success_no_fallback, 0.5);
+        assert_eq!(r.goal_accuracy, 0.75);
+        assert_eq!(r.planned, 1.0);
+        assert_eq!(r.oracle_selection_success, None);
         assert_eq!(r.plans_per_s, 2.0);
         let simple = &r.by_task_type["pick_and_place_simple"];
         assert_eq!(simple.samples, 2);
@@ -510,10 +727,48 @@ mod tests {
     }
 
     #[test]
+    fn an_oracle_run_is_labelled_so() {
+        let r = EvalReport::from_outcomes(
+            &[sample("pick_and_place_simple", true, true, false)],
+            0,
+            true,
+        );
+        assert!(r.is_oracle());
+        assert_eq!(r.oracle_selection_success, Some(1.0));
+        let md = r.to_markdown();
+        assert!(md.contains("success (oracle)"), "{md}");
+        assert!(
+            md.contains("roblm pipeline (native) (oracle)") || md.contains("(oracle) |"),
+            "{md}"
+        );
+    }
+
+    #[test]
+    fn unlabelled_samples_count_as_planned_or_not_only() {
+        let r = EvalReport::from_outcomes(
+            &[unlabelled(true), unlabelled(false), unlabelled(true)],
+            0,
+            false,
+        );
+        assert_eq!(r.samples, 3);
+        assert_eq!(r.labelled, 0);
+        assert!((r.planned - 2.0 / 3.0).abs() < 1e-9);
+        assert_eq!(r.outcomes["planned"], 2);
+        assert_eq!(r.outcomes["goal refused"], 1);
+        assert_eq!(r.task_success, 0.0);
+        let md = r.to_markdown();
+        assert!(!md.contains("| task type |"), "{md}");
+        assert!(md.contains("| goal refused | 1 |"), "{md}");
+    }
+
+    #[test]
     fn selected_accuracy_counts_the_candidate_the_planner_returned() {
         // The best candidate is wrong, but the planner returned another that is right.
-        let r =
-            EvalReport::from_outcomes(&[sample("pick_and_place_simple", false, true, false)], 0);
+        let r = EvalReport::from_outcomes(
+            &[sample("pick_and_place_simple", false, true, false)],
+            0,
+            false,
+        );
         assert_eq!(r.full_plan_accuracy, 0.0);
         assert_eq!(r.selected_full_plan_accuracy, 1.0);
         assert_eq!(r.selected_argument_accuracy, 1.0);
@@ -522,13 +777,19 @@ mod tests {
             r.by_task_type["pick_and_place_simple"].selected_full_plan_accuracy,
             1.0
         );
-        // Old reports without the field still read.
+        // Old reports without the newer fields still read.
         let mut j = r.to_json();
-        j.as_object_mut()
-            .unwrap()
-            .remove("selected_full_plan_accuracy");
+        for key in [
+            "selected_full_plan_accuracy",
+            "goal_accuracy",
+            "labelled",
+            "goal",
+        ] {
+            j.as_object_mut().unwrap().remove(key);
+        }
         let back: EvalReport = serde_json::from_value(j).unwrap();
         assert_eq!(back.selected_full_plan_accuracy, 0.0);
+        assert_eq!(back.goal, "");
     }
 
     #[test]
@@ -545,11 +806,16 @@ mod tests {
         let j = report().to_json();
         for key in [
             "samples",
+            "labelled",
+            "goal",
             "action_accuracy",
             "argument_accuracy",
             "full_plan_accuracy",
+            "planned",
             "task_success",
             "task_success_no_fallback",
+            "goal_accuracy",
+            "outcomes",
             "plans_per_s",
             "by_task_type",
             "by_subgoal",
@@ -557,6 +823,7 @@ mod tests {
         ] {
             assert!(j.get(key).is_some(), "missing {key}");
         }
+        assert!(j.get("oracle_selection_success").is_none());
         assert!(j["baselines"]["fast-downward"]["success"].is_number());
         assert!(j["baselines"]["native"]["plans_per_s"].is_number());
         let back: EvalReport = serde_json::from_value(j).unwrap();
@@ -567,16 +834,18 @@ mod tests {
     fn markdown_lists_every_group() {
         let md = report().to_markdown();
         assert!(md.contains(
-            "| pick_and_place_simple | 2 | 1.000 | 0.500 | 0.500 | 0.500 | 1.000 | 0.500 |"
-        ));
+            "| pick_and_place_simple | 2 | 1.000 | 0.500 | 0.500 | 0.500 | 1.000 | 1.000 | 0.500 |"
+        ), "{md}");
         assert!(md.contains("| **all** | 4 |"));
         assert!(md.contains("| PickupObject | 4 | 0.500 | 0.500 |"));
-        assert!(md.contains("| fast-downward on the whole task | 1.000 | 1.00 | 4.0 |"));
+        assert!(
+            md.contains("| fast-downward on the whole task (oracle goal) | 1.000 | 1.00 | 4.0 |")
+        );
     }
 
     #[test]
     fn an_empty_run_reports_zeros() {
-        let r = EvalReport::from_outcomes(&[], 0);
+        let r = EvalReport::from_outcomes(&[], 0, false);
         assert_eq!(r.samples, 0);
         assert_eq!(r.task_success, 0.0);
         assert_eq!(r.plans_per_s, 0.0);

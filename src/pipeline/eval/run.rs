@@ -1,7 +1,13 @@
 //! Running an evaluation over an ALFRED split: every annotation of every (chosen)
-//! trajectory is planned for with its goal sentence in the rebuilt world, the trajectory's
-//! task goal required; the whole task goal is solved once per trajectory by each baseline
-//! solver; the outcomes become an [`EvalReport`].
+//! trajectory is planned for with its goal sentence in the rebuilt world, as a robot
+//! would be asked: the planner reads the goal from the sentence. Afterwards each
+//! returned plan is validated against the trajectory's task goal (`pddl_params`), which
+//! scores it; the whole task goal is solved once per trajectory by each baseline
+//! solver; the outcomes become an [`EvalReport`]. With [`EvalOptions::oracle_goal`] the
+//! planner is given the task goal instead (the report is then labelled oracle).
+//! Unlabelled splits (ALFRED's test splits) are planned for the same way and report
+//! what needs no label: how many requests got a plan serving the goal read, and why
+//! the others did not.
 //!
 //! Each trajectory's world is grounded once and its subgoals are searched as goal views
 //! over that grounding when the planner's solver takes ground tasks (the native one), so
@@ -34,10 +40,11 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use super::report::{BaselineRun, EvalReport, SampleOutcome};
-use crate::alfred::dataset::trajectory_files;
+use super::report::{BaselineRun, EvalReport, SampleOutcome, Scoring};
+use crate::alfred::dataset::{is_held_out, trajectory_files};
 use crate::alfred::{Library, Trajectory};
-use crate::pddl::Plan;
+use crate::pddl::ast::Condition;
+use crate::pddl::{Plan, Problem};
 use crate::pipeline::{
     AlfredWorld, ContextMode, ContextSource, Error, PlanBudget, PlanRequest, Planner, World as _,
 };
@@ -51,8 +58,14 @@ pub struct EvalOptions {
     /// The context the proposer reads.
     pub context: ContextMode,
     /// The context's target from `pddl_params` (the paper's setting) instead of the goal
-    /// sentence.
+    /// sentence (oracle).
     pub oracle_target: bool,
+    /// Give the planner each trajectory's task goal instead of letting it read one
+    /// (oracle): candidates are checked against it and the fallback solves it.
+    pub oracle_goal: bool,
+    /// Only the trajectories a training run holds out for validation (the stable 5%
+    /// of [`is_held_out`]): unseen data from a labelled split.
+    pub held_out: bool,
     /// At most this many trajectories, spread evenly over the split (every annotation
     /// of each); all when `None`.
     pub limit: Option<usize>,
@@ -75,8 +88,8 @@ pub struct Progress {
     pub total: usize,
     /// Samples evaluated so far.
     pub samples: usize,
-    /// Of those, achieved.
-    pub achieved: usize,
+    /// Of those, planned (a plan reaching the goal read, or given).
+    pub planned: usize,
     /// Samples skipped so far.
     pub skipped: usize,
     /// Seconds since the start.
@@ -91,8 +104,8 @@ impl fmt::Display for Progress {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "[{}/{}] {} samples, {} achieved, {} skipped, {:.0} s",
-            self.done, self.total, self.samples, self.achieved, self.skipped, self.elapsed_s
+            "[{}/{}] {} samples, {} planned, {} skipped, {:.0} s",
+            self.done, self.total, self.samples, self.planned, self.skipped, self.elapsed_s
         )
     }
 }
@@ -130,19 +143,22 @@ where
     S: SymbolicSolver + ?Sized,
 {
     let start = Instant::now();
-    let files = trajectory_files(split, None).map_err(|e| Error::Eval(e.to_string()))?;
+    let mut files = trajectory_files(split, None).map_err(|e| Error::Eval(e.to_string()))?;
+    if options.held_out {
+        files.retain(|f| is_held_out(f));
+    }
     let files = choose_files(files, options.limit);
     let mut library = Library::new(layouts);
     let mut outcomes = Vec::new();
     let mut skipped = 0;
-    let mut achieved = 0;
+    let mut planned = 0;
     for (k, file) in files.iter().enumerate() {
         if options.cancel.as_ref().is_some_and(|c| c.is_cancelled()) {
             break;
         }
         let done = match evaluate_trajectory(file, &mut library, planner, baselines, options)? {
             Ok(samples) => {
-                achieved += samples.iter().filter(|s| s.achieved).count();
+                planned += samples.iter().filter(|s| s.planned).count();
                 samples
             }
             Err((n, why)) => {
@@ -156,14 +172,14 @@ where
             done: k + 1,
             total: files.len(),
             samples: outcomes.len(),
-            achieved,
+            planned,
             skipped,
             elapsed_s: start.elapsed().as_secs_f64(),
             file: file.clone(),
             outcomes: done,
         });
     }
-    let mut report = EvalReport::from_outcomes(&outcomes, skipped);
+    let mut report = EvalReport::from_outcomes(&outcomes, skipped, options.oracle_goal);
     report.model = planner.proposer().name().to_string();
     report.context = options.context.to_string();
     report.solver = planner.solver().name().to_string();
@@ -194,10 +210,23 @@ where
         Ok(t) => t,
         Err(e) => return Ok(Err((1, e.to_string()))),
     };
-    let n = trajectory.turk_annotations.anns.len().max(1);
-    let samples = match trajectory.samples(file) {
-        Ok(s) => s,
-        Err(issue) => return Ok(Err((n, issue.to_string()))),
+    let sentences = trajectory.goal_sentences();
+    let n = sentences.len().max(1);
+    // A labelled trajectory is scored against its expert plan and task goal; one whose
+    // plan the format cannot use is skipped, as training skips it.
+    let label = match trajectory.dataset_task() {
+        Some(task) => {
+            let expert = match trajectory.expert_subgoals(file) {
+                Ok(s) => s,
+                Err(issue) => return Ok(Err((n, issue.to_string()))),
+            };
+            let goal = match crate::alfred::goal::dataset_goal(&task) {
+                Ok(g) => g,
+                Err(e) => return Ok(Err((n, e.to_string()))),
+            };
+            Some((task, expert, goal))
+        }
+        None => None,
     };
     let world = match library.world_of(file, &trajectory) {
         Ok(w) => w,
@@ -205,19 +234,41 @@ where
     };
     let target = options
         .oracle_target
-        .then(|| trajectory.pddl_params.object_target.clone())
+        .then(|| {
+            label
+                .as_ref()
+                .map(|(t, _, _)| t.params.object_target.clone())
+        })
+        .flatten()
         .filter(|t| !t.is_empty());
     let world = match AlfredWorld::new(world) {
         Ok(w) => w
-            .with_task_goal(true)
             .with_target(target)
             .with_context(options.context_source.clone()),
         Err(e) => return Ok(Err((n, e.to_string()))),
     };
-
-    let runs = run_baselines(&world, baselines, options);
-    let mut out = Vec::with_capacity(samples.len());
-    for sample in samples {
+    let initial = world.initial_state();
+    // The task goal over this world: what scores the plans (and what the oracle and the
+    // baselines are given). A goal the rebuilt world cannot state is reached by no plan.
+    let task_goal: Option<(Condition, Problem)> = label.as_ref().and_then(|(_, _, g)| match world
+        .compile_goal(g)
+    {
+        Ok(c) => {
+            let p = world.goal_problem(&initial, &c);
+            Some((c, p))
+        }
+        Err(refusal) => {
+            log::warn!("{}: the task goal `{g}`: {refusal}", file.display());
+            None
+        }
+    });
+    let runs = match &task_goal {
+        Some((_, problem)) => run_baselines(&world, problem, baselines, options),
+        None => Vec::new(),
+    };
+    let unchecked = world.goal_problem(&initial, &Condition::And(Vec::new()));
+    let mut out = Vec::with_capacity(sentences.len());
+    for sentence in sentences {
         if options.cancel.as_ref().is_some_and(|c| c.is_cancelled()) {
             break;
         }
@@ -225,22 +276,34 @@ where
         budget.total = options.sample_time;
         budget.per_solve = options.solve_time;
         budget.cancel = options.cancel.clone();
-        let request = PlanRequest::new(sample.goal.clone())
+        let mut request = PlanRequest::new(sentence.clone())
             .context(options.context)
             .budget(budget);
+        if options.oracle_goal {
+            if let Some((c, _)) = &task_goal {
+                request = request.require_goal(c.clone());
+            }
+        }
         let report = planner.plan(&world, &request)?;
         if report.achieved() {
-            // Every plan counted as a success is re-checked from the initial state.
-            let problem = world.task_problem(&world.initial_state());
-            if let Err(refusal) = world.check_plan(&problem, &report.steps) {
+            // Every returned plan is re-checked from the initial state.
+            if let Err(refusal) = world.check_plan(&unchecked, &report.steps) {
                 return Err(Error::Eval(format!(
                     "{}: the planner returned an invalid plan: {refusal}",
                     file.display()
                 )));
             }
         }
-        let mut outcome =
-            SampleOutcome::from_plan(sample.task_type.as_str(), sample.subgoals, &report);
+        let scoring = label.as_ref().map(|(task, expert, goal)| Scoring {
+            task_type: task.task_type.as_str().to_string(),
+            expert: expert.clone(),
+            dataset_goal: goal.clone(),
+            reached: report.achieved()
+                && task_goal
+                    .as_ref()
+                    .is_some_and(|(_, p)| world.check_plan(p, &report.steps).is_ok()),
+        });
+        let mut outcome = SampleOutcome::from_plan(&report, scoring.as_ref());
         outcome.baselines = runs.clone();
         outcome.file = file.display().to_string();
         out.push(outcome);
@@ -248,20 +311,20 @@ where
     Ok(Ok(out))
 }
 
-/// Each baseline on the whole task goal from the initial state, validated.
+/// Each baseline on the whole task goal (`problem`) from the initial state, validated.
 fn run_baselines(
     world: &AlfredWorld,
+    problem: &Problem,
     baselines: &[&dyn SymbolicSolver],
     options: &EvalOptions,
 ) -> Vec<BaselineRun> {
-    let problem = world.task_goal_problem();
     let mut runs = Vec::with_capacity(baselines.len());
     for solver in baselines {
         let mut budget = Budget::unlimited();
         budget.time = options.solve_time;
         budget.cancel = options.cancel.clone();
         let t = Instant::now();
-        let solved = solver.solve(world.domain(), &problem, &budget);
+        let solved = solver.solve(world.domain(), problem, &budget);
         let seconds = t.elapsed().as_secs_f64();
         let ok = match solved.map(|r| r.outcome) {
             Err(e) => {
@@ -272,7 +335,7 @@ fn run_baselines(
             }
             Ok(Outcome::Solved(plan)) => {
                 let plan = Plan { steps: plan.steps };
-                crate::validate::validate(world.domain(), &problem, &plan)
+                crate::validate::validate(world.domain(), problem, &plan)
                     .map(|r| r.is_valid())
                     .unwrap_or(false)
             }
