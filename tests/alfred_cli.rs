@@ -65,7 +65,7 @@ fn convert_reports_bad_input_with_exit_code_2() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("traj_data.json") && err.contains("pddl_params"),
+        err.contains("traj_data.json") && err.contains("missing field `scene`"),
         "{err}"
     );
 }

@@ -25,9 +25,11 @@
 //! let mut lib = Library::new(Path::new("../shared/alfred/layouts"));
 //! let file = Path::new("../shared/alfred/json_2.1.0/valid_seen/TASK/TRIAL/traj_data.json");
 //! let world = lib.world(file)?;
-//! let problem = roblm::alfred::problem::task_problem(&world, &world.initial_state());
-//! println!("{}", roblm::pddl::write_problem(&problem));
 //! let episode = Episode::new(world)?;
+//! // The labelled task as one PDDL problem (what `roblm alfred convert` writes).
+//! if let Some(problem) = episode.dataset_problem() {
+//!     println!("{}", roblm::pddl::write_problem(&problem?));
+//! }
 //! let goal = episode.compile(&Subgoal::new(SubgoalAction::PickupObject, &["apple"]))?;
 //! let subproblem = episode.problem(&goal); // solve it, then episode.advance(&plan, Some(&goal))
 //! # let _ = subproblem; Ok(()) }

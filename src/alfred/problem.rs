@@ -2,11 +2,9 @@
 //! (static facts, the current [`State`], grid distances) and a goal (a goal of the goal
 //! language compiled over the world: see [`super::goal`]).
 //!
-//! [`legacy_task_goal`] is how task goals were built before the goal language, kept
-//! only to check that the goal language compiles the same goals. Task goals follow
-//! ALFRED's meaning and are ground disjunctions over the instances of the scene, leaving
-//! out the combinations already true in the initial state (an apple that starts on the
-//! counter does not achieve "put an apple on the counter"):
+//! Task goals follow ALFRED's meaning and are ground disjunctions over the instances of
+//! the scene, leaving out the combinations already true in the initial state (an apple
+//! that starts on the counter does not achieve "put an apple on the counter"):
 //!
 //! | task type | goal (every type but the first: and all receptacles closed) |
 //! |---|---|
@@ -21,7 +19,6 @@
 
 use std::sync::OnceLock;
 
-use super::dataset::TaskType;
 use super::facts::{Fact, State};
 use super::world::{type_object_name, World, AGENT};
 use super::Error;
@@ -172,141 +169,4 @@ pub fn problem_name(world: &World) -> String {
         .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
         .collect();
     format!("alfred_{}_{}", world.floor_plan, clean)
-}
-
-/// Object and receptacle instances of a type: `(pddl name, is object)`.
-fn instances<'a>(
-    world: &'a World,
-    type_name: &'a str,
-) -> impl Iterator<Item = (&'a str, bool)> + 'a {
-    world
-        .receptacles
-        .iter()
-        .map(|r| (r, false))
-        .chain(world.objects.iter().map(|o| (o, true)))
-        .filter(move |(i, _)| i.type_name.eq_ignore_ascii_case(type_name))
-        .map(|(i, obj)| (i.name.as_str(), obj))
-}
-
-/// `o` is in or on `r` (an object receptacle goes through `inReceptacleObject`).
-fn placed_in(o: &str, r: &str, r_is_object: bool) -> Fact {
-    if r_is_object {
-        Fact::new("inReceptacleObject", [o, r])
-    } else {
-        Fact::new("inReceptacle", [o, r])
-    }
-}
-
-/// The task goal as this module built it before the goal language (kept only to check
-/// that the goal language compiles the same goals).
-#[doc(hidden)]
-pub fn legacy_task_goal(world: &World) -> Condition {
-    let Some(task) = world.dataset_task.as_ref() else {
-        return Condition::Or(Vec::new());
-    };
-    let p = &task.params;
-    let init = world.initial_state();
-    let objects: Vec<&str> = world
-        .objects
-        .iter()
-        .filter(|o| o.movable && o.type_name.eq_ignore_ascii_case(&p.object_target))
-        .map(|o| o.name.as_str())
-        .collect();
-    let parents: Vec<(&str, bool)> = instances(world, &p.parent_target).collect();
-    let extra = |o: &str| -> Vec<Fact> {
-        let mut v = Vec::new();
-        match task.task_type {
-            TaskType::PickCleanThenPlaceInRecep => v.push(Fact::new("isClean", [o])),
-            TaskType::PickHeatThenPlaceInRecep => v.push(Fact::new("isHot", [o])),
-            TaskType::PickCoolThenPlaceInRecep => v.push(Fact::new("isCool", [o])),
-            _ => {}
-        }
-        if p.object_sliced {
-            v.push(Fact::new("isSliced", [o]));
-        }
-        v
-    };
-    let mut disjuncts: Vec<Vec<Fact>> = Vec::new();
-    match task.task_type {
-        TaskType::LookAtObjInLight => {
-            let lamps: Vec<&super::world::Instance> = world
-                .objects
-                .iter()
-                .filter(|o| o.toggleable && o.type_name.eq_ignore_ascii_case(&p.toggle_target))
-                .collect();
-            for o in &objects {
-                for t in &lamps {
-                    let mut c = vec![
-                        Fact::new("holds", [AGENT, o]),
-                        Fact::new("isToggled", [&t.name]),
-                        Fact::new("atLocation", [AGENT, &world.location_name(t.location)]),
-                    ];
-                    c.extend(extra(o));
-                    disjuncts.push(c);
-                }
-            }
-        }
-        TaskType::PickTwoObjAndPlace => {
-            for (r, r_obj) in &parents {
-                for (i, a) in objects.iter().enumerate() {
-                    for b in &objects[i + 1..] {
-                        if a == r || b == r {
-                            continue;
-                        }
-                        let mut c = vec![placed_in(a, r, *r_obj), placed_in(b, r, *r_obj)];
-                        c.extend(extra(a));
-                        c.extend(extra(b));
-                        disjuncts.push(c);
-                    }
-                }
-            }
-        }
-        TaskType::PickAndPlaceWithMovableRecep => {
-            let movers: Vec<&str> = world
-                .objects
-                .iter()
-                .filter(|m| m.movable && m.type_name.eq_ignore_ascii_case(&p.mrecep_target))
-                .map(|m| m.name.as_str())
-                .collect();
-            for o in &objects {
-                for m in &movers {
-                    if o == m {
-                        continue;
-                    }
-                    for (r, r_obj) in &parents {
-                        let mut c = vec![
-                            Fact::new("inReceptacleObject", [*o, *m]),
-                            placed_in(m, r, *r_obj),
-                        ];
-                        c.extend(extra(o));
-                        disjuncts.push(c);
-                    }
-                }
-            }
-        }
-        _ => {
-            for o in &objects {
-                for (r, r_obj) in &parents {
-                    if o == r {
-                        continue;
-                    }
-                    let mut c = vec![placed_in(o, r, *r_obj)];
-                    c.extend(extra(o));
-                    disjuncts.push(c);
-                }
-            }
-        }
-    }
-    disjuncts.retain(|c| !c.iter().all(|f| init.contains(f)));
-    let alternatives = Condition::Or(
-        disjuncts
-            .into_iter()
-            .map(|c| Condition::And(c.iter().map(|f| Condition::Atom(f.to_atom())).collect()))
-            .collect(),
-    );
-    if task.task_type == TaskType::LookAtObjInLight {
-        alternatives
-    } else {
-        Condition::And(vec![all_closed(), alternatives])
-    }
 }

@@ -131,6 +131,7 @@ pub fn set_lm_threads(threads: i32) {
 
 /// How a GPT-2 proposer decodes and ranks (the CLI's `--beams` and `--rank-by-goal`).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(not(feature = "lm"), allow(dead_code))]
 pub struct Decode {
     /// Beams (1: greedy).
     pub beams: usize,
