@@ -16,6 +16,7 @@
 #![deny(missing_docs)]
 
 pub mod alfred;
+pub mod budget;
 pub mod error;
 pub mod graph2nl;
 #[cfg(feature = "lm")]

@@ -1,7 +1,8 @@
 //! Heuristic search over ground tasks, and the values every solver returns.
 //!
-//! Owns [`SolvedPlan`], [`Outcome`], [`Stats`] and [`Budget`] (shared by the native
-//! search and the Fast Downward adapter), the search engines, open lists and heuristics.
+//! Owns [`SolvedPlan`], [`Outcome`] and [`Stats`] (shared by the native search and the
+//! Fast Downward adapter), the search engines, open lists and heuristics; re-exports the
+//! [`Budget`] of [`crate::budget`].
 //!
 //! The entry point is [`solve`]: a ground [`Task`](crate::task::Task) (or a goal view of
 //! one), a [`SearchConfig`] and a [`Budget`] give a [`SolveReport`].
@@ -26,9 +27,8 @@ pub mod spec;
 pub use engine::{ConfigError, EngineKind, SearchConfig};
 pub use heuristics::{CostType, Heuristic, HeuristicKind, HeuristicSpec};
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
-use std::time::Duration;
+/// The budgets live in [`crate::budget`]; they are re-exported here, beside the search.
+pub use crate::budget::{Budget, CancelToken, Limit, Stop};
 
 use crate::pddl::ast::PlanStep;
 
@@ -50,18 +50,6 @@ impl SolvedPlan {
     }
 }
 
-/// Which budget ran out.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum Limit {
-    /// Wall-clock time.
-    Time,
-    /// Memory.
-    Memory,
-    /// Node expansions.
-    Expansions,
-}
-
 /// What a solver found out. "No plan" is an answer, not an error.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -76,6 +64,16 @@ pub enum Outcome {
     BudgetExhausted(Limit),
     /// The caller cancelled the search.
     Cancelled,
+}
+
+impl From<Stop> for Outcome {
+    /// A stage that stopped on its budget ends the solve with this outcome.
+    fn from(stop: Stop) -> Outcome {
+        match stop {
+            Stop::Limit(limit) => Outcome::BudgetExhausted(limit),
+            Stop::Cancelled => Outcome::Cancelled,
+        }
+    }
 }
 
 impl Outcome {
@@ -132,65 +130,6 @@ pub struct SolveReport {
     pub outcome: Outcome,
     /// Statistics and timings.
     pub stats: Stats,
-}
-
-/// A flag another thread sets to stop a search cooperatively.
-#[derive(Debug, Clone, Default)]
-pub struct CancelToken(Arc<AtomicBool>);
-
-impl CancelToken {
-    /// A fresh, unset token.
-    pub fn new() -> Self {
-        Self::default()
-    }
-    /// Asks every search holding a clone of this token to stop.
-    pub fn cancel(&self) {
-        self.0.store(true, Ordering::Relaxed)
-    }
-    /// True once [`cancel`](Self::cancel) was called.
-    pub fn is_cancelled(&self) -> bool {
-        self.0.load(Ordering::Relaxed)
-    }
-}
-
-/// Limits on one solve. The default is unlimited.
-#[derive(Debug, Clone, Default)]
-pub struct Budget {
-    /// Wall-clock limit.
-    pub time: Option<Duration>,
-    /// Memory limit in bytes (for the search's own data).
-    pub memory_bytes: Option<u64>,
-    /// Maximum number of expansions.
-    pub expansions: Option<u64>,
-    /// Cooperative cancellation.
-    pub cancel: Option<CancelToken>,
-}
-
-impl Budget {
-    /// No limits.
-    pub fn unlimited() -> Self {
-        Self::default()
-    }
-    /// With a wall-clock limit.
-    pub fn with_time(mut self, limit: Duration) -> Self {
-        self.time = Some(limit);
-        self
-    }
-    /// With a memory limit in bytes.
-    pub fn with_memory_bytes(mut self, bytes: u64) -> Self {
-        self.memory_bytes = Some(bytes);
-        self
-    }
-    /// With an expansion limit.
-    pub fn with_expansions(mut self, n: u64) -> Self {
-        self.expansions = Some(n);
-        self
-    }
-    /// With a cancellation token.
-    pub fn with_cancel(mut self, token: CancelToken) -> Self {
-        self.cancel = Some(token);
-        self
-    }
 }
 
 /// Searches `task` (any view: goal and initial state as set on it) with `config` within

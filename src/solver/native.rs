@@ -15,6 +15,7 @@
 use std::time::Instant;
 
 use super::{Error, SymbolicSolver};
+use crate::budget::Meter;
 use crate::pddl::{Domain, Problem};
 use crate::search::{self, Budget, Limit, Outcome, SearchConfig, SolveReport, Stats};
 use crate::task::Task;
@@ -42,6 +43,8 @@ impl From<crate::task::Error> for Error {
     fn from(e: crate::task::Error) -> Self {
         match e {
             crate::task::Error::Unsupported(m) => Error::Unsupported(m),
+            // Its message without the task error's own "invalid task: " prefix.
+            crate::task::Error::InvalidTask(m) => Error::InvalidTask(m),
             other => Error::InvalidTask(other.to_string()),
         }
     }
@@ -59,26 +62,40 @@ impl SymbolicSolver for NativeSolver {
         budget: &Budget,
     ) -> Result<SolveReport, Error> {
         let start = Instant::now();
-        let task = Task::ground(domain, problem)?;
-        let ground_s = start.elapsed().as_secs_f64();
-        let mut rest = budget.clone();
-        if let Some(t) = budget.time {
-            match t.checked_sub(start.elapsed()) {
-                Some(left) => rest.time = Some(left),
-                None => {
-                    return Ok(SolveReport {
-                        outcome: Outcome::BudgetExhausted(Limit::Time),
-                        stats: Stats {
-                            facts: task.num_facts() as u64,
-                            ground_actions: task.operators().len() as u64,
-                            ground_s,
-                            total_s: ground_s,
-                            ..Stats::default()
-                        },
-                    })
-                }
+        // Grounding reads the same budget as the search: its time, memory estimate and
+        // cancellation token.
+        let meter = Meter::new(budget);
+        let task = match Task::ground_within(domain, problem, &meter) {
+            Ok(task) => task,
+            Err(crate::task::Error::Stopped(stop)) => {
+                let ground_s = start.elapsed().as_secs_f64();
+                return Ok(SolveReport {
+                    outcome: Outcome::from(stop),
+                    stats: Stats {
+                        ground_s,
+                        total_s: ground_s,
+                        ..Stats::default()
+                    },
+                });
             }
+            Err(e) => return Err(e.into()),
+        };
+        let ground_s = start.elapsed().as_secs_f64();
+        let mut rest = budget.after(&meter);
+        if rest.time.is_some_and(|t| t.is_zero()) {
+            return Ok(SolveReport {
+                outcome: Outcome::BudgetExhausted(Limit::Time),
+                stats: Stats {
+                    facts: task.num_facts() as u64,
+                    ground_actions: task.operators().len() as u64,
+                    ground_s,
+                    total_s: ground_s,
+                    ..Stats::default()
+                },
+            });
         }
+        // The search's estimate counts its own data; the task it searches stays.
+        rest.memory_bytes = Some(budget.memory_limit().saturating_sub(task.memory_bytes()));
         let mut report = self.solve_task(&task, &rest)?;
         report.stats.ground_s = ground_s;
         report.stats.total_s = start.elapsed().as_secs_f64();

@@ -5,6 +5,7 @@
 use super::ground::{Axiom, Fact, FactKind};
 use super::ids::{FactId, Literal};
 use super::normalize::{Arg, LFormula, VarTable};
+use crate::budget::Meter;
 
 /// Marks a variable without a value in a binding.
 pub(crate) const UNBOUND: u32 = u32::MAX;
@@ -88,17 +89,27 @@ pub(crate) fn atom_key(pred: u32, args: &[Arg], binding: &[u32], key: &mut Vec<u
 }
 
 /// Evaluates lifted formulas under bindings against an [`Oracle`].
+///
+/// Quantifiers multiply the work by the size of their domains (61 nested `forall`s over
+/// three objects are 3^61 cases), so every quantifier case is a tick of the [`Meter`]
+/// and every ground node built is charged to it. Once the meter stops, evaluation
+/// unwinds at once with a meaningless value: the caller must check the meter.
 pub(crate) struct Evaluator<'a, O: Oracle> {
     pub oracle: &'a O,
     pub vars: &'a VarTable,
+    meter: &'a Meter,
     key: Vec<u32>,
 }
 
+/// Bytes charged for each ground formula node built.
+const NODE_BYTES: usize = std::mem::size_of::<GFormula>() + 8;
+
 impl<'a, O: Oracle> Evaluator<'a, O> {
-    pub(crate) fn new(oracle: &'a O, vars: &'a VarTable) -> Self {
+    pub(crate) fn new(oracle: &'a O, vars: &'a VarTable, meter: &'a Meter) -> Self {
         Evaluator {
             oracle,
             vars,
+            meter,
             key: Vec::new(),
         }
     }
@@ -141,6 +152,9 @@ impl<'a, O: Oracle> Evaluator<'a, O> {
         let dom = &vars.domains[v as usize];
         let mut result = !any;
         for &o in &dom.list {
+            if self.meter.tick().is_err() {
+                break;
+            }
             binding[v as usize] = o;
             if self.quantify(rest, body, binding, any) == any {
                 result = any;
@@ -219,6 +233,9 @@ impl<'a, O: Oracle> Evaluator<'a, O> {
         let mut parts = Vec::new();
         let mut short = None;
         for &o in &dom.list {
+            if self.meter.charge(NODE_BYTES).is_err() {
+                return GFormula::False;
+            }
             binding[v as usize] = o;
             let x = self.expand(rest, body, binding, any);
             match (&x, any) {

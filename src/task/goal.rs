@@ -10,6 +10,7 @@ use super::condition::{Evaluator, GFormula, Lowering, Oracle, Status, UNBOUND};
 use super::ground::{Core, FactKind, Task};
 use super::normalize::{PredKind, Scope};
 use super::Error;
+use crate::budget::Meter;
 use crate::pddl::ast::Condition;
 
 impl Oracle for Core {
@@ -44,11 +45,18 @@ impl Task {
     /// # Ok(()) }
     /// ```
     pub fn with_goal(&self, goal: &Condition) -> Result<Task, Error> {
+        self.with_goal_within(goal, &Meter::unlimited())
+    }
+
+    /// [`Task::with_goal`], charging the quantifier expansion to `meter`
+    /// ([`Error::Stopped`] when it runs out).
+    pub fn with_goal_within(&self, goal: &Condition, meter: &Meter) -> Result<Task, Error> {
         let core = &*self.core;
         let mut scope = Scope::new(&core.symbols);
         let f = scope.formula(goal, false)?;
         let mut binding = vec![UNBOUND; scope.vars.domains.len()];
-        let g = Evaluator::new(core, &scope.vars).build(&f, &mut binding);
+        let g = Evaluator::new(core, &scope.vars, meter).build(&f, &mut binding);
+        meter.result()?;
         let next_aux = core
             .facts
             .iter()

@@ -525,6 +525,41 @@ impl Task {
         t
     }
 
+    /// An estimate of the bytes the grounding holds (facts, operators, axioms and their
+    /// indices), shared by every view; the search's memory budget comes after it.
+    pub fn memory_bytes(&self) -> u64 {
+        use std::mem::size_of;
+        let core = &*self.core;
+        let key = |n: usize| 48 + 4 * n;
+        let facts: usize = core
+            .facts
+            .iter()
+            .map(|f| match &f.kind {
+                FactKind::Atom { args, .. } => size_of::<Fact>() + 2 * key(args.len()),
+                FactKind::Auxiliary(_) => size_of::<Fact>(),
+            })
+            .sum();
+        let operators: usize = core
+            .operators
+            .iter()
+            .map(|o| {
+                size_of::<Operator>()
+                    + 4 * (o.args.len() + o.pre.len() + o.add.len() + o.del.len() + 1)
+                    + o.cond
+                        .iter()
+                        .map(|c| size_of::<CondEffect>() + 4 * c.cond.len())
+                        .sum::<usize>()
+            })
+            .sum();
+        let axioms: usize = core
+            .axioms
+            .iter()
+            .map(|a| size_of::<Axiom>() + 4 * a.body.len())
+            .sum();
+        let statics: usize = core.static_atoms.iter().map(|k| key(k.len())).sum();
+        (facts + operators + axioms + statics) as u64
+    }
+
     /// Number of helper facts of the grounding (not of this view).
     pub(crate) fn core_facts(&self) -> usize {
         self.core.facts.len()

@@ -18,6 +18,13 @@ use super::ids::{FactId, OpId};
 use super::normalize::{lifted_dnf, Arg, LFormula, LNum, Normalized, PredKind, VarTable};
 use super::state::State;
 use super::Error;
+use crate::budget::Meter;
+
+/// Bytes charged for a stored key of `n` object ids: the boxed slice, its allocation
+/// header and a hash-table slot.
+fn key_bytes(n: usize) -> usize {
+    48 + 4 * n
+}
 
 /// Every atom known to hold in some reachable state (static atoms included).
 #[derive(Default)]
@@ -95,6 +102,7 @@ struct Rule {
 
 struct Grounder<'n> {
     norm: &'n Normalized,
+    meter: &'n Meter,
     store: AtomStore,
     rules: Vec<Rule>,
     triggers: Vec<Vec<(usize, usize)>>,
@@ -158,7 +166,7 @@ fn join_order(atoms: &[(u32, Vec<Arg>)], first: Option<usize>, kinds: &[PredKind
 }
 
 impl<'n> Grounder<'n> {
-    fn new(norm: &'n Normalized) -> Self {
+    fn new(norm: &'n Normalized, meter: &'n Meter) -> Self {
         let kinds: Vec<PredKind> = norm.symbols.predicates.iter().map(|p| p.kind).collect();
         let npred = kinds.len();
         let mut rules = Vec::new();
@@ -210,6 +218,7 @@ impl<'n> Grounder<'n> {
         };
         Grounder {
             norm,
+            meter,
             store,
             rules,
             triggers,
@@ -224,6 +233,8 @@ impl<'n> Grounder<'n> {
 
     fn add_atom(&mut self, key: &[u32]) {
         if let Some(id) = self.store.insert(key) {
+            // Stored twice (list and index), plus one posting per argument.
+            let _ = self.meter.charge(2 * key_bytes(key.len()) + 12 * key.len());
             self.queue.push_back(id);
         }
     }
@@ -239,12 +250,18 @@ impl<'n> Grounder<'n> {
                 let mut found = Vec::new();
                 self.complete(ri, &mut binding, &mut found);
                 for b in found {
+                    if self.meter.is_stopped() {
+                        return;
+                    }
                     self.try_fire(ri, b);
                 }
             }
         }
         loop {
             while let Some(atom) = self.queue.pop_front() {
+                if self.meter.is_stopped() {
+                    return;
+                }
                 let pred = self.store.atoms[atom as usize][0] as usize;
                 for t in 0..self.triggers[pred].len() {
                     let (ri, pos) = self.triggers[pred][t];
@@ -258,6 +275,9 @@ impl<'n> Grounder<'n> {
                     let order = self.rules[ri].orders[pos].clone();
                     self.join(ri, &order, 0, &mut binding, &mut found);
                     for b in found {
+                        if self.meter.is_stopped() {
+                            return;
+                        }
                         self.try_fire(ri, b);
                     }
                 }
@@ -270,12 +290,17 @@ impl<'n> Grounder<'n> {
 
     /// Rechecks deferred rules and conditional effects; true when one fired.
     fn recheck_pending(&mut self) -> bool {
+        if self.meter.is_stopped() {
+            return false;
+        }
         let mut progress = false;
         let pending = std::mem::take(&mut self.pending_rules);
         for (ri, b) in pending {
             let vars = vars_table(self.norm, self.rules[ri].kind);
             let mut binding = self.binding_of(ri, &b);
-            if Evaluator::new(&self.store, vars).relaxed(&self.rules[ri].rest, &mut binding) {
+            if Evaluator::new(&self.store, vars, self.meter)
+                .relaxed(&self.rules[ri].rest, &mut binding)
+            {
                 self.fire(ri, b);
                 progress = true;
             } else {
@@ -332,6 +357,9 @@ impl<'n> Grounder<'n> {
         }
         let mut newly: Vec<u32> = Vec::with_capacity(args.len());
         for &c in cands {
+            if self.meter.tick().is_err() {
+                return;
+            }
             let key = &self.store.atoms[c as usize];
             newly.clear();
             let mut ok = true;
@@ -380,8 +408,12 @@ impl<'n> Grounder<'n> {
             .copied()
             .filter(|&v| binding[v as usize] == UNBOUND)
             .collect();
-        enumerate(&free, vars, binding, &mut |b| {
-            out.push(r.params.iter().map(|&v| b[v as usize]).collect());
+        let meter = self.meter;
+        enumerate(&free, vars, binding, meter, &mut |b| {
+            // Held until fired, then kept as an instance and in the seen set.
+            if meter.charge(3 * key_bytes(r.params.len())).is_ok() {
+                out.push(r.params.iter().map(|&v| b[v as usize]).collect());
+            }
         });
     }
 
@@ -389,12 +421,13 @@ impl<'n> Grounder<'n> {
         let mut key = Vec::with_capacity(values.len() + 1);
         key.push(ri as u32);
         key.extend_from_slice(&values);
-        if !self.seen.insert(key.into_boxed_slice()) {
+        if self.meter.tick().is_err() || !self.seen.insert(key.into_boxed_slice()) {
             return;
         }
         let vars = vars_table(self.norm, self.rules[ri].kind);
         let mut binding = self.binding_of(ri, &values);
-        if Evaluator::new(&self.store, vars).relaxed(&self.rules[ri].rest, &mut binding) {
+        if Evaluator::new(&self.store, vars, self.meter).relaxed(&self.rules[ri].rest, &mut binding)
+        {
             self.fire(ri, values);
         } else {
             self.pending_rules.push((ri, values));
@@ -422,13 +455,16 @@ impl<'n> Grounder<'n> {
                     }
                     let mut binding = self.binding_of(ri, &self.actions[inst].1);
                     let mut combos = Vec::new();
-                    enumerate(&e.vars, &action.vars, &mut binding, &mut |b| {
-                        combos.push(
-                            e.vars
-                                .iter()
-                                .map(|&v| b[v as usize])
-                                .collect::<Box<[u32]>>(),
-                        );
+                    let meter = self.meter;
+                    enumerate(&e.vars, &action.vars, &mut binding, meter, &mut |b| {
+                        if meter.charge(key_bytes(e.vars.len())).is_ok() {
+                            combos.push(
+                                e.vars
+                                    .iter()
+                                    .map(|&v| b[v as usize])
+                                    .collect::<Box<[u32]>>(),
+                            );
+                        }
                     });
                     for vals in combos {
                         if !self.try_effect(inst, ei, &vals) {
@@ -452,7 +488,7 @@ impl<'n> Grounder<'n> {
         for (&v, &o) in e.vars.iter().zip(vals) {
             binding[v as usize] = o;
         }
-        if !Evaluator::new(&self.store, &action.vars).relaxed(&e.cond, &mut binding) {
+        if !Evaluator::new(&self.store, &action.vars, self.meter).relaxed(&e.cond, &mut binding) {
             return false;
         }
         let mut key = Vec::new();
@@ -483,16 +519,26 @@ fn unify(args: &[Arg], objs: &[u32], binding: &mut [u32]) -> bool {
     true
 }
 
-/// Calls `f` for every assignment of `vars` over their domains.
-fn enumerate(vars: &[u32], table: &VarTable, binding: &mut Vec<u32>, f: &mut dyn FnMut(&[u32])) {
+/// Calls `f` for every assignment of `vars` over their domains, until `meter` stops
+/// (an action with 30 parameters over 50 objects has 50^30 of them).
+fn enumerate(
+    vars: &[u32],
+    table: &VarTable,
+    binding: &mut Vec<u32>,
+    meter: &Meter,
+    f: &mut dyn FnMut(&[u32]),
+) {
     let Some((&v, rest)) = vars.split_first() else {
         f(binding);
         return;
     };
     let dom = &table.domains[v as usize];
     for &o in &dom.list {
+        if meter.tick().is_err() {
+            break;
+        }
         binding[v as usize] = o;
-        enumerate(rest, table, binding, f);
+        enumerate(rest, table, binding, meter, f);
     }
     binding[v as usize] = UNBOUND;
 }
@@ -523,11 +569,13 @@ fn eval_num(e: &LNum, binding: &[u32], values: &FxHashMap<(String, Vec<u32>), f6
     })
 }
 
-/// Grounds a normalised task into the shared core (without goal).
-pub(crate) fn instantiate(norm: Normalized) -> Result<Core, Error> {
+/// Grounds a normalised task into the shared core (without goal), charging the work to
+/// `meter`; [`Error::Stopped`] when it runs out.
+pub(crate) fn instantiate(norm: Normalized, meter: &Meter) -> Result<Core, Error> {
     let strata = axioms::stratify(&norm)?;
-    let mut g = Grounder::new(&norm);
+    let mut g = Grounder::new(&norm, meter);
     g.run();
+    meter.result()?;
     log::debug!(
         "grounding: {} atoms, {} action instances, {} axiom instances",
         g.store.atoms.len(),
@@ -574,9 +622,11 @@ pub(crate) fn instantiate(norm: Normalized) -> Result<Core, Error> {
             continue;
         };
         let action = &norm.actions[ai];
+        meter.result()?;
         let mut binding = g.binding_of(*ri, values);
-        let mut ev = Evaluator::new(&oracle, &action.vars);
+        let mut ev = Evaluator::new(&oracle, &action.vars, meter);
         let pre = ev.build(&r.rest, &mut binding);
+        meter.result()?;
         let alternatives = lowering.alternatives(&pre, top_layer);
         if alternatives.is_empty() {
             continue;
@@ -606,8 +656,10 @@ pub(crate) fn instantiate(norm: Normalized) -> Result<Core, Error> {
         let mut cond = Vec::new();
         for e in &action.effects {
             let mut combos: Vec<Vec<u32>> = Vec::new();
-            enumerate(&e.vars, &action.vars, &mut binding, &mut |b| {
-                combos.push(b.to_vec())
+            enumerate(&e.vars, &action.vars, &mut binding, meter, &mut |b| {
+                if meter.charge(key_bytes(b.len())).is_ok() {
+                    combos.push(b.to_vec())
+                }
             });
             for mut b in combos {
                 atom_key(e.pred, &e.args, &b, &mut key);
@@ -655,6 +707,11 @@ pub(crate) fn instantiate(norm: Normalized) -> Result<Core, Error> {
                 // An operator without effects never helps a plan.
                 continue;
             }
+            let bytes = 2
+                * (std::mem::size_of::<Operator>()
+                    + 4 * (op.args.len() + op.pre.len() + op.add.len() + op.del.len())
+                    + op.cond.iter().map(|c| 48 + 4 * c.cond.len()).sum::<usize>());
+            meter.charge(bytes)?;
             if op_seen.insert(op.clone()) {
                 operators.push(op);
             }
@@ -674,10 +731,13 @@ pub(crate) fn instantiate(norm: Normalized) -> Result<Core, Error> {
         let Status::Reached(head) = oracle.status(&key) else {
             continue;
         };
+        meter.result()?;
         let layer = strata[a.pred as usize];
-        let mut ev = Evaluator::new(&oracle, &a.vars);
+        let mut ev = Evaluator::new(&oracle, &a.vars, meter);
         let body = ev.build(&r.rest, &mut binding);
+        meter.result()?;
         for alt in lowering.alternatives(&body, layer) {
+            meter.charge(std::mem::size_of::<Axiom>() + 4 * alt.len())?;
             axioms_out.push((
                 layer,
                 Axiom {

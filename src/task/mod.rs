@@ -37,6 +37,7 @@ pub use hash::{hash_words, FxHashMap, FxHashSet, FxHasher};
 pub use ids::{AxiomId, FactId, Literal, OpId};
 pub use state::State;
 
+use crate::budget::{Budget, Meter, Stop};
 use crate::pddl::{Domain, Problem};
 
 /// Errors of normalisation and grounding.
@@ -56,15 +57,29 @@ pub enum Error {
     /// A state contradicts a static atom of the problem.
     #[error("state contradicts the problem's static facts: {0}")]
     StaticMismatch(String),
+    /// Grounding (or a goal's quantifier expansion) ran out of its budget or was
+    /// cancelled; solvers report it as an outcome, not as an error.
+    #[error("grounding stopped: {0}")]
+    Stopped(#[from] Stop),
 }
 
 impl Task {
     /// Normalises and grounds `problem` in `domain`, with the problem's goal.
+    ///
+    /// Without a budget of its own, grounding still stops at the default memory estimate
+    /// ([`crate::budget::default_memory_limit`]): see [`Task::ground_within`].
     pub fn ground(domain: &Domain, problem: &Problem) -> Result<Task, Error> {
+        Task::ground_within(domain, problem, &Meter::new(&Budget::unlimited()))
+    }
+
+    /// [`Task::ground`], charging the work to `meter`: grounding and quantifier
+    /// expansion read its clock, memory estimate and cancellation token as the search
+    /// does, and end with [`Error::Stopped`] when one runs out.
+    pub fn ground_within(domain: &Domain, problem: &Problem, meter: &Meter) -> Result<Task, Error> {
         let start = std::time::Instant::now();
         let norm = normalize::normalize(domain, problem)?;
-        let core = instantiate::instantiate(norm)?;
-        let task = Task::from_core(core).with_goal(&problem.goal)?;
+        let core = instantiate::instantiate(norm, meter)?;
+        let task = Task::from_core(core).with_goal_within(&problem.goal, meter)?;
         log::info!(
             "grounded {} facts, {} operators, {} axioms in {:.3} s",
             task.num_facts(),

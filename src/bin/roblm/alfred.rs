@@ -123,14 +123,14 @@ pub struct CheckArgs {
     #[arg(long)]
     limit: Option<usize>,
     /// Check only every N-th trajectory (by path): a sample over all task types.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::positive)]
     every: Option<usize>,
     /// The native search for each goal (`roblm solve --help` lists the syntax).
     #[arg(long, default_value = "lazy_greedy([ff()], preferred=[ff()])")]
     search: String,
     /// Seconds allowed for each solve.
-    #[arg(long, default_value_t = 10.0)]
-    time_limit: f64,
+    #[arg(long, default_value = "10", value_parser = crate::args::seconds)]
+    time_limit: Duration,
     /// Example files kept per failure cause.
     #[arg(long, default_value_t = 3)]
     examples: usize,
@@ -144,10 +144,6 @@ fn check(a: CheckArgs) -> u8 {
         eprintln!("error: {}: not a split folder", a.split.display());
         return exit::BAD_INPUT;
     }
-    if !a.time_limit.is_finite() || a.time_limit <= 0.0 {
-        eprintln!("error: --time-limit must be positive");
-        return exit::BAD_INPUT;
-    }
     let search = match SearchConfig::parse(&a.search) {
         Ok(c) => c,
         Err(e) => {
@@ -159,7 +155,7 @@ fn check(a: CheckArgs) -> u8 {
         search,
         limit: a.limit,
         every: a.every,
-        budget: Budget::unlimited().with_time(Duration::from_secs_f64(a.time_limit)),
+        budget: Budget::unlimited().with_time(a.time_limit),
         examples: a.examples,
         skip_solve: a.skip_solve,
     };

@@ -53,17 +53,17 @@ pub struct EvalArgs {
     #[arg(long, value_name = "N")]
     pub limit: Option<usize>,
     /// Candidate subgoal sequences to try per sample.
-    #[arg(long, default_value_t = 3, value_name = "N")]
+    #[arg(long, default_value = "3", value_name = "N", value_parser = crate::args::positive)]
     pub candidates: usize,
     /// Which of the candidates that reach the goal is returned.
     #[arg(long, value_enum, default_value = "least-detour", value_name = "HOW")]
     pub selection: SelectionChoice,
     /// Time limit for each sample's planning request, in seconds.
-    #[arg(long, default_value_t = 60.0, value_name = "SECS")]
-    pub time_limit: f64,
+    #[arg(long, default_value = "60", value_name = "SECS", value_parser = crate::args::seconds)]
+    pub time_limit: Duration,
     /// Time limit for each solve (subgoal, fallback, baseline), in seconds.
-    #[arg(long, default_value_t = 30.0, value_name = "SECS")]
-    pub solve_time_limit: f64,
+    #[arg(long, default_value = "30", value_name = "SECS", value_parser = crate::args::seconds)]
+    pub solve_time_limit: Duration,
     /// Print the report as one JSON object instead of markdown.
     #[arg(long)]
     pub json: bool,
@@ -85,10 +85,10 @@ pub struct EvalArgs {
     #[arg(long, requires = "plot")]
     pub plot_only: bool,
     /// libtorch CPU threads for the GPT-2 (see `roblm plan --help`).
-    #[arg(long, default_value_t = 1, value_name = "N")]
+    #[arg(long, default_value = "1", value_name = "N", value_parser = crate::args::threads)]
     pub threads: i32,
     /// GPT-2 decoding: beams per sample (1: greedy decoding, one candidate).
-    #[arg(long, default_value_t = 4, value_name = "N")]
+    #[arg(long, default_value = "4", value_name = "N", value_parser = crate::args::positive)]
     pub beams: usize,
     /// No progress lines on stderr.
     #[arg(long, short)]
@@ -148,10 +148,6 @@ pub fn run(args: EvalArgs) -> u8 {
             code
         }
     }
-}
-
-fn seconds(name: &str, s: f64) -> Result<Duration, Failure> {
-    Duration::try_from_secs_f64(s).map_err(|e| (exit::BAD_INPUT, format!("{name}: {e}")))
 }
 
 fn baselines(arg: Option<&str>) -> Result<Vec<Box<dyn SymbolicSolver>>, Failure> {
@@ -255,7 +251,7 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
     let solver = make_solver(args.solver)?;
     let baselines = baselines(args.baselines.as_deref())?;
     let planner = Planner::from_boxes(proposer, solver).with_options(PlannerOptions {
-        candidates: args.candidates.max(1),
+        candidates: args.candidates,
         selection: args.selection.into(),
         ..Default::default()
     });
@@ -263,8 +259,8 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         context: mode,
         oracle_target: args.oracle_target,
         limit: args.limit,
-        sample_time: Some(seconds("--time-limit", args.time_limit)?),
-        solve_time: Some(seconds("--solve-time-limit", args.solve_time_limit)?),
+        sample_time: Some(args.time_limit),
+        solve_time: Some(args.solve_time_limit),
         cancel: None,
         context_source: context_source(model)?,
     };

@@ -1,6 +1,7 @@
 //! The `roblm` command line.
 
 mod alfred;
+mod args;
 mod check;
 mod eval;
 mod exit;

@@ -90,18 +90,18 @@ pub struct PlanArgs {
     #[arg(long)]
     pub task_goal: bool,
     /// Candidate subgoal sequences to try.
-    #[arg(long, default_value_t = 3, value_name = "N")]
+    #[arg(long, default_value = "3", value_name = "N", value_parser = crate::args::positive)]
     pub candidates: usize,
     /// Which of the candidates that reach the goal is returned.
     #[arg(long, value_enum, default_value = "least-detour", value_name = "HOW")]
     pub selection: SelectionChoice,
     /// libtorch CPU threads for the GPT-2 (the shipped models' kernels are too small to
     /// share out; more threads only spin, so raise it for a large model only).
-    #[arg(long, default_value_t = 1, value_name = "N")]
+    #[arg(long, default_value = "1", value_name = "N", value_parser = crate::args::threads)]
     pub threads: i32,
     /// Time limit for the whole request, in seconds.
-    #[arg(long, value_name = "SECS")]
-    pub time_limit: Option<f64>,
+    #[arg(long, value_name = "SECS", value_parser = crate::args::seconds)]
+    pub time_limit: Option<Duration>,
     /// Print what a robot executes as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -319,13 +319,13 @@ fn plan_in<W: World>(
     let proposer = load_proposer(&args.model)?;
     let solver = make_solver(args.solver)?;
     let planner = Planner::from_boxes(proposer, solver).with_options(PlannerOptions {
-        candidates: args.candidates.max(1),
+        candidates: args.candidates,
         selection: args.selection.into(),
         ..Default::default()
     });
     let mut budget = PlanBudget::unlimited();
     if let Some(t) = args.time_limit {
-        budget = budget.with_total(Duration::from_secs_f64(t.max(0.0)));
+        budget = budget.with_total(t);
     }
     let request = PlanRequest::new(goal).context(mode).budget(budget);
     planner

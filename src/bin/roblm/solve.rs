@@ -41,10 +41,10 @@ pub struct SolveArgs {
     #[arg(long)]
     pub search: Option<String>,
     /// Wall-clock limit in seconds (parse, ground and search).
-    #[arg(long, value_name = "SECS")]
-    pub time_limit: Option<f64>,
-    /// Memory limit for the search in MB.
-    #[arg(long, value_name = "MB")]
+    #[arg(long, value_name = "SECS", value_parser = crate::args::seconds)]
+    pub time_limit: Option<Duration>,
+    /// Memory limit in MB (the estimate of grounding and search together).
+    #[arg(long, value_name = "MB", value_parser = crate::args::megabytes)]
     pub memory_limit: Option<u64>,
     /// Also write the plan (IPC format) to this file.
     #[arg(long, value_name = "F")]
@@ -148,15 +148,10 @@ fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
     };
     let mut budget = Budget::unlimited();
     if let Some(t) = args.time_limit {
-        if !(t > 0.0 && t.is_finite()) {
-            return Err(bad(
-                "--time-limit must be a positive number of seconds".into()
-            ));
-        }
-        budget = budget.with_time(Duration::from_secs_f64(t));
+        budget = budget.with_time(t);
     }
-    if let Some(mb) = args.memory_limit {
-        budget = budget.with_memory_bytes(mb.saturating_mul(1 << 20));
+    if let Some(bytes) = args.memory_limit {
+        budget = budget.with_memory_bytes(bytes);
     }
     let domain_file = args.domain.display().to_string();
     let problem_file = args.problem.display().to_string();

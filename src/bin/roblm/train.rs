@@ -50,8 +50,8 @@ pub struct TrainArgs {
     #[arg(long, default_value_t = 10, value_name = "E")]
     epochs: usize,
     /// Stop after this many seconds (with a checkpoint to resume from).
-    #[arg(long, value_name = "SECS")]
-    time_limit: Option<f64>,
+    #[arg(long, value_name = "SECS", value_parser = crate::args::seconds)]
+    time_limit: Option<std::time::Duration>,
     /// Sequences per batch.
     #[arg(long, default_value_t = 32, value_name = "N")]
     batch_size: usize,
@@ -97,7 +97,7 @@ pub struct TrainArgs {
     #[arg(long, value_name = "TOKENS", value_delimiter = ',')]
     special_tokens: Vec<String>,
     /// libtorch CPU threads (default: libtorch's choice; 1 is fastest on a busy machine).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = crate::args::threads)]
     threads: Option<i32>,
     /// Start afresh even if --out holds a checkpoint.
     #[arg(long)]
@@ -472,7 +472,7 @@ mod imp {
             learning_rate: args.lr.unwrap_or(default_lr),
             warmup_steps: args.warmup,
             seed: args.seed,
-            time_limit: args.time_limit.map(std::time::Duration::from_secs_f64),
+            time_limit: args.time_limit,
             resume: !args.no_resume,
             progress: !args.quiet,
             ..TrainOptions::default()

@@ -245,13 +245,12 @@ impl<'t> Context<'t> {
         if let Some(o) = self.interrupted() {
             return Some(o);
         }
-        if let Some(m) = self.budget.memory_bytes {
-            let used = self.registry.bytes()
-                + self.nodes.capacity() * std::mem::size_of::<Node>()
-                + self.open_bytes;
-            if used as u64 >= m {
-                return Some(Outcome::BudgetExhausted(Limit::Memory));
-            }
+        // Without a stated limit the default cap applies (see `crate::budget`).
+        let used = self.registry.bytes()
+            + self.nodes.capacity() * std::mem::size_of::<Node>()
+            + self.open_bytes;
+        if used as u64 >= self.budget.memory_limit() {
+            return Some(Outcome::BudgetExhausted(Limit::Memory));
         }
         None
     }
