@@ -38,7 +38,7 @@ pub struct SolvedPlan {
     /// The ground actions in order.
     pub steps: Vec<PlanStep>,
     /// The plan's cost.
-    pub cost: u64,
+    pub cost: crate::task::Cost,
 }
 
 impl SolvedPlan {

@@ -65,8 +65,9 @@ pub struct Operator {
     pub del: Vec<FactId>,
     /// Conditional effects.
     pub cond: Vec<CondEffect>,
-    /// Cost under the task's metric (1 without a metric).
-    pub cost: u64,
+    /// Cost under the task's metric (1 without a metric); at most
+    /// [`MAX_ACTION_COST`](super::cost::MAX_ACTION_COST).
+    pub cost: super::Cost,
 }
 
 /// A ground axiom: `head` is derived when every body literal holds.

@@ -12,6 +12,7 @@ use std::collections::VecDeque;
 
 use super::axioms;
 use super::condition::{atom_key, Evaluator, Lowering, Oracle, Status, UNBOUND};
+use super::cost::action_cost;
 use super::ground::{Axiom, CondEffect, Core, Fact, FactKind, Operator};
 use super::hash::{FxHashMap, FxHashSet};
 use super::ids::{FactId, OpId};
@@ -633,13 +634,21 @@ pub(crate) fn instantiate(norm: Normalized, meter: &Meter) -> Result<Core, Error
         }
         let cost = match (&action.cost, use_costs) {
             (Some(c), true) => match eval_num(c, &binding, &norm.function_values) {
-                Some(x) if x >= 0.0 => x.round() as u64,
-                Some(x) => {
-                    return Err(Error::Unsupported(format!(
-                        "negative action cost {x} in `{}`",
+                // Costs are exact integers or refused: an optimal search must be optimal
+                // for the costs the task states, never for rounded ones.
+                Some(x) => action_cost(x).map_err(|e| {
+                    let args = action
+                        .params
+                        .iter()
+                        .map(|&v| norm.symbols.objects[binding[v as usize] as usize].original())
+                        .collect::<Vec<_>>()
+                        .join(" ");
+                    let sep = if args.is_empty() { "" } else { " " };
+                    Error::Unsupported(format!(
+                        "action cost of `({}{sep}{args})`: {e}",
                         norm.symbols.actions[ai]
-                    )))
-                }
+                    ))
+                })?,
                 None => {
                     log::debug!(
                         "dropping an instance of `{}`: undefined cost",

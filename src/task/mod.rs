@@ -24,6 +24,7 @@
 
 pub mod axioms;
 mod condition;
+pub mod cost;
 pub mod goal;
 mod ground;
 mod hash;
@@ -32,6 +33,7 @@ pub mod instantiate;
 pub mod normalize;
 mod state;
 
+pub use cost::Cost;
 pub use ground::{Axiom, CondEffect, Fact, FactKind, Operator, Task};
 pub use hash::{hash_words, FxHashMap, FxHashSet, FxHasher};
 pub use ids::{AxiomId, FactId, Literal, OpId};

@@ -54,7 +54,7 @@ pub fn search(
         cx.nodes[id as usize].status = Status::Closed;
         cur.copy_from_slice(cx.registry.get(super::StateId(id)));
         if task.is_goal(&cur) {
-            let plan = cx.plan(super::StateId(id));
+            let plan = cx.plan(super::StateId(id))?;
             return Ok(cx.finish(Outcome::Solved(plan)));
         }
         cx.stats.expanded += 1;

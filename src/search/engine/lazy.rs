@@ -34,7 +34,7 @@ pub fn search(
             return Ok(cx.finish(o));
         }
         if task.is_goal(&cur) {
-            let plan = cx.plan(cur_id);
+            let plan = cx.plan(cur_id)?;
             return Ok(cx.finish(Outcome::Solved(plan)));
         }
         // Expand the current state.

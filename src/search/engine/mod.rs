@@ -14,7 +14,8 @@ use std::time::Instant;
 use super::heuristics::{CostType, Heuristic, HeuristicSpec};
 use super::registry::{StateId, StateRegistry};
 use super::{Budget, Limit, Outcome, SolvedPlan, Stats};
-use crate::task::{OpId, Task};
+use crate::task::cost::plan_cost;
+use crate::task::{Cost, OpId, Task};
 
 /// Which best-first engine runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -296,8 +297,9 @@ impl<'t> Context<'t> {
         (id, new)
     }
 
-    /// The plan reaching `goal`.
-    pub(crate) fn plan(&self, goal: StateId) -> SolvedPlan {
+    /// The plan reaching `goal`; an error when its cost does not fit a [`Cost`]
+    /// (action costs are bounded, so only a plan of billions of steps could).
+    pub(crate) fn plan(&self, goal: StateId) -> Result<SolvedPlan, crate::solver::Error> {
         let mut ops = Vec::new();
         let mut cur = goal.0;
         while self.nodes[cur as usize].parent != NONE {
@@ -305,10 +307,17 @@ impl<'t> Context<'t> {
             cur = self.nodes[cur as usize].parent;
         }
         ops.reverse();
-        SolvedPlan {
-            cost: ops.iter().map(|&o| self.task.operator(o).cost).sum(),
+        let cost = plan_cost(ops.iter().map(|&o| self.task.operator(o).cost)).ok_or_else(|| {
+            crate::solver::Error::Unsupported(format!(
+                "the cost of a plan of {} steps exceeds {}",
+                ops.len(),
+                Cost::MAX
+            ))
+        })?;
+        Ok(SolvedPlan {
+            cost,
             steps: ops.iter().map(|&o| self.task.plan_step(o)).collect(),
-        }
+        })
     }
 
     pub(crate) fn finish(mut self, outcome: Outcome) -> (Outcome, Stats) {

@@ -9,6 +9,7 @@ use std::collections::BinaryHeap;
 
 use super::{CostType, Heuristic};
 use crate::solver::Error;
+use crate::task::cost::capped_add;
 use crate::task::{Literal, OpId, State, Task};
 
 struct Op {
@@ -176,7 +177,7 @@ impl LmCut {
                 if self.unsat[oi] == 0 {
                     // Popped last, so p has the largest h^max among the preconditions.
                     self.pcf[oi] = p;
-                    let total = c.saturating_add(self.cost[oi]);
+                    let total = capped_add(c, self.cost[oi]);
                     for j in 0..self.ops[oi].eff.len() {
                         let e = self.ops[oi].eff[j] as usize;
                         if total < self.hmax[e] {
@@ -259,7 +260,7 @@ impl Heuristic for LmCut {
                 // Cannot happen with a positive h^max; guard against looping.
                 break;
             }
-            h += m;
+            h = capped_add(h, m);
             for &o in &cut {
                 self.cost[o] -= m;
             }

@@ -43,7 +43,7 @@ impl CostType {
         match self {
             CostType::Normal => c,
             CostType::One => 1,
-            CostType::PlusOne => c + 1,
+            CostType::PlusOne => c.saturating_add(1),
         }
     }
 }

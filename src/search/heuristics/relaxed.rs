@@ -11,6 +11,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::CostType;
+use crate::task::cost::capped_add;
 use crate::task::{FactId, Literal, State, Task};
 
 /// Marks a relaxed operator that stands for an axiom.
@@ -269,12 +270,12 @@ impl<'t> Relaxed<'t> {
             for k in s..e {
                 let oi = self.pre_of[k as usize] as usize;
                 self.acc[oi] = match combine {
-                    Combine::Sum => self.acc[oi].saturating_add(c),
+                    Combine::Sum => capped_add(self.acc[oi], c),
                     Combine::Max => self.acc[oi].max(c),
                 };
                 self.unsat[oi] -= 1;
                 if self.unsat[oi] == 0 {
-                    let total = self.acc[oi].saturating_add(self.ops[oi].cost);
+                    let total = capped_add(self.acc[oi], self.ops[oi].cost);
                     let (es, ee) = (
                         self.ops[oi].eff_start,
                         self.ops[oi].eff_start + self.ops[oi].eff_len,
@@ -293,7 +294,7 @@ impl<'t> Relaxed<'t> {
                 return None;
             }
             total = match combine {
-                Combine::Sum => total.saturating_add(c),
+                Combine::Sum => capped_add(total, c),
                 Combine::Max => total.max(c),
             };
         }
@@ -325,7 +326,7 @@ impl<'t> Relaxed<'t> {
             if o.op != AXIOM && !in_plan[o.op as usize] {
                 in_plan[o.op as usize] = true;
                 plan.push(o.op);
-                cost = cost.saturating_add(o.cost);
+                cost = capped_add(cost, o.cost);
             }
             stack.extend_from_slice(self.pre_of_op(sup));
         }
