@@ -17,10 +17,13 @@
 
 pub mod alfred;
 pub mod budget;
+pub mod cleanup;
 pub mod error;
 pub mod graph2nl;
+pub mod input;
 #[cfg(feature = "lm")]
 pub mod lm;
+pub mod output;
 pub mod pddl;
 pub mod pipeline;
 pub mod scene;

@@ -176,7 +176,7 @@ impl Layout {
 }
 
 fn read(path: &PathBuf) -> Result<Vec<u8>, Error> {
-    std::fs::read(path).map_err(|source| Error::Io {
+    crate::input::read_bytes(path, crate::input::MAX_INPUT_BYTES).map_err(|source| Error::Io {
         path: path.clone(),
         source,
     })

@@ -43,10 +43,11 @@ pub use plan::parse_plan;
 pub use problem::parse_problem;
 pub use write::{write_domain, write_plan, write_problem};
 
-/// Reads a file as text; errors name the path.
+/// Reads a file as text (at most [`crate::input::MAX_INPUT_BYTES`]); errors name the
+/// path.
 pub fn read_file(path: impl AsRef<Path>) -> Result<String, Error> {
     let path = path.as_ref();
-    std::fs::read_to_string(path).map_err(|source| Error::Io {
+    crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(|source| Error::Io {
         file: path.display().to_string(),
         source,
     })

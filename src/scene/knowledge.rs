@@ -276,10 +276,13 @@ impl Knowledge {
     /// Reads a knowledge CSV file.
     pub fn from_path(path: impl AsRef<Path>) -> Result<Knowledge, Error> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
+        let text =
+            crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(|source| {
+                Error::Io {
+                    path: path.display().to_string(),
+                    source,
+                }
+            })?;
         Knowledge::from_csv_str(&text, &path.display().to_string())
     }
 

@@ -81,10 +81,13 @@ impl Scene {
     /// Reads a scene JSON file.
     pub fn from_json_file(path: impl AsRef<std::path::Path>) -> Result<Scene, Error> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
+        let text =
+            crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(|source| {
+                Error::Io {
+                    path: path.display().to_string(),
+                    source,
+                }
+            })?;
         Scene::from_json_str(&text, &path.display().to_string())
     }
 

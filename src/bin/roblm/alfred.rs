@@ -56,14 +56,7 @@ pub fn run(args: AlfredArgs) -> u8 {
 }
 
 fn write(path: &PathBuf, text: &str) -> Result<(), String> {
-    // Write beside, then rename: nothing half-written on failure.
-    let tmp = path.with_extension("tmp~");
-    std::fs::write(&tmp, text)
-        .and_then(|_| std::fs::rename(&tmp, path))
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            format!("{}: {e}", path.display())
-        })
+    roblm::output::write(path, text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 fn convert(
@@ -72,6 +65,13 @@ fn convert(
     out: Option<PathBuf>,
     domain_out: Option<PathBuf>,
 ) -> u8 {
+    // Earlier outputs go first: a conversion that fails leaves none behind.
+    for p in out.iter().chain(domain_out.iter()) {
+        if let Err(e) = roblm::output::discard(p) {
+            eprintln!("error: {}: {e}", p.display());
+            return exit::BAD_INPUT;
+        }
+    }
     let mut lib = Library::new(&layouts);
     let world = match lib.world(&file) {
         Ok(w) => w,

@@ -71,8 +71,8 @@ pub struct EvalArgs {
     #[arg(long, value_name = "FILE.json")]
     pub out: Option<PathBuf>,
     /// Also write one JSON line per sample to this file: goal, expert and candidate plans,
-    /// why candidates missed, how it ended. It grows as `FILE.part` during the run and
-    /// takes its name when the run ends.
+    /// why candidates missed, how it ended. It grows in a temporary file beside it during
+    /// the run (`.FILE.XXXXXX.tmp`) and takes its name when the run ends.
     #[arg(long, value_name = "FILE.jsonl")]
     pub samples: Option<PathBuf>,
     /// Draw accuracies per task type as grouped bars into this SVG file.
@@ -95,29 +95,25 @@ pub struct EvalArgs {
     pub quiet: bool,
 }
 
-/// The per-sample log of `--samples`: JSON lines into `FILE.part`, renamed to `FILE` at
-/// the end so a finished file is never a partial one.
+/// The per-sample log of `--samples`: JSON lines into the output writer's temporary file
+/// beside `FILE`, which takes the name `FILE` at the end, so a finished file is never a
+/// partial one (and an interrupted run leaves neither).
 struct SampleLog {
-    part: PathBuf,
     path: PathBuf,
-    out: std::io::BufWriter<std::fs::File>,
+    out: std::io::BufWriter<roblm::output::Output>,
 }
 
 impl SampleLog {
     fn create(path: &std::path::Path) -> Result<Self, Failure> {
-        let mut part = path.as_os_str().to_owned();
-        part.push(".part");
-        let part = PathBuf::from(part);
-        let file = std::fs::File::create(&part).map_err(|e| {
+        let out = roblm::output::Output::create(path).map_err(|e| {
             (
                 exit::BAD_INPUT,
-                format!("--samples {}: {e}", part.display()),
+                format!("--samples {}: {e}", path.display()),
             )
         })?;
         Ok(SampleLog {
-            part,
             path: path.to_path_buf(),
-            out: std::io::BufWriter::new(file),
+            out: std::io::BufWriter::new(out),
         })
     }
 
@@ -125,17 +121,20 @@ impl SampleLog {
         use std::io::Write as _;
         for outcome in outcomes {
             writeln!(self.out, "{}", outcome.to_json())
-                .map_err(|e| format!("--samples {}: {e}", self.part.display()))?;
+                .map_err(|e| format!("--samples {}: {e}", self.path.display()))?;
         }
         self.out
             .flush()
-            .map_err(|e| format!("--samples {}: {e}", self.part.display()))
+            .map_err(|e| format!("--samples {}: {e}", self.path.display()))
     }
 
     fn finish(self) -> Result<(), String> {
-        let SampleLog { part, path, out } = self;
-        drop(out);
-        std::fs::rename(&part, &path).map_err(|e| format!("--samples {}: {e}", path.display()))
+        let SampleLog { path, out } = self;
+        let error = |e: std::io::Error| format!("--samples {}: {e}", path.display());
+        out.into_inner()
+            .map_err(|e| error(e.into_error()))?
+            .commit()
+            .map_err(error)
     }
 }
 
@@ -212,9 +211,19 @@ pub fn context_source(model: &str) -> Result<ContextSource, Failure> {
     }
 }
 
+/// Draws `reports` into `path` through the output writer.
+fn plot(path: &std::path::Path, reports: &[EvalReport]) -> Result<(), Failure> {
+    let bad = |m: String| (exit::BAD_INPUT, m);
+    roblm::output::write_with(path, |file| {
+        plot_reports(file, reports).map_err(|e| std::io::Error::other(e.to_string()))
+    })
+    .map_err(|e: std::io::Error| bad(format!("{}: {e}", path.display())))
+}
+
 fn read_report(path: &PathBuf) -> Result<EvalReport, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, format!("{}: {m}", path.display()));
-    let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
+    let text = roblm::input::read_text(path, roblm::input::MAX_INPUT_BYTES)
+        .map_err(|e| bad(e.to_string()))?;
     serde_json::from_str(&text).map_err(|e| bad(e.to_string()))
 }
 
@@ -229,7 +238,7 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         let Some(path) = &args.plot else {
             return Err(bad("--plot-only needs --plot FILE.svg".into()));
         };
-        plot_reports(path, &earlier).map_err(|e| bad(e.to_string()))?;
+        plot(path, &earlier)?;
         return Ok(exit::SUCCESS);
     }
     let (Some(model), Some(split), Some(layouts)) = (&args.model, &args.split, &args.layouts)
@@ -264,6 +273,10 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         cancel: None,
         context_source: context_source(model)?,
     };
+    // Earlier outputs go first: a run that fails leaves none that look like its own.
+    for p in args.out.iter().chain(&args.samples).chain(&args.plot) {
+        roblm::output::discard(p).map_err(|e| bad(format!("{}: {e}", p.display())))?;
+    }
     let refs: Vec<&dyn SymbolicSolver> = baselines.iter().map(|b| b.as_ref()).collect();
     let quiet = args.quiet;
     let mut sample_log = args.samples.as_deref().map(SampleLog::create).transpose()?;
@@ -292,12 +305,13 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
     report.model = model.clone();
     if let Some(path) = &args.out {
         let text = serde_json::to_string_pretty(&report.to_json()).unwrap_or_default();
-        std::fs::write(path, text + "\n").map_err(|e| bad(format!("{}: {e}", path.display())))?;
+        roblm::output::write(path, (text + "\n").as_bytes())
+            .map_err(|e| bad(format!("{}: {e}", path.display())))?;
     }
     if let Some(path) = &args.plot {
         let mut all = earlier;
         all.push(report.clone());
-        plot_reports(path, &all).map_err(|e| bad(e.to_string()))?;
+        plot(path, &all)?;
     }
     if args.json {
         println!("{}", report.to_json());

@@ -190,7 +190,8 @@ fn kind_of(path: &Path, text: &str) -> Input {
 
 fn load_scene(path: &Path, layouts: Option<&Path>, knowledge: &Knowledge) -> Result<Scene, Stop> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Stop::Bad(format!("{file}: {e}")))?;
+    let text = roblm::input::read_text(path, roblm::input::MAX_INPUT_BYTES)
+        .map_err(|e| Stop::Bad(format!("{file}: {e}")))?;
     match kind_of(path, &text) {
         Input::Pddl => {
             let problem =

@@ -268,8 +268,8 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     let problem = roblm::pddl::parse_problem_file(p).map_err(|e| bad(e.to_string()))?;
     let scene = match &args.scene {
         Some(s) => {
-            let text =
-                std::fs::read_to_string(s).map_err(|e| bad(format!("{}: {e}", s.display())))?;
+            let text = roblm::input::read_text(s, roblm::input::MAX_INPUT_BYTES)
+                .map_err(|e| bad(format!("{}: {e}", s.display())))?;
             Some(
                 serde_json::from_str::<Scene>(&text)
                     .map_err(|e| bad(format!("{}: {e}", s.display())))?,

@@ -504,7 +504,7 @@ mod imp {
         let file = args.out.join(roblm::pipeline::context::MODEL_CONTEXT_FILE);
         let text = serde_json::to_string_pretty(&serde_json::Value::Object(info))
             .map_err(|e| Failure::Input(e.to_string()))?;
-        std::fs::write(&file, text)
+        roblm::output::write(&file, text.as_bytes())
             .map_err(|e| Failure::Input(format!("{}: {e}", file.display())))?;
         println!(
             "{}",
