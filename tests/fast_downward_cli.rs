@@ -121,7 +121,8 @@ fn exit_codes_match_the_native_contract() {
         "switch_both.pddl",
         &["--search", "astar(no_such_heuristic())"],
     );
-    assert_eq!(failed.status.code(), Some(4), "{failed:?}");
+    // A search string only Fast Downward rejects is still bad input.
+    assert_eq!(failed.status.code(), Some(2), "{failed:?}");
     let stderr = String::from_utf8_lossy(&failed.stderr);
     assert!(stderr.contains("exit code 33"), "{stderr}");
 }

@@ -104,22 +104,23 @@ fn incomplete_search_ends_without_proof() {
 }
 
 #[test]
-fn malformed_task_is_an_error_with_fast_downwards_message() {
+fn malformed_task_is_refused_before_the_planner_runs() {
     let Some(fd) = fast_downward() else { return };
     let root = tempfile::tempdir().unwrap();
     let fd = fd.temp_dir_in(root.path());
-    // Parses, but the initial state uses a predicate the domain does not declare.
+    // Parses, but the initial state uses a predicate the domain does not declare: the
+    // checks of `roblm check` refuse it, as they do for the native solver.
     let (d, p) = load_text(
         &std::fs::read_to_string(common::data("fast_downward/switch_domain.pddl")).unwrap(),
         "(define (problem bad) (:domain switch) (:init (p) (undeclared_fact)) (:goal (q)))",
     );
     let e = fd.solve(&d, &p, &Budget::unlimited()).unwrap_err();
     match &e {
-        Error::FastDownward(FdError::Reported { code, message }) => {
-            assert_eq!(*code, ExitCode::TranslateInputError);
+        Error::InvalidTask(message) => {
             assert!(message.contains("undeclared_fact"), "{message}");
+            assert!(message.contains("<problem>:1:"), "{message}");
         }
-        other => panic!("expected a reported error, got {other}"),
+        other => panic!("expected an invalid task, got {other}"),
     }
     assert_clean(root.path());
 }

@@ -62,6 +62,10 @@ impl SymbolicSolver for NativeSolver {
         budget: &Budget,
     ) -> Result<SolveReport, Error> {
         let start = Instant::now();
+        // The checks of `roblm check`: grounding alone would read a second declaration
+        // of an action or predicate without a word.
+        crate::pddl::check::check_problem(domain, problem)
+            .map_err(|e| Error::InvalidTask(e.to_string()))?;
         // Grounding reads the same budget as the search: its time, memory estimate and
         // cancellation token.
         let meter = Meter::new(budget);

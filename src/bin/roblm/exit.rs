@@ -18,6 +18,21 @@ pub const INCOMPLETE: u8 = 11;
 /// `solve`: a budget ran out.
 pub const BUDGET: u8 = 12;
 
+/// The exit code of a solver's error: bad input 2 (Fast Downward's input errors too: a
+/// task or search string only it rejects), unsupported 3, a failed external program 4.
+pub fn of_solver_error(e: &roblm::solver::Error) -> u8 {
+    use roblm::solver::fast_downward::FdError;
+    use roblm::solver::Error;
+    match e {
+        Error::InvalidTask(_) => BAD_INPUT,
+        Error::Unsupported(_) => UNSUPPORTED,
+        Error::FastDownward(FdError::Reported { code, .. }) if code.is_input_error() => BAD_INPUT,
+        Error::FastDownward(FdError::Reported { code, .. }) if code.is_unsupported() => UNSUPPORTED,
+        Error::FastDownward(FdError::Config(_)) => BAD_INPUT,
+        _ => EXTERNAL,
+    }
+}
+
 /// The text appended to `roblm --help`.
 pub const HELP: &str = "\
 Exit codes:

@@ -9,6 +9,7 @@ mod graph2nl;
 mod lm;
 mod logging;
 mod plan;
+mod signals;
 mod solve;
 mod train;
 
@@ -59,6 +60,9 @@ fn main() -> std::process::ExitCode {
     };
     // Warnings (a skipped trajectory, a rejected fallback) reach stderr by default.
     logging::install(log::LevelFilter::Warn);
+    // Before any other thread starts: an interrupt kills Fast Downward and removes
+    // temporary files (see `signals`).
+    signals::install();
     let code = match cli.command {
         Command::Check(a) => check::run_check(a),
         Command::Validate(a) => check::run_validate(a),

@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use roblm::pddl::check::check_problem_in;
 use roblm::pddl::{parse_domain, parse_problem};
 use roblm::search::{Budget, Outcome, SearchConfig, SolveReport};
 use roblm::solver::fast_downward::FdSearch;
@@ -46,7 +47,8 @@ pub struct SolveArgs {
     /// Memory limit in MB (the estimate of grounding and search together).
     #[arg(long, value_name = "MB", value_parser = crate::args::megabytes)]
     pub memory_limit: Option<u64>,
-    /// Also write the plan (IPC format) to this file.
+    /// Also write the plan (IPC format) to this file. An earlier file there is removed
+    /// when the solve starts, so it is only there when this solve found a plan.
     #[arg(long, value_name = "F")]
     pub plan_file: Option<PathBuf>,
     /// Print one JSON object instead of the plan.
@@ -70,14 +72,8 @@ fn fast_downward_solver(args: &SolveArgs) -> Result<Box<dyn SymbolicSolver>, (u8
 }
 
 fn read(path: &Path) -> Result<String, String> {
-    std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
-}
-
-/// Writes `text` to `path` through a temporary file, so a failure leaves nothing half-written.
-fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let tmp = path.with_extension("tmp-roblm");
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path)
+    roblm::input::read_text(path, roblm::input::MAX_INPUT_BYTES)
+        .map_err(|e| format!("{}: cannot read: {e}", path.display()))
 }
 
 fn exit_code(outcome: &Outcome) -> u8 {
@@ -136,6 +132,9 @@ pub fn run(args: SolveArgs) -> u8 {
 fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
     let start = Instant::now();
     let bad = |m: String| (exit::BAD_INPUT, m);
+    if let Some(f) = &args.plan_file {
+        roblm::output::discard(f).map_err(|e| bad(format!("--plan-file {}: {e}", f.display())))?;
+    }
     let solver: Box<dyn SymbolicSolver> = match args.solver {
         SolverChoice::Native => {
             let config = match &args.search {
@@ -159,27 +158,33 @@ fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
         .map_err(|e| bad(e.to_string()))?;
     let problem = parse_problem(&read(&args.problem).map_err(bad)?, &problem_file)
         .map_err(|e| bad(e.to_string()))?;
+    // The checks of `roblm check`, so that no solver gets what it refuses.
+    let warnings = check_problem_in(&domain, &domain_file, &problem, &problem_file)
+        .map_err(|e| bad(e.to_string()))?;
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
     let parse_s = start.elapsed().as_secs_f64();
     if let Some(t) = budget.time {
         budget.time = Some(t.saturating_sub(start.elapsed()));
     }
     let mut report = solver.solve(&domain, &problem, &budget).map_err(|e| {
-        let code = match e {
-            roblm::solver::Error::Unsupported(_) => exit::UNSUPPORTED,
-            roblm::solver::Error::External(_) | roblm::solver::Error::FastDownward(_) => {
-                exit::EXTERNAL
+        // Grounding names no file: the task is the domain and problem together.
+        let message = match &e {
+            roblm::solver::Error::InvalidTask(_) | roblm::solver::Error::Unsupported(_) => {
+                format!("{domain_file}, {problem_file}: {e}")
             }
-            _ => exit::BAD_INPUT,
+            _ => e.to_string(),
         };
-        (code, e.to_string())
+        (exit::of_solver_error(&e), message)
     })?;
     report.stats.parse_s = parse_s;
     report.stats.total_s = start.elapsed().as_secs_f64();
     let text = plan_text(&report);
     if let Some(f) = &args.plan_file {
         if report.outcome.plan().is_some() {
-            write_atomically(f, &text)
-                .map_err(|e| (exit::BAD_INPUT, format!("{}: {e}", f.display())))?;
+            roblm::output::write(f, text.as_bytes())
+                .map_err(|e| (exit::BAD_INPUT, format!("--plan-file {}: {e}", f.display())))?;
         }
     }
     if args.json {

@@ -327,13 +327,11 @@ fn check_cost_values(domain: &Domain, problem: &Problem) -> Result<(), Error> {
                 return;
             }
             match expr {
-                NumericExpr::Number(v) if !is_cost(*v) => {
-                    failure = Some(format!(
-                        "action {}: cost {v} is not a non-negative integer",
-                        action.name
-                    ))
+                NumericExpr::Number(v) => {
+                    if let Err(e) = fd_cost(*v) {
+                        failure = Some(format!("action {}: cost {e}", action.name))
+                    }
                 }
-                NumericExpr::Number(_) => {}
                 NumericExpr::Function(f) if f.function.as_str() == TOTAL_COST => {
                     failure = Some(format!(
                         "action {}: the cost reads the cost function itself",
@@ -357,10 +355,13 @@ fn check_cost_values(domain: &Domain, problem: &Problem) -> Result<(), Error> {
     }
     for e in &problem.init {
         if let InitElement::FunctionValue(f, v) = e {
-            if read.contains(&f.function) && !is_cost(*v) {
+            if !read.contains(&f.function) {
+                continue;
+            }
+            if let Err(e) = fd_cost(*v) {
                 let args: Vec<&str> = f.args.iter().map(|t| t.name().original()).collect();
                 return Err(Error::Unsupported(format!(
-                    "cost ({} {}) = {v} is not a non-negative integer",
+                    "cost ({} {}): {e}",
                     f.function,
                     args.join(" ")
                 )));
@@ -370,8 +371,17 @@ fn check_cost_values(domain: &Domain, problem: &Problem) -> Result<(), Error> {
     Ok(())
 }
 
-fn is_cost(v: f64) -> bool {
-    v >= 0.0 && v.fract() == 0.0 && v <= i32::MAX as f64
+/// A cost Fast Downward can take: an action cost ([`crate::task::cost::action_cost`])
+/// within its 32-bit signed integers.
+fn fd_cost(v: f64) -> Result<crate::task::Cost, String> {
+    match crate::task::cost::action_cost(v) {
+        Err(e) => Err(e.to_string()),
+        Ok(c) if c > i32::MAX as crate::task::Cost => Err(format!(
+            "{v} is larger than Fast Downward's largest cost, {}",
+            i32::MAX
+        )),
+        Ok(c) => Ok(c),
+    }
 }
 
 /// Gives untyped parameters of cost functions the type that all their uses agree on.

@@ -205,6 +205,15 @@ impl ExitCode {
         }
     }
 
+    /// True for the codes that say the input (the task, the search options or the
+    /// driver's arguments) is wrong (31, 33, 36).
+    pub fn is_input_error(self) -> bool {
+        matches!(
+            self,
+            ExitCode::TranslateInputError | ExitCode::SearchInputError | ExitCode::DriverInputError
+        )
+    }
+
     /// True for the codes that say the request itself is unsupported (34, 37).
     pub fn is_unsupported(self) -> bool {
         matches!(

@@ -7,15 +7,21 @@
 //! [`Outcome`]s; errors reported by Fast Downward, a missing planner or a crash are
 //! [`FdError`]s inside [`solver::Error::FastDownward`](crate::solver::Error::FastDownward).
 //!
-//! Limits: a time limit (the [`Budget`]'s or [`FastDownward::time_limit`], the smaller)
-//! is passed to Fast Downward as `--overall-time-limit` (it counts CPU seconds, rounded
-//! up) and enforced on wall-clock time by our own watchdog, which kills the planner's
-//! whole process group when it passes. A memory limit becomes
-//! `--overall-memory-limit`. Cancellation through the budget's
-//! [`CancelToken`](crate::search::CancelToken) kills the planner within about 10 ms.
-//! Fast Downward has no expansion limit; a budget's `expansions` is ignored. The child
-//! processes and the temporary folder are removed in every case, also when our side
-//! panics.
+//! Limits: a time limit (the [`Budget`]'s or [`FastDownward::time_limit`], the smaller;
+//! [`DEFAULT_TIME_LIMIT`] when neither gives one) is passed to Fast Downward as
+//! `--overall-time-limit` (it counts CPU seconds, rounded up) and enforced on wall-clock
+//! time by our own watchdog, which kills the planner's whole process group when it
+//! passes. A memory limit becomes `--overall-memory-limit`. Cancellation through the
+//! budget's [`CancelToken`](crate::search::CancelToken) kills the planner within about
+//! 10 ms. Fast Downward has no expansion limit; a budget's `expansions` is ignored. The
+//! child processes and the temporary folder are removed in every case, also when our
+//! side panics, and also when the whole process is interrupted ([`crate::cleanup`]).
+//!
+//! Before it runs, the task gets the same semantic checks as `roblm check`
+//! ([`crate::pddl::check`]): Fast Downward reads a domain that declares an action twice
+//! without a word. After it, every plan it wrote is run by the validator on the
+//! original task; the cheapest valid one by the validator's cost is returned, and a
+//! run whose plans are all invalid is an [`FdError::InvalidPlan`] naming the step.
 //!
 //! ```no_run
 //! use std::time::Duration;
@@ -55,10 +61,15 @@ pub use plan_file::PlanFileError;
 use crate::pddl::{Domain, Problem};
 use crate::search::{Budget, Limit, Outcome, SolveReport, SolvedPlan, Stats};
 use crate::solver::{Error, SymbolicSolver};
+use crate::task::Cost;
 use runner::Ended;
 
 /// The search Fast Downward runs when none is configured.
 pub const DEFAULT_ALIAS: &str = "lama-first";
+
+/// The time limit of a run when neither the budget nor [`FastDownward::time_limit`]
+/// gives one: 30 minutes, the limit of the International Planning Competition.
+pub const DEFAULT_TIME_LIMIT: Duration = Duration::from_secs(30 * 60);
 
 /// How many lines of the planner's output an error message carries.
 const MESSAGE_LINES: usize = 20;
@@ -121,6 +132,17 @@ pub enum FdError {
     MissingPlan {
         /// The exit code.
         code: ExitCode,
+    },
+    /// Every plan Fast Downward wrote fails the validator on the original task.
+    #[error("Fast Downward's plan {file} is invalid: step {step}: {reason}")]
+    InvalidPlan {
+        /// The plan file (`sas_plan`, `sas_plan.2`).
+        file: String,
+        /// The 1-based step that fails (one past the last step when the goal is not
+        /// reached).
+        step: usize,
+        /// Why, as the validator says it.
+        reason: String,
     },
     /// A plan file does not read as a plan.
     #[error("Fast Downward plan file {0}")]
@@ -293,6 +315,9 @@ impl FastDownward {
     /// Solves and returns everything the run produced (see [`FdRun`]).
     pub fn run(&self, domain: &Domain, problem: &Problem, budget: &Budget) -> Result<FdRun, Error> {
         let start = Instant::now();
+        // What `roblm check` refuses, Fast Downward must not be asked to solve.
+        crate::pddl::check::check_problem(domain, problem)
+            .map_err(|e| Error::InvalidTask(e.to_string()))?;
         let planner = self.check()?;
         let search_args = self.search_args()?;
         let converted = dialect::to_fast_downward(domain, problem)?;
@@ -302,9 +327,10 @@ impl FastDownward {
         if budget.expansions.is_some() {
             log::warn!("Fast Downward has no expansion limit; the budget's is ignored");
         }
-        let time = min_opt(budget.time, self.time_limit);
+        let time = min_opt(budget.time, self.time_limit).unwrap_or(DEFAULT_TIME_LIMIT);
         let memory = min_opt(budget.memory_bytes, self.memory_limit);
-        let deadline = time.map(|t| start + t);
+        // A limit too far away to represent is no deadline of ours (FD still gets it).
+        let deadline = start.checked_add(time);
 
         let mut builder = tempfile::Builder::new();
         builder.prefix("roblm-fd-");
@@ -316,6 +342,24 @@ impl FastDownward {
             what: "creating a temporary folder".into(),
             source,
         })?;
+        let not_started = |outcome: Outcome| FdRun {
+            report: SolveReport {
+                outcome,
+                stats: Stats {
+                    total_s: start.elapsed().as_secs_f64(),
+                    ..Stats::default()
+                },
+            },
+            exit_code: None,
+            exhausted: None,
+            plans_found: 0,
+            dialect_changes: converted.changes.clone(),
+            log: String::new(),
+        };
+        // Removed by `dir` on every ordinary path, by the registry on an interruption.
+        let Ok(_registration) = crate::cleanup::temp_path(dir.path().to_path_buf()) else {
+            return Ok(not_started(Outcome::Cancelled));
+        };
         let domain_path = dir.path().join("domain.pddl");
         let problem_path = dir.path().join("problem.pddl");
         write(&domain_path, &crate::pddl::write_domain(&converted.domain))?;
@@ -325,13 +369,11 @@ impl FastDownward {
         )?;
 
         let mut args: Vec<OsString> = Vec::new();
-        if let Some(t) = time {
-            // FD takes whole seconds; round up so that our watchdog, not a rounding,
-            // decides when the budget is over.
-            let secs = t.as_secs() + u64::from(t.subsec_nanos() > 0);
-            args.push("--overall-time-limit".into());
-            args.push(format!("{}s", secs.max(1)).into());
-        }
+        // FD takes whole seconds; round up so that our watchdog, not a rounding, decides
+        // when the budget is over.
+        let secs = time.as_secs() + u64::from(time.subsec_nanos() > 0);
+        args.push("--overall-time-limit".into());
+        args.push(format!("{}s", secs.max(1)).into());
         if let Some(bytes) = memory {
             args.push("--overall-memory-limit".into());
             args.push(format!("{}k", bytes.div_ceil(1024).max(1)).into());
@@ -346,22 +388,6 @@ impl FastDownward {
         args.push(problem_path.into_os_string());
         args.extend(search_args);
 
-        let mut stats = Stats::default();
-        let finish = |outcome: Outcome, stats: &Stats| SolveReport {
-            outcome,
-            stats: Stats {
-                total_s: start.elapsed().as_secs_f64(),
-                ..stats.clone()
-            },
-        };
-        let not_started = |outcome: Outcome| FdRun {
-            report: finish(outcome, &Stats::default()),
-            exit_code: None,
-            exhausted: None,
-            plans_found: 0,
-            dialect_changes: converted.changes.clone(),
-            log: String::new(),
-        };
         let cancel = budget.cancel.as_ref();
         if cancel.is_some_and(|c| c.is_cancelled()) {
             return Ok(not_started(Outcome::Cancelled));
@@ -371,19 +397,19 @@ impl FastDownward {
         }
 
         let finished = runner::run(&planner, &args, dir.path(), deadline, cancel)?;
+        let mut stats = Stats::default();
         output::read_stats(&finished.stdout, &mut stats);
         let message = || output::error_message(&finished.stdout, &finished.stderr, MESSAGE_LINES);
         let plans = plan_file::read_plans(dir.path()).map_err(FdError::from)?;
         let mut fd_run = not_started(Outcome::Cancelled);
         fd_run.plans_found = plans.len();
-        let best = plan_file::best(plans);
-        let spelling = plan_file::Spelling::new(domain, problem);
-        let solved = |p: plan_file::PlanFile| {
-            Outcome::Solved(SolvedPlan {
-                steps: p.steps.iter().map(|s| spelling.respell(s)).collect(),
-                cost: p.cost.unwrap_or(0),
-            })
+        // Only a plan the validator accepts is an answer; the cheapest by its cost.
+        let best = if plans.is_empty() || finished.ended == Ended::Cancelled {
+            None
+        } else {
+            best_valid_plan(domain, problem, plans)?
         };
+        let solved = |p: SolvedPlan| Outcome::Solved(p);
         let outcome = match finished.ended {
             Ended::Cancelled => Outcome::Cancelled,
             Ended::DeadlinePassed => {
@@ -399,7 +425,7 @@ impl FastDownward {
                 .into())
             }
             Ended::Exited(status) => match ExitCode::from_code(status) {
-                None if time.is_some() && is_time_kill(status) => {
+                None if is_time_kill(status) => {
                     // The hard CPU limit FD sets on its components (SIGKILL, or SIGXCPU
                     // not handled in time).
                     best.map_or(Outcome::BudgetExhausted(Limit::Time), solved)
@@ -450,7 +476,13 @@ impl FastDownward {
                 }
             },
         };
-        fd_run.report = finish(outcome, &stats);
+        fd_run.report = SolveReport {
+            outcome,
+            stats: Stats {
+                total_s: start.elapsed().as_secs_f64(),
+                ..stats
+            },
+        };
         fd_run.log = finished.stdout;
         Ok(fd_run)
     }
@@ -483,6 +515,69 @@ impl SymbolicSolver for FastDownward {
     }
 }
 
+/// The cheapest of `plans` (in the order written) that the validator accepts on the
+/// original task, by the validator's cost (ties: the last written), respelled as the
+/// task spells its names. `Ok(None)` for no plans; an error when every plan is invalid
+/// (the first one's failure is named) or the task cannot be validated.
+fn best_valid_plan(
+    domain: &Domain,
+    problem: &Problem,
+    plans: Vec<plan_file::PlanFile>,
+) -> Result<Option<SolvedPlan>, Error> {
+    let world = crate::validate::World::new(domain, problem).map_err(|e| {
+        Error::Unsupported(format!("Fast Downward's plan cannot be validated: {e}"))
+    })?;
+    let spelling = plan_file::Spelling::new(domain, problem);
+    let mut best: Option<SolvedPlan> = None;
+    let mut first_invalid: Option<FdError> = None;
+    for p in plans {
+        let steps: Vec<_> = p.steps.iter().map(|s| spelling.respell(s)).collect();
+        let plan = crate::pddl::Plan {
+            steps: steps.clone(),
+        };
+        let report = world.validate_from(world.initial_state(), &plan, world.goal());
+        let Some(cost) = report.cost() else {
+            if first_invalid.is_none() {
+                let step = match &report {
+                    crate::validate::Report::Invalid { step, .. } => *step,
+                    _ => steps.len() + 1,
+                };
+                let text = report.to_string();
+                let reason = text.strip_prefix("invalid: ").unwrap_or(&text).to_string();
+                log::warn!("Fast Downward's plan {} is invalid: {reason}", p.file);
+                first_invalid = Some(FdError::InvalidPlan {
+                    file: p.file.clone(),
+                    step,
+                    reason,
+                });
+            }
+            continue;
+        };
+        if p.cost.is_some_and(|c| c as f64 != cost) {
+            log::debug!(
+                "Fast Downward's plan {} claims cost {:?}, the validator finds {cost}",
+                p.file,
+                p.cost
+            );
+        }
+        if !(cost >= 0.0 && cost.fract() == 0.0 && cost < Cost::MAX as f64) {
+            return Err(Error::Unsupported(format!(
+                "Fast Downward's plan {} has cost {cost}, not a whole number that fits",
+                p.file
+            )));
+        }
+        let cost = cost as Cost;
+        if best.as_ref().is_none_or(|b| cost <= b.cost) {
+            best = Some(SolvedPlan { steps, cost });
+        }
+    }
+    match (best, first_invalid) {
+        (Some(b), _) => Ok(Some(b)),
+        (None, Some(e)) => Err(e.into()),
+        (None, None) => Ok(None),
+    }
+}
+
 fn min_opt<T: Ord>(a: Option<T>, b: Option<T>) -> Option<T> {
     match (a, b) {
         (Some(a), Some(b)) => Some(a.min(b)),
@@ -497,11 +592,19 @@ fn write(path: &Path, text: &str) -> Result<(), FdError> {
     })
 }
 
-/// The driver exits with `-N` (that is `256 - N`) when a component died of signal `N`.
+/// The signal behind an exit status above 128. The driver exits with `-N` (the status
+/// `256 - N`) when a component died of signal `N`; a shell between us and a process
+/// killed by `N` exits with `128 + N`. Signals are at most 64, so the two never meet:
+/// 139 and 245 both mean signal 11 (`SIGSEGV`).
 fn component_signal(status: i32) -> Option<i32> {
-    (129..=255).contains(&status).then_some(256 - status)
+    match status {
+        129..=192 => Some(status - 128),
+        193..=255 => Some(256 - status),
+        _ => None,
+    }
 }
 
+/// A status that says a component was killed by its CPU limit (`SIGKILL`, `SIGXCPU`).
 #[cfg(unix)]
 fn is_time_kill(status: i32) -> bool {
     component_signal(status).is_some_and(|s| s == libc::SIGKILL || s == libc::SIGXCPU)
@@ -588,6 +691,8 @@ mod tests {
     #[test]
     fn component_signals_are_decoded() {
         assert_eq!(component_signal(245), Some(11));
+        assert_eq!(component_signal(139), Some(11), "a shell's 128 + N");
+        assert_eq!(component_signal(137), Some(9));
         assert_eq!(component_signal(247), Some(9));
         assert_eq!(component_signal(37), None);
         assert!(matches!(

@@ -4,7 +4,9 @@
 //!
 //! A file without that closing line is incomplete (the planner was stopped while writing
 //! it) and is skipped. Fast Downward prints names in lower case; [`Spelling`] maps them
-//! back to the spelling of the task, so plans read like the task they solve.
+//! back to the spelling of the task, so plans read like the task they solve. The cost a
+//! file claims is only a claim: the adapter validates every plan and uses the
+//! validator's cost. A file larger than [`MAX_PLAN_FILE_BYTES`] is an error.
 //!
 //! ```
 //! use roblm::solver::fast_downward::plan_file::PlanFile;
@@ -25,9 +27,14 @@ use crate::pddl::{Domain, Problem};
 /// The base name of the plan files the adapter asks Fast Downward to write.
 pub const PLAN_FILE_NAME: &str = "sas_plan";
 
+/// The largest plan file read: 64 MiB (a million steps of 60 characters).
+pub const MAX_PLAN_FILE_BYTES: u64 = 64 << 20;
+
 /// One plan file as Fast Downward wrote it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanFile {
+    /// The file's name (`sas_plan.2`), for messages.
+    pub file: String,
     /// The steps, in order, as spelled in the file.
     pub steps: Vec<PlanStep>,
     /// The cost from the closing `; cost = N` line; `None` when the file is incomplete.
@@ -94,6 +101,7 @@ impl PlanFile {
             });
         }
         Ok(PlanFile {
+            file: file.to_string(),
             steps,
             cost,
             unit_cost,
@@ -150,11 +158,12 @@ pub fn read_plans(dir: &Path) -> Result<Vec<PlanFile>, PlanFileError> {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let text = std::fs::read_to_string(&path).map_err(|e| PlanFileError {
-            file: name.clone(),
-            line: 0,
-            message: e.to_string(),
-        })?;
+        let text =
+            crate::input::read_text(&path, MAX_PLAN_FILE_BYTES).map_err(|e| PlanFileError {
+                file: name.clone(),
+                line: 0,
+                message: e.to_string(),
+            })?;
         match PlanFile::parse(&text, &name) {
             Ok(plan) if plan.is_complete() => plans.push(plan),
             Ok(_) => log::warn!("skipping incomplete plan file {name}"),
@@ -166,23 +175,6 @@ pub fn read_plans(dir: &Path) -> Result<Vec<PlanFile>, PlanFileError> {
         }
     }
     Ok(plans)
-}
-
-/// The best of `plans`: the lowest cost, and among equal costs the last written.
-pub fn best(plans: Vec<PlanFile>) -> Option<PlanFile> {
-    let mut best: Option<PlanFile> = None;
-    for plan in plans {
-        if best.as_ref().is_none_or(|b| plan.cost <= b.cost) {
-            best = Some(plan);
-        }
-    }
-    best
-}
-
-/// Reads the plan files in `dir` and returns the best complete one (see [`read_plans`]
-/// and [`best`]).
-pub fn best_plan(dir: &Path) -> Result<Option<PlanFile>, PlanFileError> {
-    Ok(best(read_plans(dir)?))
 }
 
 /// Maps lower-cased names back to their spelling in the domain and problem.
@@ -263,20 +255,31 @@ mod tests {
     }
 
     #[test]
-    fn best_plan_keeps_the_cheapest_complete_file() {
+    fn complete_files_are_read_in_the_order_written() {
         let dir = tempfile::tempdir().unwrap();
         let write = |name: &str, text: &str| std::fs::write(dir.path().join(name), text).unwrap();
-        assert_eq!(best_plan(dir.path()).unwrap(), None);
+        assert!(read_plans(dir.path()).unwrap().is_empty());
         write("sas_plan.1", "(a)\n(b)\n(c)\n; cost = 3 (general cost)\n");
         write("sas_plan.2", "(a)\n(c)\n; cost = 2 (general cost)\n");
         write("sas_plan.3", "(c)\n(d"); // cut off by a kill
-        assert_eq!(read_plans(dir.path()).unwrap().len(), 2);
-        let best = best_plan(dir.path()).unwrap().unwrap();
-        assert_eq!(best.cost, Some(2));
-        assert_eq!(best.steps.len(), 2);
+        let plans = read_plans(dir.path()).unwrap();
+        assert_eq!(plans.len(), 2);
+        assert_eq!(
+            (plans[1].file.as_str(), plans[1].cost),
+            ("sas_plan.2", Some(2))
+        );
         // A gap ends the sequence, as Fast Downward numbers its files without gaps.
         write("sas_plan.5", "(z)\n; cost = 1 (general cost)\n");
-        assert_eq!(best_plan(dir.path()).unwrap().unwrap().cost, Some(2));
+        assert_eq!(read_plans(dir.path()).unwrap().len(), 2);
+    }
+
+    #[test]
+    fn a_huge_plan_file_is_an_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = std::fs::File::create(dir.path().join(PLAN_FILE_NAME)).unwrap();
+        f.set_len(MAX_PLAN_FILE_BYTES + 1).unwrap();
+        let e = read_plans(dir.path()).unwrap_err();
+        assert!(e.message.contains("larger than 64 MiB"), "{e}");
     }
 
     #[test]

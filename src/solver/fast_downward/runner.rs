@@ -1,19 +1,26 @@
-//! Running the planner as a child process: in its own process group, with its output in
-//! files, watched until it exits, a deadline passes or the caller cancels.
+//! Running the planner as a child process: in its own process group, its output
+//! streamed and capped, watched until it exits, a deadline passes or the caller cancels.
 //!
 //! Fast Downward's driver starts the translator and the search as children of its own,
 //! so stopping it means stopping the whole group: [`ChildGuard`] sends `SIGKILL` to the
 //! group when the run is abandoned for any reason (deadline, cancellation, an error or
-//! a panic on our side), and always reaps the driver.
+//! a panic on our side), and always reaps the driver. The group is also registered with
+//! [`crate::cleanup`], so a signal that ends the whole process kills it too.
+//!
+//! Its standard output and error are read through pipes as they come: the first 64 kB
+//! and the last 1 MB of each are kept, the middle counted and dropped, so a planner that
+//! prints gigabytes costs neither memory nor disk.
 
 use std::ffi::OsString;
-use std::fs::File;
+use std::io::Read;
 use std::path::Path;
 use std::process::{Child, Command, ExitStatus, Stdio};
+use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use super::discovery::Planner;
 use super::FdError;
+use crate::cleanup::{self, Registration, SpawnError};
 use crate::search::CancelToken;
 
 /// How a run ended.
@@ -25,7 +32,8 @@ pub enum Ended {
     Signalled(i32),
     /// Our deadline passed; the process group was killed.
     DeadlinePassed,
-    /// The caller cancelled; the process group was killed.
+    /// The caller cancelled (or the process is being interrupted); the process group was
+    /// killed.
     Cancelled,
 }
 
@@ -34,9 +42,9 @@ pub enum Ended {
 pub struct Finished {
     /// How it ended.
     pub ended: Ended,
-    /// Its standard output.
+    /// Its standard output (the middle of a very long one left out).
     pub stdout: String,
-    /// Its standard error.
+    /// Its standard error (likewise).
     pub stderr: String,
 }
 
@@ -44,9 +52,66 @@ pub struct Finished {
 const REAP_TIMEOUT: Duration = Duration::from_secs(5);
 /// The longest pause between two looks at the child, the deadline and the token.
 const MAX_POLL: Duration = Duration::from_millis(10);
+/// Bytes kept from the start of each output stream.
+const HEAD_BYTES: usize = 64 << 10;
+/// Bytes kept from the end of each output stream.
+const TAIL_BYTES: usize = 1 << 20;
+
+/// The start and the end of a stream, with the size of what was left out between.
+#[derive(Debug, Default)]
+struct Capture {
+    head: Vec<u8>,
+    tail: std::collections::VecDeque<u8>,
+    dropped: u64,
+}
+
+impl Capture {
+    fn push(&mut self, mut bytes: &[u8]) {
+        if self.head.len() < HEAD_BYTES {
+            let n = bytes.len().min(HEAD_BYTES - self.head.len());
+            self.head.extend_from_slice(&bytes[..n]);
+            bytes = &bytes[n..];
+        }
+        self.tail.extend(bytes);
+        let over = self.tail.len().saturating_sub(TAIL_BYTES);
+        if over > 0 {
+            self.tail.drain(..over);
+            self.dropped += over as u64;
+        }
+    }
+
+    fn into_text(self) -> String {
+        let mut bytes = self.head;
+        if self.dropped > 0 {
+            bytes.extend_from_slice(
+                format!("\n[... {} bytes of output left out ...]\n", self.dropped).as_bytes(),
+            );
+        }
+        bytes.extend(self.tail);
+        String::from_utf8_lossy(&bytes).into_owned()
+    }
+}
+
+/// Reads a stream to its end on a thread of its own.
+fn capture(stream: Option<impl Read + Send + 'static>) -> Option<JoinHandle<String>> {
+    let mut stream = stream?;
+    Some(std::thread::spawn(move || {
+        let mut capture = Capture::default();
+        let mut buf = vec![0u8; 64 << 10];
+        loop {
+            match stream.read(&mut buf) {
+                Ok(0) => break,
+                Ok(n) => capture.push(&buf[..n]),
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                Err(_) => break,
+            }
+        }
+        capture.into_text()
+    }))
+}
 
 /// Runs the planner with `args` in `dir` until it exits, `deadline` passes or `cancel`
-/// is set. Output goes to `stdout.log` and `stderr.log` in `dir`.
+/// is set.
 pub fn run(
     planner: &Planner,
     args: &[OsString],
@@ -54,43 +119,44 @@ pub fn run(
     deadline: Option<Instant>,
     cancel: Option<&CancelToken>,
 ) -> Result<Finished, FdError> {
-    let io = |what: &str| {
-        let what = what.to_string();
-        move |source| FdError::Io { what, source }
-    };
-    let stdout_path = dir.join("stdout.log");
-    let stderr_path = dir.join("stderr.log");
-    let stdout = File::create(&stdout_path).map_err(io("creating stdout.log"))?;
-    let stderr = File::create(&stderr_path).map_err(io("creating stderr.log"))?;
     let mut command = Command::new(&planner.program);
     command
         .args(&planner.prefix_args)
         .args(args)
         .current_dir(dir)
         .stdin(Stdio::null())
-        .stdout(stdout)
-        .stderr(stderr);
-    #[cfg(unix)]
-    {
-        use std::os::unix::process::CommandExt;
-        command.process_group(0);
-    }
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
     log::debug!("running {:?}", command);
-    let child = command.spawn().map_err(|source| FdError::Spawn {
-        program: planner.program.display().to_string(),
-        source,
-    })?;
-    let mut guard = ChildGuard::new(child);
-    let ended = guard.watch(deadline, cancel)?;
-    let read = |path: &Path| {
-        std::fs::read(path)
-            .map(|b| String::from_utf8_lossy(&b).into_owned())
-            .unwrap_or_default()
+    let (mut child, registration) = match cleanup::spawn_group(&mut command) {
+        Ok(started) => started,
+        Err(SpawnError::Interrupted) => {
+            return Ok(Finished {
+                ended: Ended::Cancelled,
+                stdout: String::new(),
+                stderr: String::new(),
+            })
+        }
+        Err(SpawnError::Io(source)) => {
+            return Err(FdError::Spawn {
+                program: planner.program.display().to_string(),
+                source,
+            })
+        }
     };
+    let stdout = capture(child.stdout.take());
+    let stderr = capture(child.stderr.take());
+    let mut guard = ChildGuard::new(child, registration);
+    let ended = guard.watch(deadline, cancel);
+    // The group is gone once the driver is reaped (its leftovers killed), so both pipes
+    // reach their end and the readers finish.
+    drop(guard);
+    let join = |h: Option<JoinHandle<String>>| h.and_then(|h| h.join().ok()).unwrap_or_default();
+    let (stdout, stderr) = (join(stdout), join(stderr));
     Ok(Finished {
-        ended,
-        stdout: read(&stdout_path),
-        stderr: read(&stderr_path),
+        ended: ended?,
+        stdout,
+        stderr,
     })
 }
 
@@ -98,14 +164,16 @@ pub fn run(
 pub struct ChildGuard {
     child: Child,
     reaped: bool,
+    _registration: Option<Registration>,
 }
 
 impl ChildGuard {
-    /// Takes charge of a child started in its own process group.
-    pub fn new(child: Child) -> ChildGuard {
+    /// Takes charge of a child started in its own process group ([`cleanup::spawn_group`]).
+    pub fn new(child: Child, registration: Registration) -> ChildGuard {
         ChildGuard {
             child,
             reaped: false,
+            _registration: Some(registration),
         }
     }
 
@@ -120,7 +188,7 @@ impl ChildGuard {
             if let Some(status) = self.try_wait()? {
                 return Ok(ended_by(status));
             }
-            if cancel.is_some_and(CancelToken::is_cancelled) {
+            if cancel.is_some_and(CancelToken::is_cancelled) || cleanup::is_interrupted() {
                 self.kill()?;
                 return Ok(Ended::Cancelled);
             }
@@ -142,11 +210,9 @@ impl ChildGuard {
         match self.child.try_wait() {
             Ok(Some(status)) => {
                 self.reaped = true;
-                // Children the driver left behind (it was killed, or crashed) still
-                // hold the group; take them down too.
-                if status.code().is_none() {
-                    self.signal_group();
-                }
+                // Children the driver left behind (it was killed, crashed, or exited
+                // early) still hold the group and its pipes; take them down too.
+                self.signal_group();
                 Ok(Some(status))
             }
             Ok(None) => Ok(None),
@@ -192,29 +258,12 @@ impl ChildGuard {
     }
 
     fn signal_group(&mut self) {
-        #[cfg(unix)]
-        {
-            // The child was started with `process_group(0)`, so its pid is the group id.
-            match libc::pid_t::try_from(self.child.id()) {
-                Ok(pgid) if pgid > 0 => {
-                    // SAFETY: kill(2) takes plain integers and has no memory effects; a
-                    // negative pid addresses the process group we created.
-                    let rc = unsafe { libc::kill(-pgid, libc::SIGKILL) };
-                    if rc != 0 {
-                        log::debug!(
-                            "killing process group {pgid}: {}",
-                            std::io::Error::last_os_error()
-                        );
-                    }
-                }
-                _ => {
-                    let _ = self.child.kill();
-                }
+        // The child was started with `process_group(0)`, so its pid is the group id.
+        match i32::try_from(self.child.id()) {
+            Ok(pgid) if pgid > 0 => cleanup::kill_group(pgid),
+            _ => {
+                let _ = self.child.kill();
             }
-        }
-        #[cfg(not(unix))]
-        {
-            let _ = self.child.kill();
         }
     }
 }
@@ -353,13 +402,28 @@ mod tests {
     fn dropping_the_guard_kills_the_child() {
         let mut command = Command::new("/bin/sh");
         command.args(["-c", "sleep 30"]);
-        {
-            use std::os::unix::process::CommandExt;
-            command.process_group(0);
-        }
-        let child = command.spawn().unwrap();
+        let (child, registration) = cleanup::spawn_group(&mut command).unwrap();
         let pid = child.id() as i32;
-        drop(ChildGuard::new(child));
+        drop(ChildGuard::new(child, registration));
         assert!(!alive(pid), "child {pid} still running after drop");
+    }
+
+    #[test]
+    fn long_output_keeps_its_start_and_end_only() {
+        let dir = tempfile::tempdir().unwrap();
+        // 8 MB on stdout: far more than is kept.
+        let (p, args) =
+            shell("echo first; head -c 8000000 /dev/zero | tr '\\0' x; echo; echo last");
+        let f = run(&p, &args, dir.path(), None, None).unwrap();
+        assert_eq!(f.ended, Ended::Exited(0));
+        assert!(f.stdout.starts_with("first\n"), "{}", &f.stdout[..20]);
+        assert!(f.stdout.ends_with("last\n"));
+        assert!(f.stdout.contains("bytes of output left out"));
+        assert!(f.stdout.len() < HEAD_BYTES + TAIL_BYTES + 100);
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            0,
+            "no log files"
+        );
     }
 }
