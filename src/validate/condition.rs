@@ -2,6 +2,12 @@
 //!
 //! Variables are slots of an environment (`&mut [u32]` of object ids): an action's
 //! parameters first, then one slot per quantified variable, by nesting depth.
+//!
+//! Sub-conditions are shared (`Arc`): a quantifier keeps its body for printing and the
+//! same parts, not copies, in its stages, so nested quantifiers compile in linear space
+//! (copying them made 61 nested `forall`s take 2^61 nodes).
+
+use std::sync::Arc;
 
 use super::state::State;
 use crate::pddl::ast::Name;
@@ -57,31 +63,31 @@ pub(crate) enum Cond {
         derived: bool,
     },
     Eq(Arg, Arg),
-    Not(Box<Cond>),
-    And(Vec<Cond>),
-    Or(Vec<Cond>),
-    Imply(Box<Cond>, Box<Cond>),
+    Not(Arc<Cond>),
+    And(Vec<Arc<Cond>>),
+    Or(Vec<Arc<Cond>>),
+    Imply(Arc<Cond>, Arc<Cond>),
     /// `stages[k]` holds the conjuncts whose variables are bound once the first `k`
     /// quantified variables are: they are checked as early as possible (`body` is kept
     /// for printing and explanations).
     Exists {
         base: usize,
         vars: Vec<QVar>,
-        body: Box<Cond>,
-        stages: Vec<Vec<Cond>>,
+        body: Arc<Cond>,
+        stages: Vec<Vec<Arc<Cond>>>,
     },
     /// Like `Exists`, with the disjuncts of the body in `stages`.
     Forall {
         base: usize,
         vars: Vec<QVar>,
-        body: Box<Cond>,
-        stages: Vec<Vec<Cond>>,
+        body: Arc<Cond>,
+        stages: Vec<Vec<Arc<Cond>>>,
     },
 }
 
 /// Splits `parts` (conjuncts or disjuncts over slots `base..base + n`) into `n + 1`
 /// stages by the last quantified slot each one reads.
-pub(crate) fn stage(parts: Vec<Cond>, base: usize, n: usize) -> Vec<Vec<Cond>> {
+pub(crate) fn stage(parts: Vec<Arc<Cond>>, base: usize, n: usize) -> Vec<Vec<Arc<Cond>>> {
     let mut stages = vec![Vec::new(); n + 1];
     for part in parts {
         let k = part
@@ -100,7 +106,7 @@ pub(crate) fn stage(parts: Vec<Cond>, base: usize, n: usize) -> Vec<Vec<Cond>> {
 pub(crate) fn solve_stages(
     base: usize,
     vars: &[QVar],
-    stages: &[Vec<Cond>],
+    stages: &[Vec<Arc<Cond>>],
     k: usize,
     all: bool,
     state: &State,
@@ -260,7 +266,7 @@ impl Cond {
 
     /// PDDL text of the condition, with bound slots replaced by their objects.
     pub fn print(&self, env: &[u32], bound: usize, syms: &Symbols) -> String {
-        let list = |head: &str, cs: &[Cond]| {
+        let list = |head: &str, cs: &[Arc<Cond>]| {
             let mut s = format!("({head}");
             for c in cs {
                 s.push(' ');
@@ -337,6 +343,21 @@ impl Cond {
             Cond::And(cs) | Cond::Or(cs) => cs.iter().filter_map(|c| c.max_slot_below(limit)).max(),
             Cond::Imply(a, b) => a.max_slot_below(limit).max(b.max_slot_below(limit)),
             Cond::Exists { body, .. } | Cond::Forall { body, .. } => body.max_slot_below(limit),
+        }
+    }
+
+    /// An upper bound on the cases one evaluation may visit: each quantifier multiplies
+    /// its body's by the number of bindings of its variables. Saturates at `f64::MAX`.
+    pub fn cases(&self) -> f64 {
+        match self {
+            Cond::Atom { .. } | Cond::Eq(..) => 1.0,
+            Cond::Not(c) => c.cases(),
+            Cond::And(cs) | Cond::Or(cs) => cs.iter().map(|c| c.cases()).sum(),
+            Cond::Imply(a, b) => a.cases() + b.cases(),
+            Cond::Exists { vars, body, .. } | Cond::Forall { vars, body, .. } => {
+                let bindings: f64 = vars.iter().map(|v| v.domain.len() as f64).product();
+                (bindings * (1.0 + body.cases())).min(f64::MAX)
+            }
         }
     }
 

@@ -14,7 +14,7 @@ pub(crate) struct Rule {
     pub params: Vec<QVar>,
     pub body: Cond,
     /// The conjuncts of `body` by the last parameter they read (see `stage`).
-    pub stages: Vec<Vec<Cond>>,
+    pub stages: Vec<Vec<std::sync::Arc<Cond>>>,
     /// Environment size (parameters plus quantified variables).
     pub slots: usize,
 }

@@ -33,6 +33,21 @@ pub(crate) enum Eff {
     Assign(AssignOp, u32, Vec<Arg>, Expr),
 }
 
+impl Eff {
+    /// An upper bound on the cases one application visits (see [`Cond::cases`]).
+    pub fn cases(&self) -> f64 {
+        match self {
+            Eff::Add(..) | Eff::Delete(..) | Eff::Assign(..) => 1.0,
+            Eff::And(es) => es.iter().map(Eff::cases).sum(),
+            Eff::Forall { vars, body, .. } => {
+                let bindings: f64 = vars.iter().map(|v| v.domain.len() as f64).product();
+                (bindings * (1.0 + body.cases())).min(f64::MAX)
+            }
+            Eff::When(c, e) => c.cases() + e.cases(),
+        }
+    }
+}
+
 /// The changes one action makes, gathered before any is applied.
 #[derive(Debug, Default)]
 pub(crate) struct Changes {

@@ -67,6 +67,13 @@ pub enum ErrorKind {
     /// Two actions with the same name.
     #[error("action `{0}` is defined twice")]
     DuplicateAction(String),
+    /// Quantifiers nested so deep over so many objects that one evaluation could visit
+    /// more cases than the validator takes ([`MAX_CASES`](super::MAX_CASES)).
+    #[error(
+        "these quantifiers range over up to {0} cases, more than the {max} the validator evaluates",
+        max = super::MAX_CASES
+    )]
+    TooLarge(u64),
 }
 
 /// An error in the domain, problem or goal given to the validator.

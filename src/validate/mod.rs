@@ -67,6 +67,12 @@ mod state;
 mod world;
 
 pub use error::{Error, ErrorKind, Part};
+
+/// The most cases one condition, effect or derived rule may visit in one evaluation
+/// (2^32, tens of seconds): quantifiers multiply their bodies by their bindings, and a
+/// task whose quantifiers could exceed this is refused when compiled
+/// ([`ErrorKind::TooLarge`]) instead of running for ever.
+pub const MAX_CASES: u64 = 1 << 32;
 pub use report::{format_cost, Report, StepFailure};
 pub use state::{Fact, FunctionId, ObjectId, PredicateId, State};
 pub use world::{Goal, GroundAction, World};

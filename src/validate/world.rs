@@ -5,6 +5,7 @@
 //! applying a step does no name look-ups beyond grounding the step itself.
 
 use std::collections::{HashMap, HashSet};
+use std::sync::Arc;
 
 use super::condition::{stage, Arg, Cond, QVar, Symbols};
 use super::derived::{Axioms, Rule};
@@ -12,6 +13,7 @@ use super::effect::{Changes, Eff, Expr, Undefined};
 use super::error::{Error, ErrorKind, Part};
 use super::report::{format_cost, Report, StepFailure};
 use super::state::{Fact, FunctionId, ObjectId, PredicateId, State};
+use super::MAX_CASES;
 use crate::pddl::ast::{
     Action, Atom, Condition, Domain, Effect, FunctionTerm, InitElement, MetricDirection, Name,
     NumericExpr, Plan, PlanStep, Problem, Span, Term, Type, TypedName,
@@ -107,6 +109,17 @@ impl Scope {
     }
 }
 
+/// Refuses a quantifier (or derived rule, over `params`) whose evaluation may visit more
+/// than [`MAX_CASES`] cases: 61 nested `forall`s over 3 objects would take 3^61 steps.
+fn check_cases(cases: f64, part: Part, params: &[TypedName]) -> Result<(), Error> {
+    if cases <= MAX_CASES as f64 {
+        return Ok(());
+    }
+    let span = params.first().map(|p| p.span).unwrap_or_default();
+    // `as` saturates: beyond u64 the count reads u64::MAX.
+    Err(err(part, span, ErrorKind::TooLarge(cases as u64)))
+}
+
 fn err(part: Part, span: Span, kind: ErrorKind) -> Error {
     Error::new(part, span, kind)
 }
@@ -171,8 +184,14 @@ impl World {
             let head = w.predicate_index[d.head.name.as_str()];
             let parts = match &body {
                 Cond::And(cs) => cs.clone(),
-                other => vec![other.clone()],
+                other => vec![Arc::new(other.clone())],
             };
+            let bindings: f64 = params.iter().map(|p| p.domain.len() as f64).product();
+            check_cases(
+                bindings * (1.0 + body.cases()),
+                Part::Domain,
+                &d.head.params,
+            )?;
             let stages = stage(parts, 0, params.len());
             rules.push(Rule {
                 head,
@@ -477,51 +496,54 @@ impl World {
                 self.compile_term(a, scope, *s)?,
                 self.compile_term(b, scope, *s)?,
             ),
-            Condition::Not(c) => Cond::Not(Box::new(self.compile_cond(c, scope)?)),
+            Condition::Not(c) => Cond::Not(Arc::new(self.compile_cond(c, scope)?)),
             Condition::And(cs) => Cond::And(
                 cs.iter()
-                    .map(|c| self.compile_cond(c, scope))
+                    .map(|c| self.compile_cond(c, scope).map(Arc::new))
                     .collect::<Result<_, _>>()?,
             ),
             Condition::Or(cs) => Cond::Or(
                 cs.iter()
-                    .map(|c| self.compile_cond(c, scope))
+                    .map(|c| self.compile_cond(c, scope).map(Arc::new))
                     .collect::<Result<_, _>>()?,
             ),
             Condition::Imply(a, b) => Cond::Imply(
-                Box::new(self.compile_cond(a, scope)?),
-                Box::new(self.compile_cond(b, scope)?),
+                Arc::new(self.compile_cond(a, scope)?),
+                Arc::new(self.compile_cond(b, scope)?),
             ),
             Condition::Exists(params, body) | Condition::Forall(params, body) => {
                 let (base, vars) = self.compile_quantifier(params, scope)?;
                 let body = self.compile_cond(body, scope);
                 scope.vars.truncate(base);
-                let body = body?;
+                let body = Arc::new(body?);
                 let n = vars.len();
-                if matches!(c, Condition::Exists(..)) {
-                    let parts = match &body {
+                // The parts share the body's sub-conditions: no copies.
+                let quantified = if matches!(c, Condition::Exists(..)) {
+                    let parts = match &*body {
                         Cond::And(cs) => cs.clone(),
-                        other => vec![other.clone()],
+                        _ => vec![body.clone()],
                     };
                     Cond::Exists {
                         base,
                         vars,
                         stages: stage(parts, base, n),
-                        body: Box::new(body),
+                        body,
                     }
                 } else {
-                    let parts = match &body {
+                    let parts = match &*body {
                         Cond::Or(cs) => cs.clone(),
-                        Cond::Imply(a, b) => vec![Cond::Not(a.clone()), (**b).clone()],
-                        other => vec![other.clone()],
+                        Cond::Imply(a, b) => vec![Arc::new(Cond::Not(a.clone())), b.clone()],
+                        _ => vec![body.clone()],
                     };
                     Cond::Forall {
                         base,
                         vars,
                         stages: stage(parts, base, n),
-                        body: Box::new(body),
+                        body,
                     }
-                }
+                };
+                check_cases(quantified.cases(), scope.part, params)?;
+                quantified
             }
         })
     }
@@ -595,11 +617,13 @@ impl World {
                 let (base, vars) = self.compile_quantifier(params, scope)?;
                 let body = self.compile_effect(body, scope);
                 scope.vars.truncate(base);
-                Eff::Forall {
+                let forall = Eff::Forall {
                     base,
                     vars,
                     body: Box::new(body?),
-                }
+                };
+                check_cases(forall.cases(), scope.part, params)?;
+                forall
             }
             Effect::When(c, body) => Eff::When(
                 self.compile_cond(c, scope)?,

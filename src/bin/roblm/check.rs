@@ -75,9 +75,9 @@ fn check(args: &CheckArgs) -> Result<String, pddl::Error> {
 pub fn run_validate(args: ValidateArgs) -> u8 {
     let report = match validate(&args) {
         Ok(report) => report,
-        Err(message) => {
+        Err((code, message)) => {
             eprintln!("error: {message}");
-            return exit::BAD_INPUT;
+            return code;
         }
     };
     println!("{report}");
@@ -88,14 +88,15 @@ pub fn run_validate(args: ValidateArgs) -> u8 {
     }
 }
 
-fn validate(args: &ValidateArgs) -> Result<validate::Report, String> {
+fn validate(args: &ValidateArgs) -> Result<validate::Report, (u8, String)> {
+    let bad = |e: pddl::Error| (exit::BAD_INPUT, e.to_string());
     let domain_file = args.domain.display().to_string();
     let problem_file = args.problem.display().to_string();
-    let domain = pddl::parse_domain_file(&args.domain).map_err(|e| e.to_string())?;
-    let problem = pddl::parse_problem_file(&args.problem).map_err(|e| e.to_string())?;
-    let plan = pddl::parse_plan_file(&args.plan).map_err(|e| e.to_string())?;
+    let domain = pddl::parse_domain_file(&args.domain).map_err(bad)?;
+    let problem = pddl::parse_problem_file(&args.problem).map_err(bad)?;
+    let plan = pddl::parse_plan_file(&args.plan).map_err(bad)?;
     let warnings = pddl::check::check_problem_in(&domain, &domain_file, &problem, &problem_file)
-        .map_err(|e| e.to_string())?;
+        .map_err(bad)?;
     for w in &warnings {
         eprintln!("warning: {w}");
     }
@@ -104,11 +105,17 @@ fn validate(args: &ValidateArgs) -> Result<validate::Report, String> {
             validate::Part::Domain => &domain_file,
             _ => &problem_file,
         };
-        if e.span.is_synthetic() {
+        // Quantifiers too large to evaluate are a limit of the validator, not an error.
+        let code = match e.kind {
+            validate::ErrorKind::TooLarge(_) => exit::UNSUPPORTED,
+            _ => exit::BAD_INPUT,
+        };
+        let message = if e.span.is_synthetic() {
             format!("{file}: {}", e.kind)
         } else {
             format!("{file}:{}:{}: {}", e.span.line, e.span.col, e.kind)
-        }
+        };
+        (code, message)
     })?;
     Ok(validator.validate(&plan))
 }
