@@ -66,8 +66,15 @@ fn options_and_other_contexts() {
     let scene = bathroom();
     let (_, out, _) = roblm(&[&scene, "--target", "SoapBar", "--no-knowledge"]);
     assert_eq!(out, "[Bathroom=\n- near below back soapbar]\n");
-    let (_, out, _) = roblm(&[&scene, "--target", "SoapBar", "--depth", "1"]);
-    assert_eq!(out, "[Bathroom=]\n");
+    // The soap is there but two edges away: an empty context is no answer.
+    let (code, out, _) = roblm(&[&scene, "--target", "SoapBar", "--depth", "1"]);
+    assert_eq!(
+        (code, out.as_str()),
+        (
+            1,
+            "no path of at most 1 edge from the agent to a soapbar (try a larger --depth)\n"
+        )
+    );
     let (_, out, _) = roblm(&[&scene, "--context", "scene"]);
     assert_eq!(out, "[Bathroom=mirror, sink, soapbar, toilet]\n");
     let (_, out, _) = roblm(&[&scene, "--context", "full", "--condensed"]);

@@ -22,7 +22,10 @@
 //! A [`Describer`] keeps its scratch buffers between calls, so describing many targets
 //! allocates only the output text. Paths are enumerated backwards from the target
 //! instances over the graph's precomputed incoming edges, so the work is bounded by the
-//! paths that reach the target, not by the size of the scene.
+//! paths that reach the target, not by the size of the scene. Simple paths can still be
+//! exponentially many (receptacles that hold each other, a large depth), so one call
+//! extends at most [`MAX_STEPS`] partial paths and keeps at most [`MAX_PATHS`] paths per
+//! target; [`Describer::truncated`] says when a limit cut the enumeration short.
 //!
 //! ```
 //! use roblm::graph2nl::describe::{describe_target, DescribeOptions, Form};
@@ -50,6 +53,12 @@ use petgraph::graph::{EdgeIndex, NodeIndex};
 use super::relations::Relation;
 use crate::scene::geometry::{snap, Spatial};
 use crate::scene::SceneGraph;
+
+/// The most paths one target's graph context keeps.
+pub const MAX_PATHS: usize = 100_000;
+
+/// The most partial paths one target's enumeration extends (about a second of work).
+pub const MAX_STEPS: usize = 10_000_000;
 
 /// Verbose words or condensed symbols.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -117,6 +126,7 @@ pub struct Describer {
     back_edges: Vec<EdgeIndex>,
     frames: Vec<usize>,
     order: Vec<u32>,
+    truncated: bool,
 }
 
 fn push_edge(out: &mut String, relation: Relation, label: &str, form: Form) {
@@ -132,6 +142,12 @@ impl Describer {
     /// A describer with empty buffers.
     pub fn new() -> Describer {
         Describer::default()
+    }
+
+    /// True when [`MAX_PATHS`] or [`MAX_STEPS`] cut the last call's enumeration short
+    /// (for any of its targets): its text lists the paths found before the limit.
+    pub fn truncated(&self) -> bool {
+        self.truncated
     }
 
     /// Finds the simple paths from the agent to the instances of `target` (any case)
@@ -174,8 +190,10 @@ impl Describer {
         out.push_str(g.room());
         out.push('=');
         let graph = g.graph();
+        let mut truncated = false;
         for target in targets {
             self.collect(g, target, options.depth);
+            truncated |= self.truncated;
             for &i in &self.order {
                 let p = self.paths[i as usize];
                 out.push_str("\n-");
@@ -191,6 +209,7 @@ impl Describer {
                 }
             }
         }
+        self.truncated = truncated;
         out.push(']');
     }
 
@@ -226,15 +245,27 @@ impl Describer {
         self.paths.clear();
         self.edges.clear();
         self.order.clear();
+        self.truncated = false;
         let agent = g.agent();
         let graph = g.graph();
-        for &t in g.instances_of(target) {
+        let mut steps = 0usize;
+        'targets: for &t in g.instances_of(target) {
             self.nodes.clear();
             self.back_edges.clear();
             self.frames.clear();
             self.nodes.push(t);
             self.frames.push(0);
             while let Some(pos) = self.frames.last_mut() {
+                steps += 1;
+                if steps > MAX_STEPS || self.paths.len() >= MAX_PATHS {
+                    self.truncated = true;
+                    log::warn!(
+                        "graph context of `{target}`: more paths than the limits allow \
+                         ({MAX_PATHS} paths, {MAX_STEPS} steps); the first {} found are kept",
+                        self.paths.len()
+                    );
+                    break 'targets;
+                }
                 let Some(&x) = self.nodes.last() else { break };
                 let into = g.incoming(x);
                 if *pos >= into.len() || self.back_edges.len() >= depth {

@@ -9,7 +9,9 @@
 //!
 //! With [`GraphOptions::orphans_to_agent`] (the default), an object that no receptacle
 //! of the scene can hold (its type is unknown to the table, or none of its receptacles
-//! is present) connects to the agent directly, so every instance has a path.
+//! is present) connects to the agent directly, and so does one whose holders the agent
+//! cannot reach (boxes that only boxes hold, parents in a cycle): every instance has a
+//! path.
 //!
 //! With [`GraphOptions::placement`] (and knowledge), an object whose
 //! [`SceneNode::parent`](super::SceneNode::parent) is known connects to that parent
@@ -228,6 +230,26 @@ impl SceneGraph {
             }
             for (u, v) in pending {
                 connect(&mut graph, u, v);
+            }
+            if options.orphans_to_agent {
+                // Holders that only hold each other (a box in a box in a box...) are
+                // out of the agent's reach: connect their objects to the agent too.
+                let mut reached = vec![false; graph.node_count()];
+                let mut stack = vec![agent];
+                reached[agent.index()] = true;
+                while let Some(u) = stack.pop() {
+                    for v in graph.neighbors(u) {
+                        if !reached[v.index()] {
+                            reached[v.index()] = true;
+                            stack.push(v);
+                        }
+                    }
+                }
+                for &v in &instances {
+                    if !reached[v.index()] {
+                        connect(&mut graph, agent, v);
+                    }
+                }
             }
         }
         // Incoming adjacency in compressed rows.

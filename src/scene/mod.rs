@@ -97,7 +97,9 @@ impl Scene {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }
 
-    /// Checks what the JSON schema cannot: unique names, non-empty types, finite numbers.
+    /// Checks what the JSON schema cannot: unique names, non-empty types, finite
+    /// numbers, parents that name another node and never lead back to the node itself
+    /// (a cycle of any length is refused at the first node on it: `nodes[3].parent`).
     pub fn check(&self, file: &str) -> Result<(), Error> {
         let bad = |field: String, message: String| Error::Field {
             file: file.to_owned(),
@@ -141,8 +143,63 @@ impl Scene {
                 ));
             }
         }
+        // Follow each chain of parents once: 0 unvisited, 1 on the current chain, 2 done.
+        let parent_of = |i: usize| {
+            self.nodes[i]
+                .parent
+                .as_ref()
+                .and_then(|p| seen.get(p.as_str()))
+                .copied()
+        };
+        let mut state = vec![0u8; self.nodes.len()];
+        for start in 0..self.nodes.len() {
+            let mut chain = Vec::new();
+            let mut at = Some(start);
+            while let Some(i) = at {
+                match state[i] {
+                    2 => break,
+                    1 => {
+                        let first = chain.iter().position(|&j| j == i).unwrap_or(0);
+                        let cycle: Vec<&str> = chain[first..]
+                            .iter()
+                            .chain(std::iter::once(&i))
+                            .map(|&j| self.nodes[j].name.as_str())
+                            .collect();
+                        let at = chain[first..].iter().copied().min().unwrap_or(i);
+                        return Err(bad(
+                            format!("nodes[{at}].parent"),
+                            format!(
+                                "the parents form a cycle of {} nodes: {}",
+                                cycle.len() - 1,
+                                abbreviate(&cycle)
+                            ),
+                        ));
+                    }
+                    _ => {
+                        state[i] = 1;
+                        chain.push(i);
+                        at = parent_of(i);
+                    }
+                }
+            }
+            for j in chain {
+                state[j] = 2;
+            }
+        }
         Ok(())
     }
+}
+
+/// `a -> b -> c -> a`, the middle of a long cycle left out.
+fn abbreviate(names: &[&str]) -> String {
+    if names.len() <= 8 {
+        return names.join(" -> ");
+    }
+    format!(
+        "{} -> ... -> {}",
+        names[..4].join(" -> "),
+        names[names.len() - 3..].join(" -> ")
+    )
 }
 
 /// Errors of this module.
@@ -230,6 +287,43 @@ mod tests {
         assert_eq!(
             e,
             "s.json: nodes[1].parent: a node cannot be its own parent"
+        );
+    }
+
+    #[test]
+    fn parent_cycles_of_any_length_are_refused() {
+        let node = |i: usize, parent: usize| {
+            format!(
+                r#"{{"name": "box_{i}", "type": "Box", "position": [0, 0, {i}], "parent": "box_{parent}"}}"#
+            )
+        };
+        for n in [2, 3, 1000] {
+            let mut nodes =
+                vec![r#"{"name": "bed_1", "type": "Bed", "position": [1, 0, 0]}"#.to_string()];
+            nodes.extend((0..n).map(|i| node(i, (i + 1) % n)));
+            let text = format!(
+                r#"{{"room": "Bedroom", "agent": {{"position": [0, 0.9, 0], "yaw": 0}}, "nodes": [{}]}}"#,
+                nodes.join(",")
+            );
+            let e = Scene::from_json_str(&text, "s.json")
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with(&format!("s.json: nodes[1].parent: the parents form a cycle of {n} nodes: box_0 -> box_1")),
+                "{e}"
+            );
+        }
+        // A chain into a cycle names the cycle, not the chain.
+        let text = r#"{"room": "Bedroom", "agent": {"position": [0, 0.9, 0], "yaw": 0}, "nodes": [
+            {"name": "a", "type": "Box", "position": [0, 0, 0], "parent": "b"},
+            {"name": "b", "type": "Box", "position": [0, 0, 0], "parent": "c"},
+            {"name": "c", "type": "Box", "position": [0, 0, 0], "parent": "b"}]}"#;
+        let e = Scene::from_json_str(text, "s.json")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "s.json: nodes[1].parent: the parents form a cycle of 2 nodes: b -> c -> b"
         );
     }
 }

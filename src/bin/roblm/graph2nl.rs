@@ -1,8 +1,9 @@
 //! `roblm graph2nl`: prints the Graph2NL context of a scene, and nothing else, on stdout.
 //!
-//! Exit codes: 0 with the text; 1 when the target is not in the scene or the goal names
-//! no type (the answer, such as `no sofa in this scene`, is printed on stdout); 2 on
-//! bad input; 3 when the input kind is not supported by this build.
+//! Exit codes: 0 with the text; 1 when the target is not in the scene, no path of at
+//! most `--depth` edges reaches it, or the goal names no type (the answer, such as `no
+//! sofa in this scene`, is printed on stdout); 2 on bad input; 3 when the input kind is
+//! not supported by this build.
 
 use std::path::{Path, PathBuf};
 
@@ -157,6 +158,14 @@ fn describe(args: &Graph2nlArgs) -> Result<String, Stop> {
     }
     let mut out = String::new();
     Describer::new().describe_targets_into(&graph, &types, &describe_options, &mut out);
+    // An empty frame says nothing: the target is there, but no path is short enough.
+    if !out.contains('\n') {
+        let edges = if args.depth == 1 { "edge" } else { "edges" };
+        return Err(Stop::Answer(format!(
+            "no path of at most {} {edges} from the agent to a {target} (try a larger --depth)",
+            args.depth
+        )));
+    }
     Ok(out)
 }
 
