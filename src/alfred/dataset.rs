@@ -353,18 +353,74 @@ impl std::fmt::Display for SampleIssue {
     }
 }
 
+/// The largest coordinate taken, in metres: AI2-THOR's rooms span about ten.
+pub const MAX_COORDINATE: f64 = 1000.0;
+
 impl Trajectory {
-    /// Parses a `traj_data.json` text; `file` names it in errors.
+    /// Parses a `traj_data.json` text; `file` names it in errors. Coordinates must be
+    /// finite and within [`MAX_COORDINATE`] metres (a pose at 1e308 would become an
+    /// object named `..._00inf_...`), angles finite.
     pub fn from_json(text: &str, file: &Path) -> Result<Self, Error> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        serde_path_to_error::deserialize(de).map_err(|e| {
+        let t: Trajectory = serde_path_to_error::deserialize(de).map_err(|e| {
             let field = e.path().to_string();
             Error::Json {
                 file: file.to_path_buf(),
                 field,
                 message: e.into_inner().to_string(),
             }
-        })
+        })?;
+        t.check_numbers(file)?;
+        Ok(t)
+    }
+
+    fn check_numbers(&self, file: &Path) -> Result<(), Error> {
+        let bad = |field: String, v: f64, what: &str| Error::Json {
+            file: file.to_path_buf(),
+            field,
+            // 1e308, not its 309 digits.
+            message: if v.abs() >= 1e6 {
+                format!("{v:e} is not {what}")
+            } else {
+                format!("{v} is not {what}")
+            },
+        };
+        let coordinate = |field: String, v: f64| {
+            if v.is_finite() && v.abs() <= MAX_COORDINATE {
+                Ok(())
+            } else {
+                Err(bad(
+                    field,
+                    v,
+                    &format!("a coordinate within ±{MAX_COORDINATE} m"),
+                ))
+            }
+        };
+        let angle = |field: String, v: f64| {
+            if v.is_finite() && v.abs() <= 1e6 {
+                Ok(())
+            } else {
+                Err(bad(field, v, "an angle in degrees"))
+            }
+        };
+        let a = &self.scene.init_action;
+        for (axis, v) in [("x", a.x), ("y", a.y), ("z", a.z)] {
+            coordinate(format!("scene.init_action.{axis}"), v)?;
+        }
+        angle("scene.init_action.rotation".into(), a.rotation)?;
+        angle("scene.init_action.horizon".into(), a.horizon)?;
+        for (i, pose) in self.scene.object_poses.iter().enumerate() {
+            let p = &pose.position;
+            for (axis, v) in [("x", p.x), ("y", p.y), ("z", p.z)] {
+                coordinate(format!("scene.object_poses[{i}].position.{axis}"), v)?;
+            }
+            if let Some(r) = &pose.rotation {
+                for (axis, v) in [("x", r.x), ("y", r.y), ("z", r.z)] {
+                    angle(format!("scene.object_poses[{i}].rotation.{axis}"), v)?;
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Reads and parses a `traj_data.json`.

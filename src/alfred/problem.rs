@@ -174,6 +174,72 @@ pub fn task_problem(world: &World, state: &State) -> Problem {
     problem(world, state, task_goal(world), &problem_name(world))
 }
 
+/// [`task_problem`], or why the trajectory states no task its scene can have: a scene
+/// without objects, an empty `pddl_params` target, a target with no instance of the
+/// right kind, or no goal combination left (every one already holds at the start).
+/// Without these checks the goal is an empty disjunction, `(:goal (or))`, which no
+/// plan reaches.
+pub fn checked_task_problem(world: &World, state: &State) -> Result<Problem, Error> {
+    let field = |field: &str, message: String| Error::Json {
+        file: world.file.clone(),
+        field: field.into(),
+        message,
+    };
+    if world.objects.iter().all(|o| !o.movable) {
+        return Err(field(
+            "scene.object_poses",
+            "the scene has no movable objects".into(),
+        ));
+    }
+    let p = &world.params;
+    let look = world.task_type == TaskType::LookAtObjInLight;
+    let mut needed: Vec<(&str, &str, &dyn Fn(&super::world::Instance) -> bool)> =
+        vec![("pddl_params.object_target", &p.object_target, &|o| {
+            o.movable
+        })];
+    if look {
+        needed.push(("pddl_params.toggle_target", &p.toggle_target, &|o| {
+            o.toggleable
+        }));
+    } else {
+        needed.push(("pddl_params.parent_target", &p.parent_target, &|_| true));
+    }
+    if world.task_type == TaskType::PickAndPlaceWithMovableRecep {
+        needed.push(("pddl_params.mrecep_target", &p.mrecep_target, &|o| {
+            o.movable
+        }));
+    }
+    for (name, value, fits) in needed {
+        if value.trim().is_empty() {
+            return Err(field(name, "is empty".into()));
+        }
+        let found = world
+            .objects
+            .iter()
+            .chain(&world.receptacles)
+            .any(|o| o.type_name.eq_ignore_ascii_case(value) && fits(o));
+        if !found {
+            return Err(field(
+                name,
+                format!("no instance of `{value}` in the scene can take this role"),
+            ));
+        }
+    }
+    let goal = task_goal(world);
+    let alternatives = match &goal {
+        Condition::And(parts) => parts.last(),
+        other => Some(other),
+    };
+    if matches!(alternatives, Some(Condition::Or(v)) if v.is_empty()) {
+        return Err(field(
+            "pddl_params",
+            "every combination of the task's instances already holds at the start: no task is left"
+                .into(),
+        ));
+    }
+    Ok(problem(world, state, goal, &problem_name(world)))
+}
+
 /// A problem name from the trajectory's folders (`trial_T2019..._pick_and_place...`).
 pub fn problem_name(world: &World) -> String {
     let trial = world

@@ -6,7 +6,7 @@ use std::time::Duration;
 use clap::Subcommand;
 
 use roblm::alfred::check::{check_split, CheckOptions};
-use roblm::alfred::problem::task_problem;
+use roblm::alfred::problem::checked_task_problem;
 use roblm::alfred::Library;
 use roblm::search::{Budget, SearchConfig};
 
@@ -80,7 +80,13 @@ fn convert(
             return exit::BAD_INPUT;
         }
     };
-    let problem = task_problem(&world, &world.initial_state());
+    let problem = match checked_task_problem(&world, &world.initial_state()) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return exit::BAD_INPUT;
+        }
+    };
     let text = roblm::pddl::write_problem(&problem);
     if let Some(d) = domain_out {
         if let Err(e) = write(&d, roblm::alfred::domain_text()) {
