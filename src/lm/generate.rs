@@ -36,6 +36,52 @@ pub enum Decoding {
     },
 }
 
+impl Decoding {
+    /// Checks the parameters: a finite positive temperature, `top_k` at least 1, `top_p`
+    /// in (0, 1], at least one beam and a finite length penalty. (A NaN temperature
+    /// sampled garbage; `top_k` 0 indexed past an empty candidate list.)
+    pub fn validate(&self) -> Result<(), Error> {
+        match self {
+            Decoding::Greedy => Ok(()),
+            Decoding::Sample {
+                temperature,
+                top_k,
+                top_p,
+                ..
+            } => {
+                if !(temperature.is_finite() && *temperature > 0.0) {
+                    return Err(Error::Invalid(format!(
+                        "temperature {temperature}: must be a positive number"
+                    )));
+                }
+                if *top_k == Some(0) {
+                    return Err(Error::Invalid("top_k 0: must be at least 1".into()));
+                }
+                if let Some(p) = top_p {
+                    if !(*p > 0.0 && *p <= 1.0) {
+                        return Err(Error::Invalid(format!("top_p {p}: must be in (0, 1]")));
+                    }
+                }
+                Ok(())
+            }
+            Decoding::Beam {
+                beams,
+                length_penalty,
+            } => {
+                if *beams == 0 {
+                    return Err(Error::Invalid("beams 0: must be at least 1".into()));
+                }
+                if !length_penalty.is_finite() {
+                    return Err(Error::Invalid(format!(
+                        "length penalty {length_penalty}: must be finite"
+                    )));
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
 /// Options of [`Generator::generate`].
 #[derive(Debug, Clone)]
 pub struct GenerateOptions {
@@ -138,6 +184,7 @@ impl<'a> Generator<'a> {
                 "num_return_sequences must be at least 1".into(),
             ));
         }
+        options.decoding.validate()?;
         let _guard = tch::no_grad_guard();
         match &options.decoding {
             Decoding::Beam {
@@ -303,6 +350,7 @@ impl<'a> Generator<'a> {
                     let want = top_k.unwrap_or(usize::MAX);
                     let candidates = self.allowed(&row.text, &lp, want, options)?;
                     sample_from(&candidates, *temperature, *top_p, rng)
+                        .ok_or_else(|| Error::Invalid("no token is allowed".into()))?
                 }
                 _ => *self
                     .allowed(&row.text, &lp, 1, options)?
@@ -516,7 +564,10 @@ fn sample_from(
     temperature: f64,
     top_p: Option<f64>,
     rng: &mut SplitMix64,
-) -> (u32, f64) {
+) -> Option<(u32, f64)> {
+    if candidates.is_empty() {
+        return None;
+    }
     let t = if temperature > 0.0 { temperature } else { 1.0 };
     let max = candidates.first().map_or(0.0, |c| c.1);
     let mut weights: Vec<f64> = candidates.iter().map(|c| ((c.1 - max) / t).exp()).collect();
@@ -537,11 +588,11 @@ fn sample_from(
     let mut u = rng.next_f64() * total;
     for (i, w) in weights.iter().enumerate() {
         if u < *w {
-            return candidates[i];
+            return Some(candidates[i]);
         }
         u -= w;
     }
-    candidates[weights.len().saturating_sub(1)]
+    candidates.get(weights.len().saturating_sub(1)).copied()
 }
 
 #[cfg(test)]
@@ -553,16 +604,43 @@ mod tests {
         let c = vec![(7, (0.7f64).ln()), (8, (0.2f64).ln()), (9, (0.1f64).ln())];
         let mut rng = SplitMix64::new(1);
         for _ in 0..200 {
-            assert_eq!(sample_from(&c, 1.0, Some(0.5), &mut rng).0, 7);
+            assert_eq!(sample_from(&c, 1.0, Some(0.5), &mut rng).unwrap().0, 7);
         }
         let draw = |seed| {
             let mut rng = SplitMix64::new(seed);
             (0..50)
-                .map(|_| sample_from(&c, 1.0, None, &mut rng).0)
+                .map(|_| sample_from(&c, 1.0, None, &mut rng).unwrap().0)
                 .collect::<Vec<_>>()
         };
         assert_eq!(draw(3), draw(3));
         let counts = draw(5).iter().filter(|&&t| t == 7).count();
         assert!((20..=48).contains(&counts), "{counts}");
+        assert_eq!(sample_from(&[], 1.0, None, &mut SplitMix64::new(1)), None);
+    }
+
+    #[test]
+    fn decoding_parameters_are_checked() {
+        let sample = |temperature, top_k, top_p| Decoding::Sample {
+            temperature,
+            top_k,
+            top_p,
+            seed: 0,
+        };
+        assert!(sample(1.0, Some(5), Some(0.9)).validate().is_ok());
+        for bad in [
+            sample(f64::NAN, None, None),
+            sample(f64::INFINITY, None, None),
+            sample(0.0, None, None),
+            sample(1.0, Some(0), None),
+            sample(1.0, None, Some(0.0)),
+            sample(1.0, None, Some(f64::NAN)),
+            sample(1.0, None, Some(2.0)),
+            Decoding::Beam {
+                beams: 0,
+                length_penalty: 1.0,
+            },
+        ] {
+            assert!(bad.validate().is_err(), "{bad:?}");
+        }
     }
 }

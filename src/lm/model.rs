@@ -446,6 +446,14 @@ impl Gpt2 {
                 seen.insert(key, ());
                 continue;
             }
+            // NaN or infinite weights decode garbage without a word: refuse them.
+            if tensor.is_floating_point() && tensor.f_isfinite()?.f_all()?.f_int64_value(&[])? == 0
+            {
+                return Err(Error::Checkpoint {
+                    path: shown,
+                    message: format!("`{name}` holds NaN or infinite values"),
+                });
+            }
             if var.size() != tensor.size() {
                 return Err(Error::Checkpoint {
                     path: shown,

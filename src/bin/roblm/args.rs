@@ -37,6 +37,22 @@ pub fn threads(text: &str) -> Result<i32, String> {
     i32::try_from(n).map_err(|_| format!("{n}: too many"))
 }
 
+/// A positive, finite number (`--temperature`).
+pub fn positive_number(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err(format!("`{text}`: must be a positive number")),
+    }
+}
+
+/// A probability in (0, 1] (`--top-p`).
+pub fn probability(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(p) if p > 0.0 && p <= 1.0 => Ok(p),
+        _ => Err(format!("`{text}`: must be a number in (0, 1]")),
+    }
+}
+
 /// `--memory-limit MB`: a positive number of megabytes, in bytes.
 pub fn megabytes(text: &str) -> Result<u64, String> {
     let mb = positive(text)? as u64;
@@ -65,5 +81,12 @@ mod tests {
         assert!(threads("4096").is_err());
         assert_eq!(megabytes("2"), Ok(2 << 20));
         assert!(megabytes("0").is_err());
+        assert_eq!(probability("1"), Ok(1.0));
+        for bad in ["0", "NaN", "2", "-0.5"] {
+            assert!(probability(bad).is_err(), "{bad}");
+        }
+        for bad in ["0", "NaN", "inf", "-1"] {
+            assert!(positive_number(bad).is_err(), "{bad}");
+        }
     }
 }

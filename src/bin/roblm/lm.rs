@@ -43,23 +43,23 @@ struct GenerateArgs {
     /// At most this many new tokens.
     #[arg(long, default_value_t = 64, value_name = "N")]
     max_new_tokens: usize,
-    /// Sample from the K most likely tokens.
-    #[arg(long, value_name = "K")]
+    /// Sample from the K most likely tokens (at least 1).
+    #[arg(long, value_name = "K", value_parser = crate::args::positive)]
     top_k: Option<usize>,
-    /// Sample from the smallest set of tokens with probability P.
-    #[arg(long, value_name = "P")]
+    /// Sample from the smallest set of tokens with probability P, in (0, 1].
+    #[arg(long, value_name = "P", value_parser = crate::args::probability)]
     top_p: Option<f64>,
-    /// Sampling temperature.
-    #[arg(long, default_value_t = 1.0, value_name = "T")]
+    /// Sampling temperature (a positive number).
+    #[arg(long, default_value = "1", value_name = "T", value_parser = crate::args::positive_number)]
     temperature: f64,
     /// Seed of the sampler.
     #[arg(long, default_value_t = 0, value_name = "S")]
     seed: u64,
     /// Beam search with B beams.
-    #[arg(long, value_name = "B", conflicts_with_all = ["top_k", "top_p"])]
+    #[arg(long, value_name = "B", conflicts_with_all = ["top_k", "top_p"], value_parser = crate::args::positive)]
     beams: Option<usize>,
     /// Continuations to print (samples, or the best beams).
-    #[arg(long, default_value_t = 1, value_name = "N")]
+    #[arg(long, default_value = "1", value_name = "N", value_parser = crate::args::positive)]
     num_return_sequences: usize,
     /// Constrain the output to a valid plan over these comma-separated types (`any`: any
     /// lower-case word).
@@ -153,7 +153,14 @@ mod imp {
                     .saturating_sub(args.max_new_tokens)
                     .max(2)
             });
-            encode_prompt(&tokenizer, goal, context, Some(limit))?.0
+            let (ids, cut) = encode_prompt(&tokenizer, goal, context, Some(limit))?;
+            if cut {
+                log::warn!(
+                    "the prompt was cut to {limit} tokens, as many as this model takes \
+                     (the end of its context goes first; --raw takes it as it is)"
+                );
+            }
+            ids
         } else {
             tokenizer.encode(&args.prompt)?
         };
