@@ -152,7 +152,10 @@ pub fn check_problem_in(
     let mut c = Checker::new(&scope, problem_file, Some(&objects));
     for e in &problem.init {
         match e {
-            InitElement::Atom(a) | InitElement::NotAtom(a) => c.atom(a, &[])?,
+            InitElement::Atom(a) | InitElement::NotAtom(a) => {
+                c.not_derived(a)?;
+                c.atom(a, &[])?
+            }
             InitElement::FunctionValue(f, _) => c.function_term(f, &[])?,
         }
     }
@@ -171,6 +174,8 @@ struct DomainScope<'d> {
     predicates: HashMap<&'d str, &'d [TypedName]>,
     functions: HashMap<&'d str, usize>,
     constants: HashMap<&'d str, &'d Type>,
+    /// Predicates defined by `:derived` rules.
+    derived: HashSet<&'d str>,
 }
 
 impl<'d> DomainScope<'d> {
@@ -204,6 +209,7 @@ impl<'d> DomainScope<'d> {
             predicates: HashMap::new(),
             functions: HashMap::new(),
             constants: HashMap::new(),
+            derived: HashSet::new(),
         };
         for c in &d.constants {
             scope.check_type(&c.ty, file, c.span)?;
@@ -220,6 +226,7 @@ impl<'d> DomainScope<'d> {
             scope.predicates.insert(p.name.as_str(), &p.params);
         }
         for dp in &d.derived {
+            scope.derived.insert(dp.head.name.as_str());
             scope.check_params(&dp.head.params, file)?;
             match scope.predicates.get(dp.head.name.as_str()) {
                 Some(params) if params.len() != dp.head.params.len() => {
@@ -568,6 +575,17 @@ impl<'s, 'd> Checker<'s, 'd> {
         }
     }
 
+    /// Derived atoms are computed from their rules: nothing else may set them.
+    fn not_derived(&self, a: &crate::pddl::ast::Atom) -> Result<(), Error> {
+        if self.scope.derived.contains(a.predicate.as_str()) {
+            return Err(Error::DerivedSet {
+                at: Location::new(self.file, a.span),
+                name: a.predicate.original().to_string(),
+            });
+        }
+        Ok(())
+    }
+
     fn effect<'t>(&mut self, e: &'t Effect, bound: &mut Vec<Bound<'t>>) -> Result<(), Error>
     where
         's: 't,
@@ -580,7 +598,10 @@ impl<'s, 'd> Checker<'s, 'd> {
                 }
                 Ok(())
             }
-            Effect::Add(a) | Effect::Delete(a) => self.atom(a, bound),
+            Effect::Add(a) | Effect::Delete(a) => {
+                self.not_derived(a)?;
+                self.atom(a, bound)
+            }
             Effect::Forall(params, body) => {
                 let before = self.quantified(params, bound)?;
                 let r = self.effect(body, bound);

@@ -155,6 +155,14 @@ pub enum Error {
         /// Its name, as written.
         name: String,
     },
+    /// An effect or the initial state sets a derived predicate (its atoms are computed).
+    #[error("{at}: derived predicate `{name}` cannot be set by an effect or the initial state")]
+    DerivedSet {
+        /// Where it is set.
+        at: Location,
+        /// Its name, as written.
+        name: String,
+    },
 }
 
 impl Error {
@@ -181,7 +189,8 @@ impl Error {
             | Error::WrongArity { at, .. }
             | Error::UnknownRequirement { at, .. }
             | Error::TypeMismatch { at, .. }
-            | Error::Duplicate { at, .. } => at.clone(),
+            | Error::Duplicate { at, .. }
+            | Error::DerivedSet { at, .. } => at.clone(),
         }
     }
 
