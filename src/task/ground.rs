@@ -154,9 +154,11 @@ impl Task {
         self.core.facts.len() + self.extra_facts.len()
     }
 
-    /// Words of a packed state of this task.
+    /// Words of a packed state of this task; at least one, as the search's state
+    /// registry stores, so that a task whose every fact is static (none left to change)
+    /// is searched like any other.
     pub fn state_words(&self) -> usize {
-        self.num_facts().div_ceil(64)
+        self.num_facts().div_ceil(64).max(1)
     }
 
     /// The facts, by id.
