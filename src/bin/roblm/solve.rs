@@ -135,16 +135,6 @@ fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
     if let Some(f) = &args.plan_file {
         roblm::output::discard(f).map_err(|e| bad(format!("--plan-file {}: {e}", f.display())))?;
     }
-    let solver: Box<dyn SymbolicSolver> = match args.solver {
-        SolverChoice::Native => {
-            let config = match &args.search {
-                Some(s) => SearchConfig::parse(s).map_err(|e| bad(format!("--search: {e}")))?,
-                None => SearchConfig::default(),
-            };
-            Box::new(NativeSolver::new(config))
-        }
-        SolverChoice::FastDownward => fast_downward_solver(args)?,
-    };
     let mut budget = Budget::unlimited();
     if let Some(t) = args.time_limit {
         budget = budget.with_time(t);
@@ -164,6 +154,17 @@ fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
     for w in &warnings {
         eprintln!("warning: {w}");
     }
+    // After the checks: what they refuse is refused whether a planner is installed or not.
+    let solver: Box<dyn SymbolicSolver> = match args.solver {
+        SolverChoice::Native => {
+            let config = match &args.search {
+                Some(s) => SearchConfig::parse(s).map_err(|e| bad(format!("--search: {e}")))?,
+                None => SearchConfig::default(),
+            };
+            Box::new(NativeSolver::new(config))
+        }
+        SolverChoice::FastDownward => fast_downward_solver(args)?,
+    };
     let parse_s = start.elapsed().as_secs_f64();
     if let Some(t) = budget.time {
         budget.time = Some(t.saturating_sub(start.elapsed()));

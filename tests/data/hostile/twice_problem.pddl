@@ -1,0 +1,1 @@
+(define (problem twice-1) (:domain twice) (:objects a) (:init (free)) (:goal (h a)))
