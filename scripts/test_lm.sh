@@ -13,5 +13,5 @@ cargo clippy --all-targets --features lm -- -D warnings
 # The targets the feature changes: the library's unit tests, the lm integration tests and
 # the lm doc examples (the rest already ran without the feature in scripts/test.sh).
 cargo test --features lm --no-fail-fast --lib \
-    --test lm_cli --test lm_proposer --test lm_reference --test lm_train
+    --test lm_cli --test lm_proposer --test lm_reference --test lm_train --test hostile_inputs
 cargo test --features lm --no-fail-fast --doc -- lm::

@@ -102,12 +102,9 @@ fn brute_force(spec: &Spec) -> Option<f64> {
     let mut done = vec![false; n];
     best[spec.init as usize] = 0.0;
     loop {
-        let Some(s) = (0..n)
+        let s = (0..n)
             .filter(|&s| !done[s] && best[s].is_finite())
-            .min_by(|&a, &b| best[a].total_cmp(&best[b]))
-        else {
-            return None;
-        };
+            .min_by(|&a, &b| best[a].total_cmp(&best[b]))?;
         if s as u8 & spec.goal == spec.goal {
             return Some(best[s]);
         }

@@ -420,6 +420,24 @@ impl Trajectory {
                 }
             }
         }
+        for (i, step) in self.plan.high_pddl.iter().enumerate() {
+            let pa = &step.planner_action;
+            for (name, c) in [
+                ("coordinateObjectId", &pa.coordinate_object_id),
+                (
+                    "coordinateReceptacleObjectId",
+                    &pa.coordinate_receptacle_object_id,
+                ),
+            ] {
+                for (j, v) in c.iter().flat_map(|c| c.1.iter().enumerate()) {
+                    // Grid units of 0.25 m.
+                    coordinate(
+                        format!("plan.high_pddl[{i}].planner_action.{name}[1][{j}]"),
+                        v * 0.25,
+                    )?;
+                }
+            }
+        }
         Ok(())
     }
 

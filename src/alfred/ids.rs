@@ -29,13 +29,19 @@ pub struct ObjectId {
 }
 
 impl ObjectId {
-    /// Parses an id; `None` when it is not `Type|x|y|z[|part]`.
+    /// Parses an id; `None` when it is not `Type|x|y|z[|part]` with coordinates within
+    /// [`MAX_COORDINATE`](super::dataset::MAX_COORDINATE) metres.
     pub fn parse(id: &str) -> Option<Self> {
         let mut it = id.split('|');
         let base = it.next()?.to_string();
-        let mut p = [0.0; 3];
+        let mut p = [0.0f64; 3];
         for v in &mut p {
-            *v = it.next()?.parse().ok()?;
+            let x: f64 = it.next()?.parse().ok()?;
+            // `inf`, `NaN` and `1e308` parse as numbers, but no room has them.
+            if !(x.is_finite() && x.abs() <= super::dataset::MAX_COORDINATE) {
+                return None;
+            }
+            *v = x;
         }
         let part = it.next().map(str::to_string);
         if it.next().is_some() || base.is_empty() {

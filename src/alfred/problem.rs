@@ -174,6 +174,9 @@ pub fn task_problem(world: &World, state: &State) -> Problem {
     problem(world, state, task_goal(world), &problem_name(world))
 }
 
+/// Which instances can take a role of the task (the moved object, the lamp...).
+type Role = dyn Fn(&super::world::Instance) -> bool;
+
 /// [`task_problem`], or why the trajectory states no task its scene can have: a scene
 /// without objects, an empty `pddl_params` target, a target with no instance of the
 /// right kind, or no goal combination left (every one already holds at the start).
@@ -193,7 +196,7 @@ pub fn checked_task_problem(world: &World, state: &State) -> Result<Problem, Err
     }
     let p = &world.params;
     let look = world.task_type == TaskType::LookAtObjInLight;
-    let mut needed: Vec<(&str, &str, &dyn Fn(&super::world::Instance) -> bool)> =
+    let mut needed: Vec<(&str, &str, &Role)> =
         vec![("pddl_params.object_target", &p.object_target, &|o| {
             o.movable
         })];

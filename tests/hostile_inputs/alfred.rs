@@ -43,6 +43,9 @@ fn variant(
     file
 }
 
+/// An edit of a trajectory's JSON.
+type Change = fn(&mut serde_json::Value);
+
 fn convert(s: &Sandbox, shared: &Path, file: &Path) -> crate::support::Run {
     let layouts = shared.join("alfred/layouts").display().to_string();
     s.run(
@@ -68,7 +71,7 @@ fn case_10_convert_refuses_trajectories_without_a_possible_task() {
     let ok = variant(&s, &shared, "ok", |_| {});
     convert(&s, &shared, &ok).assert_code(0);
     assert!(s.path("problem.pddl").is_file());
-    let cases: [(&str, fn(&mut serde_json::Value), &str); 5] = [
+    let cases: [(&str, Change, &str); 5] = [
         (
             "unknown",
             |v| v["pddl_params"]["object_target"] = "Unicorn".into(),

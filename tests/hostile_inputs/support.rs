@@ -97,6 +97,8 @@ impl Sandbox {
     /// Runs `roblm args` and calls `during(pid)` once it started (to signal it).
     pub fn run_with(&self, args: &[&str], timeout: Duration, during: impl FnOnce(i32)) -> Run {
         let start = Instant::now();
+        // Reaped by `wait4` below, which also gives its peak memory.
+        #[allow(clippy::zombie_processes)]
         let mut child = self.command(args).spawn().expect("roblm starts");
         let pid = child.id() as i32;
         let read = |mut r: Box<dyn Read + Send>| {

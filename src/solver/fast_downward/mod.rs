@@ -44,7 +44,7 @@
 pub mod dialect;
 pub mod discovery;
 pub mod exit_code;
-mod output;
+pub mod output;
 pub mod plan_file;
 mod runner;
 
