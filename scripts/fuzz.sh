@@ -30,6 +30,7 @@ for t in "${targets[@]}"; do
     seeds=()
     [ -d "seeds/$t" ] && seeds=("seeds/$t")
     log="logs/$t.log"
+    start=$(date +%s)
     # One job on one core: the machine is shared.
     if cargo fuzz run "$t" "corpus/$t" "${seeds[@]}" -- \
         -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
@@ -41,6 +42,7 @@ for t in "${targets[@]}"; do
     fi
     # libFuzzer's last status line: "#N DONE cov: ... exec/s: ..." or the crash's.
     runs=$(grep -Eo '^#[0-9]+' "$log" | tail -1 | tr -d '#')
-    printf '%-14s %ss  %s inputs  %s\n' "$t" "$seconds" "${runs:-?}" "$result"
+    # The time includes building the target; a finding ends the run early.
+    printf '%-14s %ss  %s inputs  %s\n' "$t" "$(($(date +%s) - start))" "${runs:-?}" "$result"
 done
 exit $status

@@ -353,8 +353,8 @@ impl std::fmt::Display for SampleIssue {
     }
 }
 
-/// The largest coordinate taken, in metres: AI2-THOR's rooms span about ten.
-pub const MAX_COORDINATE: f64 = 1000.0;
+/// The largest coordinate taken, in metres: a scene's ([`crate::scene::MAX_COORDINATE`]).
+pub const MAX_COORDINATE: f64 = crate::scene::MAX_COORDINATE;
 
 impl Trajectory {
     /// Parses a `traj_data.json` text; `file` names it in errors. Coordinates must be

@@ -276,14 +276,7 @@ impl Knowledge {
     /// Reads a knowledge CSV file.
     pub fn from_path(path: impl AsRef<Path>) -> Result<Knowledge, Error> {
         let path = path.as_ref();
-        let text =
-            crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(|source| {
-                Error::Io {
-                    path: path.display().to_string(),
-                    source,
-                }
-            })?;
-        Knowledge::from_csv_str(&text, &path.display().to_string())
+        Knowledge::from_csv_str(&super::read(path)?, &path.display().to_string())
     }
 
     /// Parses knowledge CSV text; `source` names it in errors. Needs the columns

@@ -17,6 +17,9 @@ pub use knowledge::Knowledge;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
+/// The largest coordinate a scene takes, in metres (rooms span about ten).
+pub const MAX_COORDINATE: f64 = 1000.0;
+
 /// Whether a node is a movable object or a receptacle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -81,14 +84,7 @@ impl Scene {
     /// Reads a scene JSON file.
     pub fn from_json_file(path: impl AsRef<std::path::Path>) -> Result<Scene, Error> {
         let path = path.as_ref();
-        let text =
-            crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(|source| {
-                Error::Io {
-                    path: path.display().to_string(),
-                    source,
-                }
-            })?;
-        Scene::from_json_str(&text, &path.display().to_string())
+        Scene::from_json_str(&read(path)?, &path.display().to_string())
     }
 
     /// The scene as pretty JSON (the documented form).
@@ -98,7 +94,7 @@ impl Scene {
     }
 
     /// Checks what the JSON schema cannot: unique names, non-empty types, finite
-    /// numbers, parents that name another node and never lead back to the node itself
+    /// positions within [`MAX_COORDINATE`] metres and a finite yaw, parents that name another node and never lead back to the node itself
     /// (a cycle of any length is refused at the first node on it: `nodes[3].parent`).
     pub fn check(&self, file: &str) -> Result<(), Error> {
         let bad = |field: String, message: String| Error::Field {
@@ -106,11 +102,11 @@ impl Scene {
             field,
             message,
         };
-        let finite = |p: &Point3<f64>| p.iter().all(|v| v.is_finite());
+        let finite = |p: &Point3<f64>| p.iter().all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE);
         if !finite(&self.agent.position) || !self.agent.yaw.is_finite() {
             return Err(bad(
                 "agent".into(),
-                "positions and yaw must be finite".into(),
+                format!("positions must be finite and within ±{MAX_COORDINATE} m, yaw finite"),
             ));
         }
         let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
@@ -119,7 +115,10 @@ impl Scene {
                 return Err(bad(format!("nodes[{i}].type"), "empty type".into()));
             }
             if !finite(&n.position) {
-                return Err(bad(format!("nodes[{i}].position"), "must be finite".into()));
+                return Err(bad(
+                    format!("nodes[{i}].position"),
+                    format!("must be finite and within ±{MAX_COORDINATE} m"),
+                ));
             }
             if let Some(first) = seen.insert(n.name.as_str(), i) {
                 return Err(bad(
@@ -188,6 +187,14 @@ impl Scene {
         }
         Ok(())
     }
+}
+
+/// Reads an input file of this module (size-capped, see [`crate::input`]).
+fn read(path: &std::path::Path) -> Result<String, Error> {
+    crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(|source| Error::Io {
+        path: path.display().to_string(),
+        source,
+    })
 }
 
 /// `a -> b -> c -> a`, the middle of a long cycle left out.
@@ -287,6 +294,30 @@ mod tests {
         assert_eq!(
             e,
             "s.json: nodes[1].parent: a node cannot be its own parent"
+        );
+    }
+
+    /// Found by the scene_json fuzz target: a long number read back one bit off after
+    /// writing (serde_json's default float parser), and one that large is no position.
+    #[test]
+    fn numbers_read_back_exactly_and_absurd_positions_are_refused() {
+        let scene = |x: &str| {
+            format!(
+                r#"{{"room": "Bathroom", "agent": {{"position": [{x}, 1.5, 0], "yaw": 0}}, "nodes": []}}"#
+            )
+        };
+        let s = Scene::from_json_str(&scene("0.30000000000000004"), "s.json").unwrap();
+        assert_eq!(Scene::from_json_str(&s.to_json(), "again").unwrap(), s);
+        let long = "2.2222222222262222222222222222222222222222222222222222222222222222222222222";
+        let s = Scene::from_json_str(&scene(long), "s.json").unwrap();
+        assert_eq!(Scene::from_json_str(&s.to_json(), "again").unwrap(), s);
+        let huge = "22222222222262222222222222222222222222222222222222222222222222222222222220";
+        let e = Scene::from_json_str(&scene(huge), "s.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("s.json: agent: positions must be finite and within"),
+            "{e}"
         );
     }
 

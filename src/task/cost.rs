@@ -66,6 +66,13 @@ pub fn action_cost(x: f64) -> Result<Cost, CostError> {
     Ok(x as Cost)
 }
 
+/// A plan cost computed elsewhere (the validator's, in floating point) as a [`Cost`]:
+/// `None` unless it is a whole number from 0 to `Cost::MAX`.
+pub fn whole(x: f64) -> Option<Cost> {
+    // 2^64 is exactly representable; `Cost::MAX` is not, and rounds up to it.
+    (x >= 0.0 && x.fract() == 0.0 && x < Cost::MAX as f64).then_some(x as Cost)
+}
+
 /// The sum of a plan's action costs; `None` when it does not fit (never wraps).
 pub fn plan_cost(costs: impl IntoIterator<Item = Cost>) -> Option<Cost> {
     costs.into_iter().try_fold(0, Cost::checked_add)
@@ -115,5 +122,9 @@ mod tests {
         assert_eq!(capped_add(INFINITE, 0), INFINITE);
         assert_eq!(capped_add(3, 4), 7);
         assert_eq!(capped_add(u64::MAX - 2, u64::MAX - 2), INFINITE - 1);
+        assert_eq!(whole(6.0), Some(6));
+        assert_eq!(whole(1.2), None);
+        assert_eq!(whole(2e19), None);
+        assert_eq!(whole(-1.0), None);
     }
 }

@@ -10,36 +10,51 @@ fn blocks(name: &str) -> String {
 }
 
 /// Runs `args` and expects a usage error naming `option`.
-fn usage_error(s: &Sandbox, args: &[&str], option: &str) {
-    s.run(args, secs(60))
+fn usage_error<S: AsRef<str>>(s: &Sandbox, args: &[S], option: &str) {
+    let args: Vec<&str> = args.iter().map(AsRef::as_ref).collect();
+    s.run(&args, secs(60))
         .assert_code(2)
         .assert_stderr(&[option]);
+}
+
+/// `plan` with the rule proposer on blocksworld, then `extra`.
+fn plan(extra: &[&str]) -> Vec<String> {
+    let (d, p) = (blocks("domain.pddl"), blocks("p01.pddl"));
+    let mut args: Vec<String> = [
+        "plan",
+        "--model",
+        "rules",
+        "--domain",
+        &d,
+        "--problem",
+        &p,
+        "--goal",
+        "x",
+    ]
+    .iter()
+    .map(|a| a.to_string())
+    .collect();
+    args.extend(extra.iter().map(|a| a.to_string()));
+    args
+}
+
+/// `eval` with the rule proposer, then `extra`.
+fn eval(extra: &[&str]) -> Vec<String> {
+    let mut args: Vec<String> = ["eval", "--model", "rules", "--split", ".", "--layouts", "."]
+        .iter()
+        .map(|a| a.to_string())
+        .collect();
+    args.extend(extra.iter().map(|a| a.to_string()));
+    args
 }
 
 #[test]
 fn case_05_huge_time_limits_are_usage_errors_not_panics() {
     let s = Sandbox::new();
     let (d, p) = (blocks("domain.pddl"), blocks("p01.pddl"));
-    let layouts = s.path("layouts").display().to_string();
     for t in ["1e20", "1e30"] {
         usage_error(&s, &["solve", &d, &p, "--time-limit", t], "--time-limit");
-        usage_error(
-            &s,
-            &[
-                "plan",
-                "--model",
-                "rules",
-                "--domain",
-                &d,
-                "--problem",
-                &p,
-                "--goal",
-                "x",
-                "--time-limit",
-                t,
-            ],
-            "--time-limit",
-        );
+        usage_error(&s, &plan(&["--time-limit", t]), "--time-limit");
         usage_error(
             &s,
             &[
@@ -48,27 +63,13 @@ fn case_05_huge_time_limits_are_usage_errors_not_panics() {
                 "--split",
                 ".",
                 "--layouts",
-                &layouts,
+                ".",
                 "--time-limit",
                 t,
             ],
             "--time-limit",
         );
-        usage_error(
-            &s,
-            &[
-                "eval",
-                "--model",
-                "rules",
-                "--split",
-                ".",
-                "--layouts",
-                &layouts,
-                "--solve-time-limit",
-                t,
-            ],
-            "--solve-time-limit",
-        );
+        usage_error(&s, &eval(&["--solve-time-limit", t]), "--solve-time-limit");
     }
     s.assert_clean(&[]);
 }
@@ -80,22 +81,8 @@ fn case_12_zero_and_nan_time_limits_exit_2_in_every_command() {
     for t in ["0", "NaN", "-1", "inf"] {
         let t = format!("--time-limit={t}");
         usage_error(&s, &["solve", &d, &p, &t], "--time-limit");
-        usage_error(
-            &s,
-            &[
-                "plan",
-                "--model",
-                "rules",
-                "--domain",
-                &d,
-                "--problem",
-                &p,
-                "--goal",
-                "x",
-                &t,
-            ],
-            "--time-limit",
-        );
+        usage_error(&s, &plan(&[&t]), "--time-limit");
+        usage_error(&s, &eval(&[&t]), "--time-limit");
     }
     usage_error(
         &s,
@@ -108,61 +95,15 @@ fn case_12_zero_and_nan_time_limits_exit_2_in_every_command() {
 #[test]
 fn case_12_threads_and_candidates_out_of_range_exit_2() {
     let s = Sandbox::new();
-    let (d, p) = (blocks("domain.pddl"), blocks("p01.pddl"));
-    let plan = |extra: &[&str]| {
-        let mut args = vec![
-            "plan",
-            "--model",
-            "rules",
-            "--domain",
-            &d,
-            "--problem",
-            &p,
-            "--goal",
-            "x",
-        ];
-        args.extend_from_slice(extra);
-        args.iter().map(|a| a.to_string()).collect::<Vec<_>>()
-    };
     for (extra, option) in [
         (&["--threads", "4096"][..], "--threads"),
         (&["--threads", "0"][..], "--threads"),
         (&["--candidates", "0"][..], "--candidates"),
     ] {
-        let args = plan(extra);
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        usage_error(&s, &args, option);
+        usage_error(&s, &plan(extra), option);
+        usage_error(&s, &eval(extra), option);
     }
-    usage_error(
-        &s,
-        &[
-            "eval",
-            "--model",
-            "rules",
-            "--split",
-            ".",
-            "--layouts",
-            ".",
-            "--candidates",
-            "0",
-        ],
-        "--candidates",
-    );
-    usage_error(
-        &s,
-        &[
-            "eval",
-            "--model",
-            "rules",
-            "--split",
-            ".",
-            "--layouts",
-            ".",
-            "--beams",
-            "0",
-        ],
-        "--beams",
-    );
+    usage_error(&s, &eval(&["--beams", "0"]), "--beams");
     s.assert_clean(&[]);
 }
 

@@ -23,8 +23,13 @@ fn boxes(s: &Sandbox) {
             r#"{"name": "bed_1", "type": "Bed", "position": [2, 0.3, 2]}"#.to_string(),
         ))
         .collect();
+    bedroom(s, "boxes.json", &nodes);
+}
+
+/// Writes a bedroom scene JSON with the agent at the origin and `nodes`.
+fn bedroom(s: &Sandbox, file: &str, nodes: &[String]) {
     std::fs::write(
-        s.path("boxes.json"),
+        s.path(file),
         format!(
             r#"{{"room": "Bedroom", "agent": {{"position": [0, 0.9, 0], "yaw": 0}}, "nodes": [{}]}}"#,
             nodes.join(", ")
@@ -103,14 +108,7 @@ fn cycle_scene(s: &Sandbox, n: usize) {
             (i + 1) % n
         )
     }));
-    std::fs::write(
-        s.path("cycle.json"),
-        format!(
-            r#"{{"room": "Bedroom", "agent": {{"position": [0, 0.9, 0], "yaw": 0}}, "nodes": [{}]}}"#,
-            nodes.join(", ")
-        ),
-    )
-    .unwrap();
+    bedroom(s, "cycle.json", &nodes);
 }
 
 #[test]

@@ -61,7 +61,6 @@ pub use plan_file::PlanFileError;
 use crate::pddl::{Domain, Problem};
 use crate::search::{Budget, Limit, Outcome, SolveReport, SolvedPlan, Stats};
 use crate::solver::{Error, SymbolicSolver};
-use crate::task::Cost;
 use runner::Ended;
 
 /// The search Fast Downward runs when none is configured.
@@ -560,13 +559,12 @@ fn best_valid_plan(
                 p.cost
             );
         }
-        if !(cost >= 0.0 && cost.fract() == 0.0 && cost < Cost::MAX as f64) {
+        let Some(cost) = crate::task::cost::whole(cost) else {
             return Err(Error::Unsupported(format!(
                 "Fast Downward's plan {} has cost {cost}, not a whole number that fits",
                 p.file
             )));
-        }
-        let cost = cost as Cost;
+        };
         if best.as_ref().is_none_or(|b| cost <= b.cost) {
             best = Some(SolvedPlan { steps, cost });
         }

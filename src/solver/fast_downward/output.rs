@@ -41,7 +41,8 @@ pub fn read_stats(log: &str, stats: &mut Stats) {
             .filter_map(|l| l.strip_prefix(prefix))
             .filter_map(leading_number)
             .collect();
-        (!values.is_empty()).then(|| values.iter().sum())
+        // Saturating: a log's counts are its own claims, and a sum must never wrap.
+        (!values.is_empty()).then(|| values.iter().fold(0u64, |a, &b| a.saturating_add(b)))
     };
     if let Some(n) = total("Expanded ") {
         stats.expanded = n;
@@ -167,6 +168,17 @@ translate exit code: 0
         );
         read_stats(&log, &mut s);
         assert_eq!(s.expanded, 16);
+    }
+
+    /// Found by the fd_output fuzz target: iteration counts whose sum overflows u64
+    /// panicked (debug) or wrapped (release).
+    #[test]
+    fn counts_that_overflow_when_summed_saturate() {
+        let log = "[t=1s, 1 KB] Expanded 18446744073709551615 state(s).\n\
+                   [t=2s, 1 KB] Expanded 7 state(s).\n";
+        let mut s = Stats::default();
+        read_stats(log, &mut s);
+        assert_eq!(s.expanded, u64::MAX);
     }
 
     #[test]
