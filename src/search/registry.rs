@@ -49,9 +49,12 @@ impl StateRegistry {
         &self.data[s..s + self.words]
     }
 
-    /// Bytes held.
+    /// Bytes held, and those the next growth of the table needs: it builds a table
+    /// twice the size before it drops the old one, so for a moment the table takes three
+    /// times its bytes. Counting them keeps a memory budget from being passed between
+    /// two checks.
     pub fn bytes(&self) -> usize {
-        self.data.capacity() * 8 + self.table.len() * 4
+        self.data.capacity() * 8 + self.table.len() * 4 * 3
     }
 
     /// Interns `state` (exactly `words` long, zero-padded); returns its id and whether
