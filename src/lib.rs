@@ -16,12 +16,16 @@
 #![deny(missing_docs)]
 
 pub mod alfred;
+pub mod budget;
+pub mod cleanup;
 pub mod error;
 pub mod goal;
 pub mod graph2nl;
 pub mod household;
+pub mod input;
 #[cfg(feature = "lm")]
 pub mod lm;
+pub mod output;
 pub mod pddl;
 pub mod pipeline;
 pub mod scene;

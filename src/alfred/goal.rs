@@ -92,6 +92,56 @@ pub fn dataset_goal(task: &DatasetTask) -> Result<Goal, Error> {
     Ok(goal.to_goal())
 }
 
+/// Which instances can take a role of a labelled task (the moved object, the lamp...).
+type Role = dyn Fn(&super::world::Instance) -> bool;
+
+/// Refuses a label its scene cannot have, naming the field: a scene without movable
+/// objects, an empty type argument, one with no instance that can take its role.
+/// (Compiled without these checks, such a goal would have no assignment at all.)
+fn check_task_fields(
+    world: &super::World,
+    task: &DatasetTask,
+    field: &dyn Fn(&str, String) -> Error,
+) -> Result<(), Error> {
+    if world.objects.iter().all(|o| !o.movable) {
+        return Err(field(
+            "scene.object_poses",
+            "the scene has no movable objects".into(),
+        ));
+    }
+    let p = &task.params;
+    let movable: &Role = &|o| o.movable;
+    let mut needed: Vec<(&str, &str, &Role)> =
+        vec![("pddl_params.object_target", &p.object_target, movable)];
+    if task.task_type == TaskType::LookAtObjInLight {
+        needed.push(("pddl_params.toggle_target", &p.toggle_target, &|o| {
+            o.toggleable
+        }));
+    } else {
+        needed.push(("pddl_params.parent_target", &p.parent_target, &|_| true));
+    }
+    if task.task_type == TaskType::PickAndPlaceWithMovableRecep {
+        needed.push(("pddl_params.mrecep_target", &p.mrecep_target, movable));
+    }
+    for (name, value, fits) in needed {
+        if value.trim().is_empty() {
+            return Err(field(name, "is empty".into()));
+        }
+        let found = world
+            .objects
+            .iter()
+            .chain(&world.receptacles)
+            .any(|o| o.type_name.eq_ignore_ascii_case(value.trim()) && fits(o));
+        if !found {
+            return Err(field(
+                name,
+                format!("no instance of `{value}` in the scene can take this role"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The goal scope of an episode's world at its initial state: the problem's scope over
 /// the grounding, and static objects (lamps) that never leave their location.
 struct EpisodeScope<'a> {
@@ -167,14 +217,25 @@ impl Episode {
     }
 
     /// The labelled task's goal compiled over this world, when the trajectory has one:
-    /// for scoring a result or for planning with the dataset's answer (oracle).
+    /// for scoring a result or for planning with the dataset's answer (oracle). A label
+    /// the scene cannot have (an empty or unknown target, no movable objects, every goal
+    /// combination already true) is an error naming the field.
     pub fn dataset_goal(&self) -> Option<Result<(Goal, Condition), Error>> {
         let task = self.world().dataset_task.as_ref()?;
-        Some(dataset_goal(task).and_then(|g| {
-            let c = self
-                .compile_goal(&g)
-                .map_err(|e| Error::BadTask(format!("the task goal `{g}`: {e}")))?;
-            Ok((g, c))
-        }))
+        let field = |field: &str, message: String| Error::Json {
+            file: self.world().file.clone(),
+            field: field.into(),
+            message,
+        };
+        Some(
+            check_task_fields(self.world(), task, &field)
+                .and_then(|()| dataset_goal(task))
+                .and_then(|g| {
+                    let c = self
+                        .compile_goal(&g)
+                        .map_err(|e| field("pddl_params", format!("the task goal `{g}`: {e}")))?;
+                    Ok((g, c))
+                }),
+        )
     }
 }

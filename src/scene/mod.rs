@@ -17,6 +17,9 @@ pub use knowledge::Knowledge;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
+/// The largest coordinate a scene takes, in metres (rooms span about ten).
+pub const MAX_COORDINATE: f64 = 1000.0;
+
 /// Whether a node is a movable object or a receptacle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -81,11 +84,7 @@ impl Scene {
     /// Reads a scene JSON file.
     pub fn from_json_file(path: impl AsRef<std::path::Path>) -> Result<Scene, Error> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-        Scene::from_json_str(&text, &path.display().to_string())
+        Scene::from_json_str(&read(path)?, &path.display().to_string())
     }
 
     /// The scene as pretty JSON (the documented form).
@@ -94,18 +93,20 @@ impl Scene {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }
 
-    /// Checks what the JSON schema cannot: unique names, non-empty types, finite numbers.
+    /// Checks what the JSON schema cannot: unique names, non-empty types, finite
+    /// positions within [`MAX_COORDINATE`] metres and a finite yaw, parents that name another node and never lead back to the node itself
+    /// (a cycle of any length is refused at the first node on it: `nodes[3].parent`).
     pub fn check(&self, file: &str) -> Result<(), Error> {
         let bad = |field: String, message: String| Error::Field {
             file: file.to_owned(),
             field,
             message,
         };
-        let finite = |p: &Point3<f64>| p.iter().all(|v| v.is_finite());
+        let finite = |p: &Point3<f64>| p.iter().all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE);
         if !finite(&self.agent.position) || !self.agent.yaw.is_finite() {
             return Err(bad(
                 "agent".into(),
-                "positions and yaw must be finite".into(),
+                format!("positions must be finite and within ±{MAX_COORDINATE} m, yaw finite"),
             ));
         }
         let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
@@ -114,7 +115,10 @@ impl Scene {
                 return Err(bad(format!("nodes[{i}].type"), "empty type".into()));
             }
             if !finite(&n.position) {
-                return Err(bad(format!("nodes[{i}].position"), "must be finite".into()));
+                return Err(bad(
+                    format!("nodes[{i}].position"),
+                    format!("must be finite and within ±{MAX_COORDINATE} m"),
+                ));
             }
             if let Some(first) = seen.insert(n.name.as_str(), i) {
                 return Err(bad(
@@ -138,8 +142,71 @@ impl Scene {
                 ));
             }
         }
+        // Follow each chain of parents once: 0 unvisited, 1 on the current chain, 2 done.
+        let parent_of = |i: usize| {
+            self.nodes[i]
+                .parent
+                .as_ref()
+                .and_then(|p| seen.get(p.as_str()))
+                .copied()
+        };
+        let mut state = vec![0u8; self.nodes.len()];
+        for start in 0..self.nodes.len() {
+            let mut chain = Vec::new();
+            let mut at = Some(start);
+            while let Some(i) = at {
+                match state[i] {
+                    2 => break,
+                    1 => {
+                        let first = chain.iter().position(|&j| j == i).unwrap_or(0);
+                        let cycle: Vec<&str> = chain[first..]
+                            .iter()
+                            .chain(std::iter::once(&i))
+                            .map(|&j| self.nodes[j].name.as_str())
+                            .collect();
+                        let at = chain[first..].iter().copied().min().unwrap_or(i);
+                        return Err(bad(
+                            format!("nodes[{at}].parent"),
+                            format!(
+                                "the parents form a cycle of {} nodes: {}",
+                                cycle.len() - 1,
+                                abbreviate(&cycle)
+                            ),
+                        ));
+                    }
+                    _ => {
+                        state[i] = 1;
+                        chain.push(i);
+                        at = parent_of(i);
+                    }
+                }
+            }
+            for j in chain {
+                state[j] = 2;
+            }
+        }
         Ok(())
     }
+}
+
+/// Reads an input file of this module (size-capped, see [`crate::input`]).
+fn read(path: &std::path::Path) -> Result<String, Error> {
+    crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(|source| Error::Io {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+/// `a -> b -> c -> a`, the middle of a long cycle left out.
+fn abbreviate(names: &[&str]) -> String {
+    if names.len() <= 8 {
+        return names.join(" -> ");
+    }
+    format!(
+        "{} -> ... -> {}",
+        names[..4].join(" -> "),
+        names[names.len() - 3..].join(" -> ")
+    )
 }
 
 /// Errors of this module.
@@ -227,6 +294,67 @@ mod tests {
         assert_eq!(
             e,
             "s.json: nodes[1].parent: a node cannot be its own parent"
+        );
+    }
+
+    /// Found by the scene_json fuzz target: a long number read back one bit off after
+    /// writing (serde_json's default float parser), and one that large is no position.
+    #[test]
+    fn numbers_read_back_exactly_and_absurd_positions_are_refused() {
+        let scene = |x: &str| {
+            format!(
+                r#"{{"room": "Bathroom", "agent": {{"position": [{x}, 1.5, 0], "yaw": 0}}, "nodes": []}}"#
+            )
+        };
+        let s = Scene::from_json_str(&scene("0.30000000000000004"), "s.json").unwrap();
+        assert_eq!(Scene::from_json_str(&s.to_json(), "again").unwrap(), s);
+        let long = "2.2222222222262222222222222222222222222222222222222222222222222222222222222";
+        let s = Scene::from_json_str(&scene(long), "s.json").unwrap();
+        assert_eq!(Scene::from_json_str(&s.to_json(), "again").unwrap(), s);
+        let huge = "22222222222262222222222222222222222222222222222222222222222222222222222220";
+        let e = Scene::from_json_str(&scene(huge), "s.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("s.json: agent: positions must be finite and within"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn parent_cycles_of_any_length_are_refused() {
+        let node = |i: usize, parent: usize| {
+            format!(
+                r#"{{"name": "box_{i}", "type": "Box", "position": [0, 0, {i}], "parent": "box_{parent}"}}"#
+            )
+        };
+        for n in [2, 3, 1000] {
+            let mut nodes =
+                vec![r#"{"name": "bed_1", "type": "Bed", "position": [1, 0, 0]}"#.to_string()];
+            nodes.extend((0..n).map(|i| node(i, (i + 1) % n)));
+            let text = format!(
+                r#"{{"room": "Bedroom", "agent": {{"position": [0, 0.9, 0], "yaw": 0}}, "nodes": [{}]}}"#,
+                nodes.join(",")
+            );
+            let e = Scene::from_json_str(&text, "s.json")
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with(&format!("s.json: nodes[1].parent: the parents form a cycle of {n} nodes: box_0 -> box_1")),
+                "{e}"
+            );
+        }
+        // A chain into a cycle names the cycle, not the chain.
+        let text = r#"{"room": "Bedroom", "agent": {"position": [0, 0.9, 0], "yaw": 0}, "nodes": [
+            {"name": "a", "type": "Box", "position": [0, 0, 0], "parent": "b"},
+            {"name": "b", "type": "Box", "position": [0, 0, 0], "parent": "c"},
+            {"name": "c", "type": "Box", "position": [0, 0, 0], "parent": "b"}]}"#;
+        let e = Scene::from_json_str(text, "s.json")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "s.json: nodes[1].parent: the parents form a cycle of 2 nodes: b -> c -> b"
         );
     }
 }

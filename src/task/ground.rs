@@ -65,8 +65,9 @@ pub struct Operator {
     pub del: Vec<FactId>,
     /// Conditional effects.
     pub cond: Vec<CondEffect>,
-    /// Cost under the task's metric (1 without a metric).
-    pub cost: u64,
+    /// Cost under the task's metric (1 without a metric); at most
+    /// [`MAX_ACTION_COST`](super::cost::MAX_ACTION_COST).
+    pub cost: super::Cost,
 }
 
 /// A ground axiom: `head` is derived when every body literal holds.
@@ -184,9 +185,11 @@ impl Task {
         self.core.facts.len() + self.extra_facts.len()
     }
 
-    /// Words of a packed state of this task.
+    /// Words of a packed state of this task; at least one, as the search's state
+    /// registry stores, so that a task whose every fact is static (none left to change)
+    /// is searched like any other.
     pub fn state_words(&self) -> usize {
-        self.num_facts().div_ceil(64)
+        self.num_facts().div_ceil(64).max(1)
     }
 
     /// The facts, by id.
@@ -571,6 +574,41 @@ impl Task {
         t.goal_axioms = Arc::new(goal_axioms);
         t.refresh();
         t
+    }
+
+    /// An estimate of the bytes the grounding holds (facts, operators, axioms and their
+    /// indices), shared by every view; the search's memory budget comes after it.
+    pub fn memory_bytes(&self) -> u64 {
+        use std::mem::size_of;
+        let core = &*self.core;
+        let key = |n: usize| 48 + 4 * n;
+        let facts: usize = core
+            .facts
+            .iter()
+            .map(|f| match &f.kind {
+                FactKind::Atom { args, .. } => size_of::<Fact>() + 2 * key(args.len()),
+                FactKind::Auxiliary(_) => size_of::<Fact>(),
+            })
+            .sum();
+        let operators: usize = core
+            .operators
+            .iter()
+            .map(|o| {
+                size_of::<Operator>()
+                    + 4 * (o.args.len() + o.pre.len() + o.add.len() + o.del.len() + 1)
+                    + o.cond
+                        .iter()
+                        .map(|c| size_of::<CondEffect>() + 4 * c.cond.len())
+                        .sum::<usize>()
+            })
+            .sum();
+        let axioms: usize = core
+            .axioms
+            .iter()
+            .map(|a| size_of::<Axiom>() + 4 * a.body.len())
+            .sum();
+        let statics: usize = core.static_atoms.iter().map(|k| key(k.len())).sum();
+        (facts + operators + axioms + statics) as u64
     }
 
     /// Number of helper facts of the grounding (not of this view).

@@ -65,17 +65,17 @@ pub struct EvalArgs {
     #[arg(long, value_name = "N")]
     pub limit: Option<usize>,
     /// Candidates (goal and subgoals) to try per sample, best first.
-    #[arg(long, default_value_t = 8, value_name = "N")]
+    #[arg(long, default_value_t = 8, value_name = "N", value_parser = crate::args::positive)]
     pub candidates: usize,
     /// Which of the candidates that reach their goal is returned.
     #[arg(long, value_enum, default_value = "best", value_name = "HOW")]
     pub selection: SelectionChoice,
     /// Time limit for each sample's planning request, in seconds.
-    #[arg(long, default_value_t = 60.0, value_name = "SECS")]
-    pub time_limit: f64,
+    #[arg(long, default_value = "60", value_name = "SECS", value_parser = crate::args::seconds)]
+    pub time_limit: Duration,
     /// Time limit for each solve (subgoal, fallback, baseline), in seconds.
-    #[arg(long, default_value_t = 30.0, value_name = "SECS")]
-    pub solve_time_limit: f64,
+    #[arg(long, default_value = "30", value_name = "SECS", value_parser = crate::args::seconds)]
+    pub solve_time_limit: Duration,
     /// Print the report as one JSON object instead of markdown.
     #[arg(long)]
     pub json: bool,
@@ -83,8 +83,8 @@ pub struct EvalArgs {
     #[arg(long, value_name = "FILE.json")]
     pub out: Option<PathBuf>,
     /// Also write one JSON line per sample to this file: goal, expert and candidate plans,
-    /// why candidates missed, how it ended. It grows as `FILE.part` during the run and
-    /// takes its name when the run ends.
+    /// why candidates missed, how it ended. It grows in a temporary file beside it during
+    /// the run (`.FILE.XXXXXX.tmp`) and takes its name when the run ends.
     #[arg(long, value_name = "FILE.jsonl")]
     pub samples: Option<PathBuf>,
     /// Draw accuracies per task type as grouped bars into this SVG file.
@@ -97,10 +97,10 @@ pub struct EvalArgs {
     #[arg(long, requires = "plot")]
     pub plot_only: bool,
     /// libtorch CPU threads for the GPT-2 (see `roblm plan --help`).
-    #[arg(long, default_value_t = 1, value_name = "N")]
+    #[arg(long, default_value = "1", value_name = "N", value_parser = crate::args::threads)]
     pub threads: i32,
     /// GPT-2 decoding: beams per sample (1: greedy decoding, one candidate).
-    #[arg(long, default_value_t = 8, value_name = "N")]
+    #[arg(long, default_value_t = 8, value_name = "N", value_parser = crate::args::positive)]
     pub beams: usize,
     /// GPT-2 candidates ranked by their goal first (see `roblm plan --help`).
     #[arg(long)]
@@ -110,29 +110,25 @@ pub struct EvalArgs {
     pub quiet: bool,
 }
 
-/// The per-sample log of `--samples`: JSON lines into `FILE.part`, renamed to `FILE` at
-/// the end so a finished file is never a partial one.
+/// The per-sample log of `--samples`: JSON lines into the output writer's temporary file
+/// beside `FILE`, which takes the name `FILE` at the end, so a finished file is never a
+/// partial one (and an interrupted run leaves neither).
 struct SampleLog {
-    part: PathBuf,
     path: PathBuf,
-    out: std::io::BufWriter<std::fs::File>,
+    out: std::io::BufWriter<roblm::output::Output>,
 }
 
 impl SampleLog {
     fn create(path: &std::path::Path) -> Result<Self, Failure> {
-        let mut part = path.as_os_str().to_owned();
-        part.push(".part");
-        let part = PathBuf::from(part);
-        let file = std::fs::File::create(&part).map_err(|e| {
+        let out = roblm::output::Output::create(path).map_err(|e| {
             (
                 exit::BAD_INPUT,
-                format!("--samples {}: {e}", part.display()),
+                format!("--samples {}: {e}", path.display()),
             )
         })?;
         Ok(SampleLog {
-            part,
             path: path.to_path_buf(),
-            out: std::io::BufWriter::new(file),
+            out: std::io::BufWriter::new(out),
         })
     }
 
@@ -140,17 +136,20 @@ impl SampleLog {
         use std::io::Write as _;
         for outcome in outcomes {
             writeln!(self.out, "{}", outcome.to_json())
-                .map_err(|e| format!("--samples {}: {e}", self.part.display()))?;
+                .map_err(|e| format!("--samples {}: {e}", self.path.display()))?;
         }
         self.out
             .flush()
-            .map_err(|e| format!("--samples {}: {e}", self.part.display()))
+            .map_err(|e| format!("--samples {}: {e}", self.path.display()))
     }
 
     fn finish(self) -> Result<(), String> {
-        let SampleLog { part, path, out } = self;
-        drop(out);
-        std::fs::rename(&part, &path).map_err(|e| format!("--samples {}: {e}", path.display()))
+        let SampleLog { path, out } = self;
+        let error = |e: std::io::Error| format!("--samples {}: {e}", path.display());
+        out.into_inner()
+            .map_err(|e| error(e.into_error()))?
+            .commit()
+            .map_err(error)
     }
 }
 
@@ -163,10 +162,6 @@ pub fn run(args: EvalArgs) -> u8 {
             code
         }
     }
-}
-
-fn seconds(name: &str, s: f64) -> Result<Duration, Failure> {
-    Duration::try_from_secs_f64(s).map_err(|e| (exit::BAD_INPUT, format!("{name}: {e}")))
 }
 
 fn baselines(arg: Option<&str>) -> Result<Vec<Box<dyn SymbolicSolver>>, Failure> {
@@ -207,9 +202,19 @@ pub fn context_source(model: &str) -> Result<ContextSource, Failure> {
     }
 }
 
+/// Draws `reports` into `path` through the output writer.
+fn plot(path: &std::path::Path, reports: &[EvalReport]) -> Result<(), Failure> {
+    let bad = |m: String| (exit::BAD_INPUT, m);
+    roblm::output::write_with(path, |file| {
+        plot_reports(file, reports).map_err(|e| std::io::Error::other(e.to_string()))
+    })
+    .map_err(|e: std::io::Error| bad(format!("{}: {e}", path.display())))
+}
+
 fn read_report(path: &PathBuf) -> Result<EvalReport, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, format!("{}: {m}", path.display()));
-    let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
+    let text = roblm::input::read_text(path, roblm::input::MAX_INPUT_BYTES)
+        .map_err(|e| bad(e.to_string()))?;
     serde_json::from_str(&text).map_err(|e| bad(e.to_string()))
 }
 
@@ -224,7 +229,7 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         let Some(path) = &args.plot else {
             return Err(bad("--plot-only needs --plot FILE.svg".into()));
         };
-        plot_reports(path, &earlier).map_err(|e| bad(e.to_string()))?;
+        plot(path, &earlier)?;
         return Ok(exit::SUCCESS);
     }
     let (Some(model), Some(split), Some(layouts)) = (&args.model, &args.split, &args.layouts)
@@ -262,11 +267,15 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         oracle_goal: args.oracle_goal,
         held_out: args.held_out,
         limit: args.limit,
-        sample_time: Some(seconds("--time-limit", args.time_limit)?),
-        solve_time: Some(seconds("--solve-time-limit", args.solve_time_limit)?),
+        sample_time: Some(args.time_limit),
+        solve_time: Some(args.solve_time_limit),
         cancel: None,
         context_source: context_source(model)?,
     };
+    // Earlier outputs go first: a run that fails leaves none that look like its own.
+    for p in args.out.iter().chain(&args.samples).chain(&args.plot) {
+        roblm::output::discard(p).map_err(|e| bad(format!("{}: {e}", p.display())))?;
+    }
     let refs: Vec<&dyn SymbolicSolver> = baselines.iter().map(|b| b.as_ref()).collect();
     let quiet = args.quiet;
     let mut sample_log = args.samples.as_deref().map(SampleLog::create).transpose()?;
@@ -295,12 +304,13 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
     report.model = model.clone();
     if let Some(path) = &args.out {
         let text = serde_json::to_string_pretty(&report.to_json()).unwrap_or_default();
-        std::fs::write(path, text + "\n").map_err(|e| bad(format!("{}: {e}", path.display())))?;
+        roblm::output::write(path, (text + "\n").as_bytes())
+            .map_err(|e| bad(format!("{}: {e}", path.display())))?;
     }
     if let Some(path) = &args.plot {
         let mut all = earlier;
         all.push(report.clone());
-        plot_reports(path, &all).map_err(|e| bad(e.to_string()))?;
+        plot(path, &all)?;
     }
     if args.json {
         println!("{}", report.to_json());

@@ -94,10 +94,10 @@ pub struct PlanArgs {
     #[arg(long)]
     pub task_goal: bool,
     /// Candidates (goal and subgoals) to try, best first.
-    #[arg(long, default_value_t = 8, value_name = "N")]
+    #[arg(long, default_value_t = 8, value_name = "N", value_parser = crate::args::positive)]
     pub candidates: usize,
     /// GPT-2 decoding: beams (1: greedy decoding, one candidate).
-    #[arg(long, default_value_t = 8, value_name = "N")]
+    #[arg(long, default_value_t = 8, value_name = "N", value_parser = crate::args::positive)]
     pub beams: usize,
     /// GPT-2 candidates ranked by their goal first (the probability of all candidates
     /// reading it), then by their own probability.
@@ -108,11 +108,11 @@ pub struct PlanArgs {
     pub selection: SelectionChoice,
     /// libtorch CPU threads for the GPT-2 (the shipped models' kernels are too small to
     /// share out; more threads only spin, so raise it for a large model only).
-    #[arg(long, default_value_t = 1, value_name = "N")]
+    #[arg(long, default_value = "1", value_name = "N", value_parser = crate::args::threads)]
     pub threads: i32,
     /// Time limit for the whole request, in seconds.
-    #[arg(long, value_name = "SECS")]
-    pub time_limit: Option<f64>,
+    #[arg(long, value_name = "SECS", value_parser = crate::args::seconds)]
+    pub time_limit: Option<Duration>,
     /// Print what a robot executes as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -313,8 +313,8 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     let problem = roblm::pddl::parse_problem_file(p).map_err(|e| bad(e.to_string()))?;
     let scene = match &args.scene {
         Some(s) => {
-            let text =
-                std::fs::read_to_string(s).map_err(|e| bad(format!("{}: {e}", s.display())))?;
+            let text = roblm::input::read_text(s, roblm::input::MAX_INPUT_BYTES)
+                .map_err(|e| bad(format!("{}: {e}", s.display())))?;
             Some(
                 serde_json::from_str::<Scene>(&text)
                     .map_err(|e| bad(format!("{}: {e}", s.display())))?,
@@ -378,7 +378,7 @@ fn plan_in<W: World>(
     );
     let mut budget = PlanBudget::unlimited();
     if let Some(t) = args.time_limit {
-        budget = budget.with_total(Duration::from_secs_f64(t.max(0.0)));
+        budget = budget.with_total(t);
     }
     let mut request = PlanRequest::new(sentence).context(mode).budget(budget);
     if let Some(goal) = required {
