@@ -112,7 +112,9 @@ fn shipped_graph_model_reads_where_things_are() {
                 beams: 8,
                 length_penalty: 1.0,
             },
-            ..cpu()
+            // The goal and the subgoals: more than `cpu()`'s 40 tokens.
+            device: Some(tch::Device::Cpu),
+            ..Default::default()
         },
     )
     .unwrap();
