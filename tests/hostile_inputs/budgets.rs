@@ -25,11 +25,12 @@ fn case_01_wide_action_grounding_stops_at_the_memory_limit() {
     let (d, p) = (data("wide_domain.pddl"), data("wide_problem.pddl"));
     let run = solve(&s, &d, &p, &["--memory-limit", "200"]);
     run.assert_code(12).assert_stderr(&["memory-limit"]);
-    // The estimate stops grounding before the process reaches the stated memory.
+    // The estimate stops grounding before what the process holds reaches the stated
+    // memory (above the binary's own footprint: with feature `lm`, libtorch's).
     assert!(
-        run.peak_bytes <= 200 << 20,
+        run.grown_bytes() <= 200 << 20,
         "peak {} MB over the 200 MB limit",
-        run.peak_bytes >> 20
+        run.grown_bytes() >> 20
     );
     s.assert_clean(&[]);
 }
@@ -64,7 +65,11 @@ fn case_01_nested_quantifiers_are_refused_by_the_validator() {
     let run = s.run(&["validate", &d, &p, &data("nested.plan")], secs(60));
     run.assert_code(3)
         .assert_stderr(&["nested_domain.pddl:4:966", "cases"]);
-    assert!(run.peak_bytes < 100 << 20, "{} MB", run.peak_bytes >> 20);
+    assert!(
+        run.grown_bytes() < 100 << 20,
+        "{} MB",
+        run.grown_bytes() >> 20
+    );
     s.assert_clean(&[]);
 }
 

@@ -203,7 +203,11 @@ fn case_09_a_huge_plan_file_is_refused_and_removed() {
     let (s, run) = solve_with_fake(Sandbox::new(), "truncate -s 200M \"$plan\"", &[]);
     run.assert_code(4)
         .assert_stderr(&["sas_plan", "larger than 64 MiB"]);
-    assert!(run.peak_bytes < 100 << 20, "{} MB", run.peak_bytes >> 20);
+    assert!(
+        run.grown_bytes() < 100 << 20,
+        "{} MB",
+        run.grown_bytes() >> 20
+    );
     s.assert_clean(&[]);
 }
 
@@ -227,9 +231,9 @@ fn case_09_the_planners_output_is_streamed_not_held() {
     let (s, run) = solve_with_fake(Sandbox::new(), &body, &[]);
     run.assert_code(0);
     assert!(
-        run.peak_bytes < 100 << 20,
+        run.grown_bytes() < 100 << 20,
         "{} MB held",
-        run.peak_bytes >> 20
+        run.grown_bytes() >> 20
     );
     s.assert_clean(&[]);
 }

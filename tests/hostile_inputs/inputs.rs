@@ -9,7 +9,11 @@ fn case_09_dev_zero_as_a_domain_is_refused_at_once() {
     let run = s.run(&["check", "/dev/zero"], secs(60));
     run.assert_code(2)
         .assert_stderr(&["/dev/zero", "larger than 256 MiB"]);
-    assert!(run.peak_bytes < 400 << 20, "{} MB", run.peak_bytes >> 20);
+    assert!(
+        run.grown_bytes() < 400 << 20,
+        "{} MB",
+        run.grown_bytes() >> 20
+    );
     let p = data("twice_problem.pddl");
     for args in [
         &["solve", "/dev/zero", p.as_str()][..],

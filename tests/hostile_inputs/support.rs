@@ -9,6 +9,7 @@
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 /// A file of `tests/data/hostile/`.
@@ -51,6 +52,17 @@ pub struct Run {
     pub wall: Duration,
     /// Peak resident memory in bytes.
     pub peak_bytes: u64,
+}
+
+/// The peak memory of `roblm --help`: what the binary takes before it reads anything
+/// (with feature `lm` it links libtorch, whose loading alone is over 100 MB).
+fn startup_bytes() -> u64 {
+    static STARTUP: OnceLock<u64> = OnceLock::new();
+    *STARTUP.get_or_init(|| {
+        let run = Sandbox::new().run(&["--help"], secs(60));
+        run.assert_code(0);
+        run.peak_bytes
+    })
 }
 
 impl Sandbox {
@@ -216,6 +228,12 @@ impl Sandbox {
 
 impl Run {
     /// Asserts the exit code, with the whole run in the message.
+    /// The peak memory above the binary's own start-up footprint: what the run's
+    /// input made it hold.
+    pub fn grown_bytes(&self) -> u64 {
+        self.peak_bytes.saturating_sub(startup_bytes())
+    }
+
     pub fn assert_code(&self, code: i32) -> &Run {
         assert_eq!(self.code, Some(code), "{self:#?}");
         self
