@@ -55,7 +55,7 @@ pub struct Run {
 }
 
 /// The peak memory of `roblm --help`: what the binary takes before it reads anything
-/// (with feature `lm` it links libtorch, whose loading alone is over 100 MB).
+/// (with feature `lm` it links libtorch and starts at about 115 MB).
 fn startup_bytes() -> u64 {
     static STARTUP: OnceLock<u64> = OnceLock::new();
     *STARTUP.get_or_init(|| {
