@@ -4,7 +4,7 @@
 //! as a household [`Goal`]: what its requests ask for, used to score a planner's result
 //! and to train models that read goals, never to plan. [`Episode::compile_goal`] turns
 //! any goal into a ground PDDL goal over the world's instances, as
-//! [`goal::compile`](crate::goal::compile) describes; the world adds what it knows of
+//! [`goal::compile`](fn@crate::goal::compile) describes; the world adds what it knows of
 //! its instances: a lamp or another static object never leaves its location.
 //!
 //! | task type | goal |

@@ -15,7 +15,7 @@
 //! A literal is a predicate of the domain applied to terms, `!` in front for its
 //! negation. Type names are lower-case and name a scene type (`apple`, `diningtable`)
 //! or a type of the domain (`receptacle`, `location`); which one is the world's
-//! business when it compiles the goal ([`compile`]).
+//! business when it compiles the goal ([`compile`](fn@compile)).
 //!
 //! The text form parses and prints exactly (literals separated by one space, no spaces
 //! inside a literal; the goal with no literal is `true`):
@@ -33,7 +33,7 @@
 //! Two goals that differ only in the order of their literals or in how the instances of
 //! a type are numbered ask for the same thing: [`Goal::equivalent`].
 //!
-//! - [`compile`] turns a goal into a ground PDDL goal over a world's instances
+//! - [`compile`](mod@compile) turns a goal into a ground PDDL goal over a world's instances
 //!   ([`GoalScope`]): one disjunct per assignment of distinct instances that can hold,
 //!   universals as `forall`s or conjunctions;
 //! - [`grammar`] is the goal-text prefix grammar constrained decoding keeps to.

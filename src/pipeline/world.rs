@@ -140,7 +140,7 @@ pub trait World {
     ) -> Result<(Self::Goal, Problem), Refusal>;
 
     /// Compiles a goal read from a request into a PDDL goal over the world's instances
-    /// (see [`goal::compile`](crate::goal::compile)); a refusal says why the world cannot
+    /// (see [`goal::compile`](fn@crate::goal::compile)); a refusal says why the world cannot
     /// state it ("no sofa in this scene").
     fn compile_goal(&self, goal: &Goal) -> Result<Condition, Refusal>;
 
