@@ -294,7 +294,9 @@ impl World for PddlWorld {
                             | SubgoalAction::ToggleObject
                     )
                 }) {
-                    if let Ok(nt) = self.resolve(n, &n.args[0]) {
+                    // The next subgoal is not checked yet: it may lack its argument.
+                    let target = n.args.first().map(|a| self.resolve(n, a));
+                    if let Some(Ok(nt)) = target {
                         let wanted: BTreeSet<String> = self
                             .instances(&nt)
                             .iter()
