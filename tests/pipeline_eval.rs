@@ -125,7 +125,14 @@ fn eval_cli_prints_markdown_json_and_a_plot() {
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
     assert_eq!(lines.len() as u64, report["samples"].as_u64().unwrap());
-    assert!(!dir.path().join("samples.jsonl.part").exists());
+    // The log grew in a temporary file beside it, which took its name at the end.
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".tmp") || n.ends_with(".part"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
     let succeeded = lines.iter().filter(|l| l["task_success"] == true).count() as f64;
     let success = report["task_success"].as_f64().unwrap();
     assert!((succeeded / lines.len() as f64 - success).abs() < 1e-9);

@@ -250,18 +250,19 @@ where
     let initial = world.initial_state();
     // The task goal over this world: what scores the plans (and what the oracle and the
     // baselines are given). A goal the rebuilt world cannot state is reached by no plan.
-    let task_goal: Option<(Condition, Problem)> = label.as_ref().and_then(|(_, _, g)| match world
-        .compile_goal(g)
-    {
-        Ok(c) => {
+    // The same path as `roblm plan --task-goal`: the label checked field by field, then
+    // compiled over the episode.
+    let task_goal: Option<(Condition, Problem)> = match world.dataset_goal() {
+        Some(Ok((_, c))) => {
             let p = world.goal_problem(&initial, &c);
             Some((c, p))
         }
-        Err(refusal) => {
-            log::warn!("{}: the task goal `{g}`: {refusal}", file.display());
+        Some(Err(e)) => {
+            log::warn!("{e}");
             None
         }
-    });
+        None => None,
+    };
     let runs = match &task_goal {
         Some((_, problem)) => run_baselines(&world, problem, baselines, options),
         None => Vec::new(),
