@@ -190,6 +190,135 @@ fn cached_steps_and_left_padded_batches_give_the_full_forward_logits() {
 }
 
 #[test]
+fn a_shared_prompt_and_reordered_rows_give_the_full_forward_logits() {
+    let model = Gpt2::load(model_dir(), Device::Cpu).unwrap();
+    let cases = reference()["cases"].as_array().unwrap().clone();
+    let long = ids_of(&cases[0]["ids"]);
+    let prompt = &long[..10];
+    let _g = tch::no_grad_guard();
+    let tensor = |ids: &[i64], rows: i64| Tensor::from_slice(ids).view([rows, -1]);
+    let mut cache = model.new_cache(1, 24).unwrap();
+    let ids: Vec<i64> = prompt.iter().map(|&t| t as i64).collect();
+    let _ = model
+        .forward_cached(&tensor(&ids, 1), None, &mut cache)
+        .unwrap();
+    cache.share_prefix().unwrap();
+    // Three rows from the one prompt, each fed its own token.
+    cache.reorder(&Tensor::from_slice(&[0i64, 0, 0])).unwrap();
+    let mut rows: Vec<Vec<u32>> = vec![prompt.to_vec(); 3];
+    let first = [long[10], long[11], long[12]];
+    for (row, &t) in rows.iter_mut().zip(&first) {
+        row.push(t);
+    }
+    let step = |cache: &mut roblm::lm::KvCache, rows: &[Vec<u32>], width: usize| {
+        let fed: Vec<i64> = rows
+            .iter()
+            .flat_map(|r| r[r.len() - width..].iter().map(|&t| t as i64))
+            .collect();
+        let logits = model
+            .forward_cached(&tensor(&fed, rows.len() as i64), None, cache)
+            .unwrap();
+        let got: Vec<Vec<f32>> = (0..rows.len() as i64)
+            .map(|i| Vec::<f32>::try_from(logits.get(i)).unwrap())
+            .collect();
+        let want: Vec<Vec<f32>> = rows
+            .iter()
+            .map(|r| logits_of(&model, r).pop().unwrap())
+            .collect();
+        assert!(max_diff(&got, &want) < 1e-4, "{rows:?}");
+    };
+    step(&mut cache, &rows, 1);
+    // Rows dropped, repeated and swapped (as beams are), then two tokens at once each.
+    cache
+        .reorder(&Tensor::from_slice(&[2i64, 0, 2, 1]))
+        .unwrap();
+    rows = vec![
+        rows[2].clone(),
+        rows[0].clone(),
+        rows[2].clone(),
+        rows[1].clone(),
+    ];
+    for (i, row) in rows.iter_mut().enumerate() {
+        row.extend([long[13 + i], long[3 + i]]);
+    }
+    step(&mut cache, &rows, 2);
+    cache.reorder(&Tensor::from_slice(&[3i64, 1])).unwrap();
+    rows = vec![rows[3].clone(), rows[1].clone()];
+    for row in rows.iter_mut() {
+        row.push(long[20]);
+    }
+    step(&mut cache, &rows, 1);
+    // A shared cache keeps its room and refuses padding.
+    assert_eq!(cache.remaining(), 24 - 14);
+    assert!(model
+        .forward_cached(
+            &tensor(&[1, 1], 2),
+            Some(&Tensor::from_slice(&[true, true]).view([2, 1])),
+            &mut cache
+        )
+        .is_err());
+    assert!(cache.share_prefix().is_err());
+}
+
+/// The best `beams` continuations of `prompt`, searched the plain way: every candidate's
+/// whole sequence run through the model, no cache.
+fn beams_without_cache(
+    model: &Gpt2,
+    prompt: &[u32],
+    beams: usize,
+    steps: usize,
+) -> Vec<(Vec<u32>, f64)> {
+    let _g = tch::no_grad_guard();
+    let mut alive: Vec<(Vec<u32>, f64)> = vec![(Vec::new(), 0.0)];
+    for _ in 0..steps {
+        let mut candidates = Vec::new();
+        for (ids, lp) in &alive {
+            let mut seq = prompt.to_vec();
+            seq.extend(ids);
+            let last = logits_of(model, &seq).pop().unwrap();
+            let lps = Tensor::from_slice(&last).log_softmax(-1, tch::Kind::Float);
+            let lps = Vec::<f32>::try_from(lps).unwrap();
+            for (t, &l) in lps.iter().enumerate() {
+                let mut next = ids.clone();
+                next.push(t as u32);
+                candidates.push((next, lp + l as f64));
+            }
+        }
+        candidates.sort_by(|a, b| b.1.total_cmp(&a.1));
+        candidates.truncate(beams);
+        alive = candidates;
+    }
+    alive
+}
+
+#[test]
+fn beam_search_with_a_shared_prompt_finds_the_plain_search_beams() {
+    let model = Gpt2::load(model_dir(), Device::Cpu).unwrap();
+    let greedy = &reference()["greedy"];
+    let prompt = ids_of(&greedy["prompt_ids"]);
+    let steps = 6;
+    let options = GenerateOptions {
+        max_new_tokens: steps,
+        decoding: Decoding::Beam {
+            beams: 3,
+            length_penalty: 1.0,
+        },
+        num_return_sequences: 3,
+        eos: None,
+        ..Default::default()
+    };
+    let got = Generator::new(&model, None)
+        .generate(std::slice::from_ref(&prompt), &options)
+        .unwrap();
+    let want = beams_without_cache(&model, &prompt, 3, steps);
+    assert_eq!(got[0].len(), 3);
+    for (g, (ids, lp)) in got[0].iter().zip(&want) {
+        assert_eq!(&g.ids, ids);
+        assert!((g.log_prob - lp).abs() < 1e-3, "{} vs {lp}", g.log_prob);
+    }
+}
+
+#[test]
 fn batched_prompts_generate_what_single_prompts_do() {
     let model = Gpt2::load(model_dir(), Device::Cpu).unwrap();
     let cases = reference()["cases"].as_array().unwrap().clone();
@@ -211,6 +340,21 @@ fn batched_prompts_generate_what_single_prompts_do() {
             .unwrap();
         assert_eq!(batched[i][0].ids, single[0][0].ids);
         assert!((batched[i][0].log_prob - single[0][0].log_prob).abs() < 1e-3);
+        // Several rows of one prompt share its cached prefix and decode as one row does.
+        let rows = generator
+            .generate(
+                std::slice::from_ref(p),
+                &GenerateOptions {
+                    num_return_sequences: 3,
+                    ..options.clone()
+                },
+            )
+            .unwrap();
+        assert_eq!(rows[0].len(), 3);
+        for row in &rows[0] {
+            assert_eq!(row.ids, single[0][0].ids);
+            assert!((row.log_prob - single[0][0].log_prob).abs() < 1e-3);
+        }
     }
 }
 

@@ -5,9 +5,9 @@
 
 use tch::{Kind, Tensor};
 
-use crate::subgoal::{PrefixState, ProposalGrammar};
+use crate::subgoal::{PrefixState, ProposalCursor, ProposalGrammar};
 
-use super::model::Gpt2;
+use super::model::{Gpt2, KvCache};
 use super::Error;
 
 /// How to pick the next token.
@@ -158,10 +158,25 @@ const SCAN: usize = 128;
 struct Row {
     ids: Vec<u32>,
     text: String,
+    /// Where `text` leaves the grammar (`None` without one, or once the text left it).
+    cursor: Option<ProposalCursor>,
     log_prob: f64,
     finished: bool,
     /// Constrained decoding found no token to continue it (it is dropped, unfinished).
     dead: bool,
+}
+
+impl Row {
+    fn new(grammar: Option<&ProposalGrammar>) -> Self {
+        Row {
+            ids: Vec::new(),
+            text: String::new(),
+            cursor: grammar.map(ProposalGrammar::start),
+            log_prob: 0.0,
+            finished: false,
+            dead: false,
+        }
+    }
 }
 
 impl<'a> Generator<'a> {
@@ -233,45 +248,12 @@ impl<'a> Generator<'a> {
         let capacity = self.capacity(longest, options)?;
         let device = self.model.device();
         let rows_count = prompts.len() * n;
-        // Left-pad to the longest prompt.
-        let mut ids = Vec::with_capacity(rows_count * longest);
-        let mut real = Vec::with_capacity(rows_count * longest);
-        for p in prompts {
-            for _ in 0..n {
-                let pad = longest - p.len();
-                ids.extend(std::iter::repeat_n(0i64, pad));
-                ids.extend(p.iter().map(|&t| t as i64));
-                real.extend(std::iter::repeat_n(false, pad));
-                real.extend(std::iter::repeat_n(true, p.len()));
-            }
-        }
-        let padded = prompts.iter().any(|p| p.len() != longest);
-        let input = Tensor::from_slice(&ids)
-            .f_view([rows_count as i64, longest as i64])?
-            .f_to_device(device)?;
-        let mask = if padded {
-            Some(
-                Tensor::from_slice(&real)
-                    .f_view([rows_count as i64, longest as i64])?
-                    .f_to_device(device)?,
-            )
-        } else {
-            None
+        // One prompt drawn several times is run once; its rows share it.
+        let (mut cache, mut logits) = match prompts {
+            [prompt] if n > 1 => self.prefill_shared(prompt, n, capacity)?,
+            _ => self.prefill_padded(prompts, n, capacity)?,
         };
-        let mut cache = self.model.new_cache(rows_count as i64, capacity)?;
-        let mut logits = self
-            .model
-            .forward_cached(&input, mask.as_ref(), &mut cache)?;
-        let mut rows = vec![
-            Row {
-                ids: Vec::new(),
-                text: String::new(),
-                log_prob: 0.0,
-                finished: false,
-                dead: false,
-            };
-            rows_count
-        ];
+        let mut rows = vec![Row::new(options.grammar.as_ref()); rows_count];
         let mut rng = match &options.decoding {
             Decoding::Sample { seed, .. } => SplitMix64::new(*seed),
             _ => SplitMix64::new(0),
@@ -306,6 +288,68 @@ impl<'a> Generator<'a> {
                     .collect()
             })
             .collect())
+    }
+
+    /// One prompt run once and shared by its `n` rows: the cache and `[n, vocab]` logits.
+    fn prefill_shared(
+        &self,
+        prompt: &[u32],
+        n: usize,
+        capacity: i64,
+    ) -> Result<(KvCache, Tensor), Error> {
+        let device = self.model.device();
+        let ids: Vec<i64> = prompt.iter().map(|&t| t as i64).collect();
+        let input = Tensor::from_slice(&ids)
+            .f_view([1, ids.len() as i64])?
+            .f_to_device(device)?;
+        let mut cache = self.model.new_cache(1, capacity)?;
+        let logits = self.model.forward_cached(&input, None, &mut cache)?;
+        cache.share_prefix()?;
+        let rows = Tensor::f_zeros([n as i64], (Kind::Int64, device))?;
+        cache.reorder(&rows)?;
+        Ok((cache, logits.f_index_select(0, &rows)?))
+    }
+
+    /// Prompts left-padded to the longest, `n` rows each, run as one batch.
+    fn prefill_padded(
+        &self,
+        prompts: &[Vec<u32>],
+        n: usize,
+        capacity: i64,
+    ) -> Result<(KvCache, Tensor), Error> {
+        let device = self.model.device();
+        let longest = prompts.iter().map(Vec::len).max().unwrap_or(0);
+        let rows_count = prompts.len() * n;
+        // Left-pad to the longest prompt.
+        let mut ids = Vec::with_capacity(rows_count * longest);
+        let mut real = Vec::with_capacity(rows_count * longest);
+        for p in prompts {
+            for _ in 0..n {
+                let pad = longest - p.len();
+                ids.extend(std::iter::repeat_n(0i64, pad));
+                ids.extend(p.iter().map(|&t| t as i64));
+                real.extend(std::iter::repeat_n(false, pad));
+                real.extend(std::iter::repeat_n(true, p.len()));
+            }
+        }
+        let padded = prompts.iter().any(|p| p.len() != longest);
+        let input = Tensor::from_slice(&ids)
+            .f_view([rows_count as i64, longest as i64])?
+            .f_to_device(device)?;
+        let mask = if padded {
+            Some(
+                Tensor::from_slice(&real)
+                    .f_view([rows_count as i64, longest as i64])?
+                    .f_to_device(device)?,
+            )
+        } else {
+            None
+        };
+        let mut cache = self.model.new_cache(rows_count as i64, capacity)?;
+        let logits = self
+            .model
+            .forward_cached(&input, mask.as_ref(), &mut cache)?;
+        Ok((cache, logits))
     }
 
     /// Chooses each unfinished row's next token from `logits` `[rows, vocab]`; returns the
@@ -343,18 +387,18 @@ impl<'a> Generator<'a> {
             }
             return Ok(next);
         }
-        let cpu = log_probs.f_to_device(tch::Device::Cpu)?;
+        let (all, width) = rows_on_cpu(&log_probs)?;
         for (i, row) in rows.iter_mut().enumerate() {
             if row.finished || row.dead {
                 next.push(row.ids.last().copied().unwrap_or(0));
                 continue;
             }
-            let lp = Vec::<f32>::try_from(cpu.f_get(i as i64)?)?;
+            let lp = all.get(i * width..(i + 1) * width).unwrap_or(&[]);
             let want = match &options.decoding {
                 Decoding::Sample { top_k, .. } => top_k.unwrap_or(usize::MAX),
                 _ => 1,
             };
-            let candidates = self.allowed(&row.text, &lp, want, options);
+            let candidates = self.allowed(row, lp, want, options);
             if candidates.is_empty() {
                 // Nothing continues it under the grammar: the row ends, unfinished.
                 row.dead = true;
@@ -383,6 +427,11 @@ impl<'a> Generator<'a> {
         if let Some(texts) = &self.token_texts {
             if let Some(Some(t)) = texts.get(token as usize) {
                 row.text.push_str(t);
+                if let (Some(grammar), Some(cursor)) = (&options.grammar, &mut row.cursor) {
+                    if !grammar.feed(cursor, t) {
+                        row.cursor = None;
+                    }
+                }
             }
         }
     }
@@ -392,7 +441,7 @@ impl<'a> Generator<'a> {
     /// be (the text cannot go on), and the caller drops the row.
     fn allowed(
         &self,
-        text: &str,
+        row: &Row,
         log_probs: &[f32],
         want: usize,
         options: &GenerateOptions,
@@ -419,12 +468,12 @@ impl<'a> Generator<'a> {
             order.select_nth_unstable_by_key(head - 1, key);
         }
         order[..head].sort_by_key(key);
-        // The text is read once; each candidate token is fed from where it ends.
-        let mut cursor = grammar.start();
-        let state = if grammar.feed(&mut cursor, text) {
-            grammar.state(&cursor)
-        } else {
-            PrefixState::Invalid
+        // Each candidate token is fed from where the row's text ends.
+        let start = grammar.start();
+        let cursor = row.cursor.as_ref().unwrap_or(&start);
+        let state = match &row.cursor {
+            Some(c) => grammar.state(c),
+            None => PrefixState::Invalid,
         };
         let mut out = Vec::new();
         let mut sorted_tail = false;
@@ -457,7 +506,7 @@ impl<'a> Generator<'a> {
             }
         }
         if out.is_empty() {
-            log::debug!("constrained decoding: no token continues `{text}`");
+            log::debug!("constrained decoding: no token continues `{}`", row.text);
         }
         out
     }
@@ -471,30 +520,21 @@ impl<'a> Generator<'a> {
     ) -> Result<Vec<Generated>, Error> {
         let capacity = self.capacity(prompt.len(), options)?;
         let device = self.model.device();
-        let ids: Vec<i64> = prompt.iter().map(|&t| t as i64).collect();
-        let input = Tensor::from_slice(&ids)
-            .f_view([1, ids.len() as i64])?
-            .f_to_device(device)?;
-        let mut cache = self.model.new_cache(1, capacity)?;
-        let mut logits = self.model.forward_cached(&input, None, &mut cache)?;
-        let mut alive = vec![Row {
-            ids: Vec::new(),
-            text: String::new(),
-            log_prob: 0.0,
-            finished: false,
-            dead: false,
-        }];
+        // The prompt is kept once for all beams; following them copies only what they wrote.
+        let (mut cache, mut logits) = self.prefill_shared(prompt, 1, capacity)?;
+        let mut alive = vec![Row::new(options.grammar.as_ref())];
         let mut done: Vec<(f64, Row)> = Vec::new();
         let normalized = |lp: f64, len: usize| lp / (len.max(1) as f64).powf(length_penalty);
         for step in 0..options.max_new_tokens {
-            let cpu = logits
-                .f_to_kind(Kind::Float)?
-                .f_log_softmax(-1, Kind::Float)?
-                .f_to_device(tch::Device::Cpu)?;
+            let (all, width) = rows_on_cpu(
+                &logits
+                    .f_to_kind(Kind::Float)?
+                    .f_log_softmax(-1, Kind::Float)?,
+            )?;
             let mut candidates: Vec<(f64, usize, u32, f64)> = Vec::new();
             for (b, row) in alive.iter().enumerate() {
-                let lp = Vec::<f32>::try_from(cpu.f_get(b as i64)?)?;
-                for (t, tlp) in self.allowed(&row.text, &lp, 2 * beams, options) {
+                let lp = all.get(b * width..(b + 1) * width).unwrap_or(&[]);
+                for (t, tlp) in self.allowed(row, lp, 2 * beams, options) {
                     candidates.push((row.log_prob + tlp, b, t, tlp));
                 }
             }
@@ -539,8 +579,11 @@ impl<'a> Generator<'a> {
                 }
                 break;
             }
-            let index = Tensor::from_slice(&origin).f_to_device(device)?;
-            cache.reorder(&index)?;
+            let identity = origin.len() == alive.len()
+                && origin.iter().enumerate().all(|(i, &o)| o == i as i64);
+            if !identity {
+                cache.reorder(&Tensor::from_slice(&origin).f_to_device(device)?)?;
+            }
             let last: Vec<i64> = next_rows
                 .iter()
                 .map(|r| r.ids.last().copied().unwrap_or(0) as i64)
@@ -562,6 +605,14 @@ impl<'a> Generator<'a> {
             })
             .collect())
     }
+}
+
+/// A `[rows, width]` matrix's values on the CPU, row after row, and its width: one copy
+/// for all rows.
+fn rows_on_cpu(matrix: &Tensor) -> Result<(Vec<f32>, usize), Error> {
+    let (_, width) = matrix.size2()?;
+    let values = Vec::<f32>::try_from(matrix.f_to_device(tch::Device::Cpu)?.f_flatten(0, -1)?)?;
+    Ok((values, width.max(0) as usize))
 }
 
 fn best_tensor(best: &[i64], device: tch::Device) -> Result<Tensor, Error> {

@@ -131,7 +131,7 @@ impl Attention {
         &self,
         x: &Tensor,
         view: &AttentionView,
-        cache: Option<&mut (Tensor, Tensor)>,
+        cache: Option<&mut LayerCache>,
         train: bool,
     ) -> Result<Tensor, Error> {
         let (b, t, c) = x.size3()?;
@@ -146,18 +146,45 @@ impl Attention {
             return Err(Error::Shape("c_attn output does not split in three".into()));
         };
         let (q, mut k, mut v) = (heads(q)?, heads(k)?, heads(v)?);
-        if let Some((k_cache, v_cache)) = cache {
-            k_cache.f_narrow(2, view.past, t)?.f_copy_(&k)?;
-            v_cache.f_narrow(2, view.past, t)?.f_copy_(&v)?;
-            k = k_cache.f_narrow(2, 0, view.past + t)?;
-            v = v_cache.f_narrow(2, 0, view.past + t)?;
+        let mut shared = None;
+        if let Some(layer) = cache {
+            let own_past = view.past - layer.shared_len;
+            layer.k.f_narrow(2, own_past, t)?.f_copy_(&k)?;
+            layer.v.f_narrow(2, own_past, t)?.f_copy_(&v)?;
+            k = layer.k.f_narrow(2, 0, own_past + t)?;
+            v = layer.v.f_narrow(2, 0, own_past + t)?;
+            shared = layer.shared.as_ref();
         }
         let dropout = if train { self.attn_pdrop } else { 0.0 };
-        let y = match view.mask {
+        let y = match (shared, view.mask) {
+            (Some((shared_k, shared_v)), _) => {
+                self.attend_with_prefix(&q, (shared_k, shared_v), (&k, &v))?
+            }
+            (None, mask) => self.attend(&q, &k, &v, mask, view, dropout)?,
+        };
+        let y = y.f_transpose(1, 2)?.f_contiguous()?.f_view([b, t, c])?;
+        Ok(self
+            .c_proj
+            .forward(&y)?
+            .f_dropout(self.resid_pdrop, train)?)
+    }
+
+    /// Attention over keys and values of the same rows (the cache's or the input's own).
+    fn attend(
+        &self,
+        q: &Tensor,
+        k: &Tensor,
+        v: &Tensor,
+        mask: Option<&Tensor>,
+        view: &AttentionView,
+        dropout: f64,
+    ) -> Result<Tensor, Error> {
+        let (_, _, t, _) = q.size4()?;
+        Ok(match mask {
             Some(mask) => Tensor::f_scaled_dot_product_attention(
-                &q,
-                &k,
-                &v,
+                q,
+                k,
+                v,
                 Some(mask),
                 dropout,
                 false,
@@ -166,21 +193,61 @@ impl Attention {
             )?,
             // A single new position may see the whole cache; otherwise plain causal.
             None => Tensor::f_scaled_dot_product_attention::<Tensor>(
-                &q,
-                &k,
-                &v,
+                q,
+                k,
+                v,
                 None,
                 dropout,
                 !(view.past > 0 && t == 1),
                 self.scale,
                 false,
             )?,
+        })
+    }
+
+    /// Attention of `q` `[B, H, T, D]` over a prefix every row shares (`[1, H, P, D]`,
+    /// all visible) followed by each row's own positions (`[B, H, O, D]`, the last `T` of
+    /// them the queries' own, causal among themselves). The prefix is never copied per
+    /// row: its scores broadcast over the batch.
+    fn attend_with_prefix(
+        &self,
+        q: &Tensor,
+        (shared_k, shared_v): (&Tensor, &Tensor),
+        (own_k, own_v): (&Tensor, &Tensor),
+    ) -> Result<Tensor, Error> {
+        let (b, h, t, d) = q.size4()?;
+        let prefix = shared_k.size4()?.2;
+        let own = own_k.size4()?.2;
+        let q = q.f_mul_scalar(self.scale)?;
+        // Against the prefix, every row's queries at once: [H, B*T, D] x [H, D, P].
+        let q_rows = q.f_permute([1, 0, 2, 3])?.f_reshape([h, b * t, d])?;
+        let prefix_scores = q_rows
+            .f_matmul(&shared_k.f_squeeze_dim(0)?.f_transpose(-2, -1)?)?
+            .f_view([h, b, t, prefix])?
+            .f_permute([1, 0, 2, 3])?; // [B, H, T, P]
+        let mut own_scores = q.f_matmul(&own_k.f_transpose(-2, -1)?)?; // [B, H, T, O]
+        if t > 1 {
+            // Query i (own position O - T + i) sees own keys j <= O - T + i.
+            let device = q.device();
+            let keys = Tensor::f_arange(own, (Kind::Int64, device))?.f_unsqueeze(0)?;
+            let queries =
+                Tensor::f_arange_start(own - t, own, (Kind::Int64, device))?.f_unsqueeze(1)?;
+            let hidden = keys.f_gt_tensor(&queries)?;
+            own_scores = own_scores.f_masked_fill(&hidden, f64::NEG_INFINITY)?;
+        }
+        let scores = Tensor::f_cat(&[prefix_scores, own_scores], -1)?;
+        let weights = scores.f_softmax(-1, Kind::Float)?.f_to_kind(q.kind())?;
+        let parts = weights.f_split_with_sizes([prefix, own], -1)?;
+        let [to_prefix, to_own] = parts.as_slice() else {
+            return Err(Error::Shape("attention weights do not split in two".into()));
         };
-        let y = y.f_transpose(1, 2)?.f_contiguous()?.f_view([b, t, c])?;
-        Ok(self
-            .c_proj
-            .forward(&y)?
-            .f_dropout(self.resid_pdrop, train)?)
+        let from_prefix = to_prefix
+            .f_permute([1, 0, 2, 3])?
+            .f_reshape([h, b * t, prefix])?
+            .f_matmul(&shared_v.f_squeeze_dim(0)?)?
+            .f_view([h, b, t, d])?
+            .f_permute([1, 0, 2, 3])?;
+        Ok(from_prefix.f_add(&to_own.f_matmul(own_v)?)?)
     }
 }
 
@@ -240,7 +307,7 @@ impl Block {
         &self,
         x: &Tensor,
         view: &AttentionView,
-        cache: Option<&mut (Tensor, Tensor)>,
+        cache: Option<&mut LayerCache>,
         train: bool,
     ) -> Result<Tensor, Error> {
         let x = x.f_add(
@@ -252,14 +319,31 @@ impl Block {
     }
 }
 
+/// One block's keys and values: each row's own positions `[B, H, capacity, D]`, after
+/// an optional prefix every row shares (`[1, H, P, D]`, e.g. the prompt of a beam search).
+#[derive(Debug)]
+pub(crate) struct LayerCache {
+    k: Tensor,
+    v: Tensor,
+    shared: Option<(Tensor, Tensor)>,
+    /// Positions in `shared` (0 without one).
+    shared_len: i64,
+}
+
 /// Keys and values of every block for a batch of sequences, in buffers preallocated to a
-/// capacity, plus each row's padding and next position.
+/// capacity, plus each row's padding and next position. After
+/// [`share_prefix`](KvCache::share_prefix) what was cached is one prefix all rows share,
+/// kept once: rows are then added, dropped and reordered (to follow beams) without
+/// copying it.
 #[derive(Debug)]
 pub struct KvCache {
-    layers: Vec<(Tensor, Tensor)>,
-    /// Positions filled.
+    layers: Vec<LayerCache>,
+    /// Positions filled, the shared prefix included.
     len: i64,
+    /// Positions in all, the shared prefix included.
     capacity: i64,
+    /// Positions in the shared prefix.
+    shared_len: i64,
     /// `[B, capacity]`: which filled slots hold real tokens (`None`: all of them).
     valid: Option<Tensor>,
     /// `[B]`: the position id of each row's next token.
@@ -282,11 +366,55 @@ impl KvCache {
         self.capacity - self.len
     }
 
-    /// Keeps the rows `index` (in that order), e.g. to follow beams.
+    /// Rows in the batch.
+    pub fn rows(&self) -> Result<i64, Error> {
+        Ok(self.next_position.size1()?)
+    }
+
+    /// Turns what one row has cached (a prompt) into a prefix shared by every row, and
+    /// leaves one row that continues it; [`reorder`](KvCache::reorder) with index
+    /// `[0; n]` then makes `n` rows. The room left stays as it was. Only an unpadded
+    /// cache of one row can be shared.
+    pub fn share_prefix(&mut self) -> Result<(), Error> {
+        if self.rows()? != 1 || self.valid.is_some() || self.shared_len > 0 {
+            return Err(Error::Invalid(
+                "only an unpadded one-row cache without a shared prefix can be shared".into(),
+            ));
+        }
+        let filled = self.len;
+        for layer in &mut self.layers {
+            let (_, heads, capacity, head_dim) = layer.k.size4()?;
+            let own = (capacity - filled).max(0);
+            let empty =
+                |t: &Tensor| Tensor::f_zeros([1, heads, own, head_dim], (t.kind(), t.device()));
+            let (own_k, own_v) = (empty(&layer.k)?, empty(&layer.v)?);
+            let k = std::mem::replace(&mut layer.k, own_k);
+            let v = std::mem::replace(&mut layer.v, own_v);
+            layer.shared = Some((k.f_narrow(2, 0, filled)?, v.f_narrow(2, 0, filled)?));
+            layer.shared_len = filled;
+        }
+        self.shared_len = filled;
+        Ok(())
+    }
+
+    /// Keeps the rows `index` (in that order, repeats allowed), e.g. to follow beams. Only
+    /// the rows' own filled positions are copied; a shared prefix is not.
     pub fn reorder(&mut self, index: &Tensor) -> Result<(), Error> {
-        for (k, v) in &mut self.layers {
-            *k = k.f_index_select(0, index)?;
-            *v = v.f_index_select(0, index)?;
+        let rows = self.rows()?;
+        let new_rows = index.size1()?;
+        let own = self.len - self.shared_len;
+        for layer in &mut self.layers {
+            for buffer in [&mut layer.k, &mut layer.v] {
+                let picked = buffer.f_narrow(2, 0, own)?.f_index_select(0, index)?;
+                if new_rows != rows {
+                    let (_, heads, capacity, head_dim) = buffer.size4()?;
+                    *buffer = Tensor::f_empty(
+                        [new_rows, heads, capacity, head_dim],
+                        (buffer.kind(), buffer.device()),
+                    )?;
+                }
+                buffer.f_narrow(2, 0, own)?.f_copy_(&picked)?;
+            }
         }
         if let Some(valid) = &mut self.valid {
             *valid = valid.f_index_select(0, index)?;
@@ -518,16 +646,19 @@ impl Gpt2 {
         let opts = (self.wte.kind(), self.device());
         let layers = (0..self.config.n_layer)
             .map(|_| {
-                Ok((
-                    Tensor::f_zeros([batch, self.config.n_head, capacity, head_dim], opts)?,
-                    Tensor::f_zeros([batch, self.config.n_head, capacity, head_dim], opts)?,
-                ))
+                Ok(LayerCache {
+                    k: Tensor::f_zeros([batch, self.config.n_head, capacity, head_dim], opts)?,
+                    v: Tensor::f_zeros([batch, self.config.n_head, capacity, head_dim], opts)?,
+                    shared: None,
+                    shared_len: 0,
+                })
             })
             .collect::<Result<Vec<_>, Error>>()?;
         Ok(KvCache {
             layers,
             len: 0,
             capacity,
+            shared_len: 0,
             valid: None,
             next_position: Tensor::f_zeros([batch], (Kind::Int64, self.device()))?,
         })
@@ -595,20 +726,36 @@ impl Gpt2 {
         let mut mask = None;
         let positions = match cache.as_deref_mut() {
             None => Tensor::f_arange(t, (Kind::Int64, device))?.f_unsqueeze(0)?,
+            Some(c)
+                if padding.is_none()
+                    && c.valid.is_none()
+                    && (c.shared_len > 0 || t == 1 || past == 0) =>
+            {
+                // No padding: each row's positions follow on from its last one, and
+                // attention needs no mask (causal, or one new position seeing all).
+                let pos = Tensor::f_arange(t, (Kind::Int64, device))?
+                    .f_unsqueeze(0)?
+                    .f_add(&c.next_position.f_unsqueeze(1)?)?;
+                c.next_position = c.next_position.f_add_scalar(t)?;
+                pos
+            }
             Some(c) => {
+                if c.shared_len > 0 {
+                    return Err(Error::Invalid(
+                        "padding after a shared prefix is not supported".into(),
+                    ));
+                }
                 let real = match padding {
                     Some(p) => p.f_to_kind(Kind::Bool)?,
                     None => Tensor::f_ones([b, t], (Kind::Bool, device))?,
                 };
-                if padding.is_some() || c.valid.is_some() || (past > 0 && t > 1) {
-                    let valid = match c.valid.take() {
-                        Some(v) => v,
-                        None => Tensor::f_ones([b, c.capacity], (Kind::Bool, device))?,
-                    };
-                    valid.f_narrow(1, past, t)?.f_copy_(&real)?;
-                    mask = Some(attention_mask(&valid, past, t)?);
-                    c.valid = Some(valid);
-                }
+                let valid = match c.valid.take() {
+                    Some(v) => v,
+                    None => Tensor::f_ones([b, c.capacity], (Kind::Bool, device))?,
+                };
+                valid.f_narrow(1, past, t)?.f_copy_(&real)?;
+                mask = Some(attention_mask(&valid, past, t)?);
+                c.valid = Some(valid);
                 let counts = real.f_to_kind(Kind::Int64)?.f_cumsum(1, Kind::Int64)?;
                 let pos = counts
                     .f_sub_scalar(1)?
