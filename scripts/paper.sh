@@ -145,9 +145,11 @@ for split in ${splits//,/ }; do
         # One after another on the same samples: Fast Downward and the native solver on
         # the whole task with the shipped graph model's pipeline, then the context-free
         # model's.
-        eval_run "$dir" table4-1-graph "$shipped" --baselines fast-downward,native "${speed_limit[@]}"
-        eval_run "$dir" table4-2-none "${context_model[none]}" --context none --baselines none \
+        # One worker, so that nothing runs beside what is timed.
+        eval_run "$dir" table4-1-graph "$shipped" --baselines fast-downward,native --jobs 1 \
             "${speed_limit[@]}"
+        eval_run "$dir" table4-2-none "${context_model[none]}" --context none --baselines none \
+            --jobs 1 "${speed_limit[@]}"
     fi
     if wants fig6; then
         # Without the instruction it is Figure 5's shipped run: reused when there.

@@ -8,7 +8,7 @@ mod common;
 use std::path::PathBuf;
 use std::process::Command;
 
-use roblm::pipeline::eval::{evaluate_split, EvalOptions};
+use roblm::pipeline::eval::{evaluate_split, evaluate_split_jobs, EvalOptions};
 use roblm::pipeline::rules::RuleProposer;
 use roblm::pipeline::{ContextMode, Planner};
 use roblm::search::SearchConfig;
@@ -291,6 +291,75 @@ fn a_few_valid_seen_trajectories() {
     .unwrap();
     assert!(report.task_success >= 0.6, "{}", report.task_success);
     assert_eq!(report.oracle_selection_success, Some(report.task_success));
+}
+
+/// Several workers give the report and the progress calls of one, in the same order.
+#[test]
+fn parallel_evaluation_gives_what_one_worker_does() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let planner = || {
+        Planner::new(
+            RuleProposer::new(),
+            NativeSolver::new(SearchConfig::default()),
+        )
+    };
+    let baseline = NativeSolver::new(SearchConfig::default());
+    let options = EvalOptions {
+        context: ContextMode::Graph,
+        limit: Some(6),
+        ..Default::default()
+    };
+    let split = shared.join("alfred/json_2.1.0/valid_seen");
+    let layouts = shared.join("alfred/layouts");
+    let without_times = |outcomes: Vec<roblm::pipeline::eval::SampleOutcome>| {
+        outcomes
+            .into_iter()
+            .map(|mut o| {
+                o.seconds = 0.0;
+                o.propose_seconds = 0.0;
+                for b in &mut o.baselines {
+                    b.seconds = 0.0;
+                }
+                o
+            })
+            .collect::<Vec<_>>()
+    };
+    let mut one = Vec::new();
+    let sequential = evaluate_split(
+        &split,
+        &layouts,
+        &planner(),
+        &[&baseline as &dyn SymbolicSolver],
+        &options,
+        &mut |p| one.push((p.done, p.file.clone(), p.outcomes.clone())),
+    )
+    .unwrap();
+    let mut three = Vec::new();
+    let mut planners = vec![planner(), planner(), planner()];
+    let parallel = evaluate_split_jobs(
+        &split,
+        &layouts,
+        &mut planners,
+        &[&baseline as &dyn SymbolicSolver],
+        &options,
+        &mut |p| three.push((p.done, p.file.clone(), p.outcomes.clone())),
+    )
+    .unwrap();
+    assert_eq!(sequential.jobs, 1);
+    assert_eq!(parallel.jobs, 3);
+    assert!(parallel.wall_seconds > 0.0);
+    assert_eq!(one.len(), 6);
+    assert_eq!(one.len(), three.len());
+    for ((d1, f1, o1), (d3, f3, o3)) in one.into_iter().zip(three) {
+        assert_eq!((d1, &f1), (d3, &f3));
+        assert_eq!(without_times(o1), without_times(o3), "{}", f1.display());
+    }
+    assert_eq!(sequential.samples, parallel.samples);
+    assert_eq!(sequential.task_success, parallel.task_success);
+    assert_eq!(sequential.full_plan_accuracy, parallel.full_plan_accuracy);
+    assert!(parallel.to_markdown().contains("on 3 workers"));
 }
 
 /// An unlabelled split: what needs no label is reported (planned, how the others ended).

@@ -57,6 +57,10 @@ pub struct ProposerOptions {
     /// With sampled decoding: sequences drawn per request (`None`: as many as the
     /// candidates asked for). Duplicates are merged and the best `max_candidates` kept.
     pub num_samples: Option<usize>,
+    /// libtorch CPU threads for decoding, set on the calling thread before each proposal
+    /// when it differs (libtorch keeps the count per thread: a worker thread would
+    /// otherwise decode with libtorch's default, one thread per core). `None`: leave it.
+    pub threads: Option<i32>,
 }
 
 impl Default for ProposerOptions {
@@ -74,6 +78,7 @@ impl Default for ProposerOptions {
             goals: None,
             rank_by_goal: false,
             num_samples: None,
+            threads: None,
         }
     }
 }
@@ -219,6 +224,11 @@ impl Gpt2Proposer {
                 .lock
                 .lock()
                 .map_err(|_| Error::Invalid("proposer lock poisoned".into()))?;
+            if let Some(n) = self.options.threads.filter(|&n| n >= 1) {
+                if tch::get_num_threads() != n {
+                    tch::set_num_threads(n);
+                }
+            }
             let generator = Generator::new(&self.model, Some(self.token_texts.clone()));
             generator.generate(&[prompt], &options)?
         };

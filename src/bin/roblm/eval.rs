@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use roblm::pipeline::eval::{evaluate_split, EvalOptions, EvalReport};
+use roblm::pipeline::eval::{evaluate_split_jobs, EvalOptions, EvalReport};
 use roblm::pipeline::plot::plot_reports;
 use roblm::pipeline::{ContextSource, ModelContext, Planner, PlannerOptions};
 use roblm::search::SearchConfig;
@@ -100,9 +100,14 @@ pub struct EvalArgs {
     /// Only draw the `--plot-with` reports into `--plot`; evaluate nothing.
     #[arg(long, requires = "plot")]
     pub plot_only: bool,
-    /// libtorch CPU threads for the GPT-2 (see `roblm plan --help`).
+    /// libtorch CPU threads for the GPT-2 (see `roblm plan --help`), in each worker.
     #[arg(long, default_value = "1", value_name = "N", value_parser = crate::args::threads)]
     pub threads: i32,
+    /// Worker threads, each with its own proposer (the model loaded once per worker) and
+    /// solver; trajectories are shared out and the results are those of one worker.
+    /// Default: the machine's CPUs.
+    #[arg(long, value_name = "N", value_parser = crate::args::threads)]
+    pub jobs: Option<i32>,
     /// GPT-2 decoding: beams per sample (1: greedy decoding, one candidate).
     #[arg(long, default_value_t = 8, value_name = "N", value_parser = crate::args::positive)]
     pub beams: usize,
@@ -275,15 +280,25 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
             num_samples: args.num_samples.unwrap_or(args.candidates),
             seed: args.seed,
         }),
+        threads: args.threads,
     };
-    let proposer = load_proposer(model, decode)?;
-    let solver = make_solver(args.solver)?;
-    let baselines = baselines(args.baselines.as_deref())?;
-    let planner = Planner::from_boxes(proposer, solver).with_options(
-        PlannerOptions::default()
-            .with_candidates(args.candidates)
-            .with_selection(args.selection.into()),
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |n| n.max(1) as usize,
     );
+    let mut planners = (0..jobs)
+        .map(|_| {
+            Ok(
+                Planner::from_boxes(load_proposer(model, decode)?, make_solver(args.solver)?)
+                    .with_options(
+                        PlannerOptions::default()
+                            .with_candidates(args.candidates)
+                            .with_selection(args.selection.into()),
+                    ),
+            )
+        })
+        .collect::<Result<Vec<_>, Failure>>()?;
+    let baselines = baselines(args.baselines.as_deref())?;
     let options = EvalOptions {
         context: mode,
         oracle_target: args.oracle_target,
@@ -314,11 +329,18 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
             }
         }
     };
-    let mut report = evaluate_split(split, layouts, &planner, &refs, &options, &mut progress)
-        .map_err(|e| match e {
-            roblm::pipeline::Error::Eval(m) => (exit::BAD_INPUT, m),
-            other => (exit::EXTERNAL, other.to_string()),
-        })?;
+    let mut report = evaluate_split_jobs(
+        split,
+        layouts,
+        &mut planners,
+        &refs,
+        &options,
+        &mut progress,
+    )
+    .map_err(|e| match e {
+        roblm::pipeline::Error::Eval(m) => (exit::BAD_INPUT, m),
+        other => (exit::EXTERNAL, other.to_string()),
+    })?;
     if let Some(e) = log_error {
         return Err(bad(e));
     }

@@ -143,6 +143,8 @@ pub struct Decode {
     pub rank_by_goal: bool,
     /// Sample instead of beam search (`--sample`), with its settings.
     pub sampling: Option<Sampling>,
+    /// libtorch CPU threads of whichever thread decodes (`--threads`).
+    pub threads: i32,
 }
 
 /// Sampled decoding: the truncation, temperature, how many sequences and the seed.
@@ -194,6 +196,7 @@ fn load_model(dir: &Path, decode: Decode) -> Result<Box<dyn SubgoalProposer>, Fa
     use roblm::lm::{Decoding, Gpt2Proposer, ProposerOptions};
     let mut options = ProposerOptions {
         rank_by_goal: decode.rank_by_goal,
+        threads: Some(decode.threads),
         ..ProposerOptions::default()
     };
     if let Some(s) = decode.sampling {
@@ -411,6 +414,7 @@ fn plan_in<W: World>(
             beams: args.beams,
             rank_by_goal: args.rank_by_goal,
             sampling: None,
+            threads: args.threads,
         },
     )?;
     let solver = make_solver(args.solver)?;

@@ -10,4 +10,4 @@ pub use metrics::{compare_plans, Accuracy, PlanMatch, Rate};
 pub use report::{
     BaselineReport, BaselineRun, EvalReport, GroupReport, SampleOutcome, SubgoalReport,
 };
-pub use run::{choose_files, evaluate_split, EvalOptions, Progress};
+pub use run::{choose_files, evaluate_split, evaluate_split_jobs, EvalOptions, Progress};

@@ -407,6 +407,14 @@ pub struct EvalReport {
     /// Seconds of those.
     #[serde(default)]
     pub propose_seconds: f64,
+    /// Worker threads that planned (`roblm eval --jobs`): the per-sample seconds above
+    /// are each worker's own; with several, the wall clock is what a user waits.
+    #[serde(default = "one_job")]
+    pub jobs: usize,
+    /// Wall-clock seconds of the whole evaluation, set-up and baselines included (0 in
+    /// reports made before it was recorded).
+    #[serde(default)]
+    pub wall_seconds: f64,
     /// The numbers per task type.
     pub by_task_type: BTreeMap<String, GroupReport>,
     /// Success per subgoal type.
@@ -469,6 +477,10 @@ fn subgoal_reports(rates: &BTreeMap<SubgoalAction, Rate>) -> BTreeMap<String, Su
 }
 
 /// Per-second throughput, 0 when no time was measured.
+fn one_job() -> usize {
+    1
+}
+
 fn per_second(samples: usize, seconds: f64) -> f64 {
     if seconds > 0.0 {
         samples as f64 / seconds
@@ -542,6 +554,8 @@ impl EvalReport {
             seconds,
             proposals_per_s: per_second(outcomes.len(), propose_seconds),
             propose_seconds,
+            jobs: 1,
+            wall_seconds: 0.0,
             by_task_type: by_type
                 .iter()
                 .map(|(t, g)| (t.clone(), g.report()))
@@ -717,6 +731,17 @@ impl EvalReport {
                 out,
                 "| {name} on the whole task (oracle goal) | {:.3} | {:.2} | {:.1} |",
                 b.success, b.plans_per_s, b.seconds
+            );
+        }
+        if self.wall_seconds > 0.0 {
+            let _ = writeln!(
+                out,
+                "\nWall clock: {:.1} s on {} worker{} ({:.2} samples/s end to end, set-up and \
+                 baselines included).",
+                self.wall_seconds,
+                self.jobs,
+                if self.jobs == 1 { "" } else { "s" },
+                per_second(self.samples, self.wall_seconds)
             );
         }
         out

@@ -36,8 +36,11 @@
 //! println!("{}", report.to_markdown());
 //! ```
 
+use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use super::report::{BaselineRun, EvalReport, SampleOutcome, Scoring};
@@ -145,58 +148,183 @@ where
     P: SubgoalProposer + ?Sized,
     S: SymbolicSolver + ?Sized,
 {
-    let start = Instant::now();
+    let files = split_files(split, options)?;
+    let mut library = Library::new(layouts);
+    let mut collector = Collector::new(files.len(), progress);
+    for file in &files {
+        if options.cancel.as_ref().is_some_and(|c| c.is_cancelled()) {
+            break;
+        }
+        let result = evaluate_trajectory(file, &mut library, planner, baselines, options)?;
+        collector.add(file, result);
+    }
+    Ok(collector.report(split, planner, options, 1))
+}
+
+/// [`evaluate_split`] on one worker thread per planner in `planners` (each with its own
+/// proposer and solver, e.g. the same model loaded once per worker). Trajectories are
+/// handed out in order and their outcomes gathered in file order, so the report and the
+/// `progress` calls are what [`evaluate_split`] gives with any one of the planners,
+/// timings aside; the report's [`jobs`](EvalReport::jobs) says how many workers ran.
+/// The first trajectory (in file order) whose planning fails stops every worker and is
+/// the error returned.
+pub fn evaluate_split_jobs<P, S>(
+    split: &Path,
+    layouts: &Path,
+    planners: &mut [Planner<P, S>],
+    baselines: &[&dyn SymbolicSolver],
+    options: &EvalOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<EvalReport, Error>
+where
+    P: SubgoalProposer + ?Sized,
+    S: SymbolicSolver + ?Sized,
+{
+    let files = split_files(split, options)?;
+    let jobs = planners.len().min(files.len()).max(1);
+    let mut collector = Collector::new(files.len(), progress);
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let mut failure = None;
+    let (send, receive) = mpsc::channel();
+    std::thread::scope(|scope| {
+        for planner in planners.iter_mut().take(jobs) {
+            let send = send.clone();
+            let (files, next, stop) = (&files, &next, &stop);
+            scope.spawn(move || {
+                let mut library = Library::new(layouts);
+                while !stop.load(Ordering::Relaxed)
+                    && !options.cancel.as_ref().is_some_and(|c| c.is_cancelled())
+                {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(file) = files.get(k) else { break };
+                    let result =
+                        evaluate_trajectory(file, &mut library, planner, baselines, options);
+                    if result.is_err() {
+                        stop.store(true, Ordering::Relaxed);
+                    }
+                    if send.send((k, result)).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop(send);
+        // Outcomes in file order: a trajectory waits until those before it are in.
+        let mut waiting = BTreeMap::new();
+        let mut due = 0;
+        'gather: for (k, result) in receive {
+            waiting.insert(k, result);
+            while let Some(result) = waiting.remove(&due) {
+                match result {
+                    Ok(result) => collector.add(&files[due], result),
+                    Err(e) => {
+                        stop.store(true, Ordering::Relaxed);
+                        failure = Some(e);
+                        break 'gather;
+                    }
+                }
+                due += 1;
+            }
+        }
+    });
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let Some(first) = planners.first() else {
+        return Err(Error::Eval("no planner to evaluate with".into()));
+    };
+    Ok(collector.report(split, first, options, jobs))
+}
+
+/// The trajectory files an evaluation of `split` plans for, in order.
+fn split_files(split: &Path, options: &EvalOptions) -> Result<Vec<PathBuf>, Error> {
     let mut files = trajectory_files(split, None).map_err(|e| Error::Eval(e.to_string()))?;
     if options.held_out {
         files.retain(|f| is_held_out(f));
     }
-    let files = choose_files(files, options.limit);
-    let mut library = Library::new(layouts);
-    let mut outcomes = Vec::new();
-    let mut skipped = 0;
-    let mut planned = 0;
-    for (k, file) in files.iter().enumerate() {
-        if options.cancel.as_ref().is_some_and(|c| c.is_cancelled()) {
-            break;
+    Ok(choose_files(files, options.limit))
+}
+
+/// Trajectories' outcomes, gathered in file order, with the progress reported after each.
+struct Collector<'a> {
+    start: Instant,
+    total: usize,
+    done: usize,
+    outcomes: Vec<SampleOutcome>,
+    skipped: usize,
+    planned: usize,
+    progress: &'a mut dyn FnMut(&Progress),
+}
+
+impl<'a> Collector<'a> {
+    fn new(total: usize, progress: &'a mut dyn FnMut(&Progress)) -> Self {
+        Collector {
+            start: Instant::now(),
+            total,
+            done: 0,
+            outcomes: Vec::new(),
+            skipped: 0,
+            planned: 0,
+            progress,
         }
-        let done = match evaluate_trajectory(file, &mut library, planner, baselines, options)? {
+    }
+
+    fn add(&mut self, file: &Path, result: Result<Vec<SampleOutcome>, Skip>) {
+        let done = match result {
             Ok(samples) => {
-                planned += samples.iter().filter(|s| s.planned).count();
+                self.planned += samples.iter().filter(|s| s.planned).count();
                 samples
             }
             Err((n, why)) => {
                 log::warn!("{}: skipped: {why}", file.display());
-                skipped += n;
+                self.skipped += n;
                 Vec::new()
             }
         };
-        outcomes.extend(done.iter().cloned());
-        progress(&Progress {
-            done: k + 1,
-            total: files.len(),
-            samples: outcomes.len(),
-            planned,
-            skipped,
-            elapsed_s: start.elapsed().as_secs_f64(),
-            file: file.clone(),
+        self.done += 1;
+        self.outcomes.extend(done.iter().cloned());
+        (self.progress)(&Progress {
+            done: self.done,
+            total: self.total,
+            samples: self.outcomes.len(),
+            planned: self.planned,
+            skipped: self.skipped,
+            elapsed_s: self.start.elapsed().as_secs_f64(),
+            file: file.to_path_buf(),
             outcomes: done,
         });
     }
-    let mut report = EvalReport::from_outcomes(&outcomes, skipped, options.oracle_goal);
-    report.model = planner.proposer().name().to_string();
-    report.context = options.context.to_string();
-    report.solver = planner.solver().name().to_string();
-    report.target = if options.oracle_target {
-        "oracle".into()
-    } else {
-        "extracted".into()
-    };
-    report.split = split.display().to_string();
-    report.first_instruction = options.first_instruction;
-    Ok(report)
+
+    fn report<P, S>(
+        self,
+        split: &Path,
+        planner: &Planner<P, S>,
+        options: &EvalOptions,
+        jobs: usize,
+    ) -> EvalReport
+    where
+        P: SubgoalProposer + ?Sized,
+        S: SymbolicSolver + ?Sized,
+    {
+        let mut report =
+            EvalReport::from_outcomes(&self.outcomes, self.skipped, options.oracle_goal);
+        report.model = planner.proposer().name().to_string();
+        report.context = options.context.to_string();
+        report.solver = planner.solver().name().to_string();
+        report.target = if options.oracle_target {
+            "oracle".into()
+        } else {
+            "extracted".into()
+        };
+        report.split = split.display().to_string();
+        report.first_instruction = options.first_instruction;
+        report.jobs = jobs;
+        report.wall_seconds = self.start.elapsed().as_secs_f64();
+        report
+    }
 }
 
-/// A skipped trajectory: how many samples, and why.
 type Skip = (usize, String);
 
 fn evaluate_trajectory<P, S>(
