@@ -8,15 +8,16 @@ use std::time::Duration;
 
 use roblm::pipeline::eval::{evaluate_split_jobs, EvalOptions, EvalReport};
 use roblm::pipeline::plot::plot_reports;
-use roblm::pipeline::{ContextSource, ModelContext, Planner, PlannerOptions};
+use roblm::pipeline::{Planner, PlannerOptions};
 use roblm::search::SearchConfig;
 use roblm::solver::fast_downward::FastDownward;
 use roblm::solver::native::NativeSolver;
 use roblm::SymbolicSolver;
 
 use crate::exit;
-use crate::plan::{
-    context_mode, load_proposer, make_solver, Failure, SelectionChoice, SolverChoice,
+use crate::setup::{
+    context_mode, context_source, load_proposer, make_solver, set_lm_threads, Decode, Failure,
+    Sampling, SelectionChoice, SolverChoice,
 };
 
 /// Evaluate the planner on an ALFRED split.
@@ -215,17 +216,6 @@ fn baselines(arg: Option<&str>) -> Result<Vec<Box<dyn SymbolicSolver>>, Failure>
     Ok(out)
 }
 
-/// How a model folder's training contexts were written (its `roblm.json`, read by
-/// [`ModelContext::load`]; absent `context_source` fields take their defaults), else the
-/// default style.
-pub fn context_source(model: &str) -> Result<ContextSource, Failure> {
-    match ModelContext::load(std::path::Path::new(model)) {
-        Ok(Some(m)) => Ok(m.context_source),
-        Ok(None) => Ok(ContextSource::default()),
-        Err(e) => Err((exit::BAD_INPUT, e.to_string())),
-    }
-}
-
 /// Draws `reports` into `path` through the output writer.
 fn plot(path: &std::path::Path, reports: &[EvalReport]) -> Result<(), Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
@@ -270,11 +260,11 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         )));
     }
     let mode = context_mode(args.context.as_deref(), model)?;
-    crate::plan::set_lm_threads(args.threads);
-    let decode = crate::plan::Decode {
+    set_lm_threads(args.threads);
+    let decode = Decode {
         beams: args.beams,
         rank_by_goal: args.rank_by_goal,
-        sampling: args.sample.map(|spec| crate::plan::Sampling {
+        sampling: args.sample.map(|spec| Sampling {
             spec,
             temperature: args.temperature,
             num_samples: args.num_samples.unwrap_or(args.candidates),

@@ -10,6 +10,7 @@ mod lm;
 mod logging;
 mod paper;
 mod plan;
+mod setup;
 mod signals;
 mod solve;
 mod train;

@@ -3,53 +3,23 @@
 //! executes). Exit 0 when the request is achieved, 1 when not (with the reason), 2 on bad
 //! input, 3 when the model needs the `lm` feature, 4 when an external solver fails.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Duration;
 
 use roblm::alfred::{Library, Trajectory};
-use roblm::pipeline::rules::RuleProposer;
 use roblm::pipeline::{
-    AlfredWorld, ContextMode, GoalSource, ModelContext, PddlWorld, PlanBudget, PlanReport,
-    PlanRequest, Planner, PlannerOptions, Selection, World,
+    AlfredWorld, ContextMode, GoalSource, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner,
+    PlannerOptions, World,
 };
 use roblm::scene::from_pddl::{decode_location, scene_from_problem};
 use roblm::scene::{Knowledge, Scene};
-use roblm::search::SearchConfig;
-use roblm::solver::native::NativeSolver;
-use roblm::{SubgoalProposer, SymbolicSolver};
 use serde_json::json;
 
 use crate::exit;
-
-/// Which solver reaches each subgoal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum SolverChoice {
-    /// The native heuristic search.
-    Native,
-    /// The external Fast Downward (`up-fast-downward`).
-    FastDownward,
-}
-
-/// Which of the candidates that reach their goal is returned.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum SelectionChoice {
-    /// The best-ranked one (the proposer's score).
-    #[value(alias = "first")]
-    Best,
-    /// Of those serving the best-ranked one's goal, the one whose sub-plans took the
-    /// fewest steps its subgoals did not say (a move before a pickup...), the
-    /// better-ranked on ties.
-    LeastDetour,
-}
-
-impl From<SelectionChoice> for Selection {
-    fn from(c: SelectionChoice) -> Self {
-        match c {
-            SelectionChoice::Best => Selection::BestScore,
-            SelectionChoice::LeastDetour => Selection::LeastDetour,
-        }
-    }
-}
+use crate::setup::{
+    context_mode, context_source, load_proposer, make_solver, set_lm_threads, Decode, Failure,
+    SelectionChoice, SolverChoice,
+};
 
 /// Plan a household request end to end.
 ///
@@ -122,143 +92,6 @@ pub struct PlanArgs {
     pub json: bool,
 }
 
-/// An error with its exit code.
-pub type Failure = (u8, String);
-
-/// Sets libtorch's CPU threads for the language model (nothing without feature `lm`).
-pub fn set_lm_threads(threads: i32) {
-    #[cfg(feature = "lm")]
-    tch::set_num_threads(threads.max(1));
-    #[cfg(not(feature = "lm"))]
-    let _ = threads;
-}
-
-/// How a GPT-2 proposer decodes and ranks (the CLI's `--beams` and `--rank-by-goal`).
-#[derive(Debug, Clone, Copy)]
-#[cfg_attr(not(feature = "lm"), allow(dead_code))]
-pub struct Decode {
-    /// Beams (1: greedy).
-    pub beams: usize,
-    /// Rank candidates by their goal first.
-    pub rank_by_goal: bool,
-    /// Sample instead of beam search (`--sample`), with its settings.
-    pub sampling: Option<Sampling>,
-    /// libtorch CPU threads of whichever thread decodes (`--threads`).
-    pub threads: i32,
-}
-
-/// Sampled decoding: the truncation, temperature, how many sequences and the seed.
-#[derive(Debug, Clone, Copy)]
-#[cfg_attr(not(feature = "lm"), allow(dead_code))]
-pub struct Sampling {
-    /// `top-k` and/or `top-p`.
-    pub spec: crate::args::SampleSpec,
-    /// Temperature (> 0).
-    pub temperature: f64,
-    /// Sequences drawn per request.
-    pub num_samples: usize,
-    /// Seed of the sampler (every request draws from the same seed: reproducible).
-    pub seed: u64,
-}
-
-impl Decode {
-    /// How it decodes, for reports: `greedy`, `beams=8`, or the sampling settings.
-    pub fn describe(&self) -> String {
-        match &self.sampling {
-            Some(s) => format!(
-                "sample {} temperature={} samples={} seed={}",
-                s.spec, s.temperature, s.num_samples, s.seed
-            ),
-            None if self.beams <= 1 => "greedy".to_string(),
-            None => format!("beams={}", self.beams),
-        }
-    }
-}
-
-/// The proposer named by `--model`: `rules`, or a model folder (feature `lm`) decoding
-/// as `decode` says.
-pub fn load_proposer(model: &str, decode: Decode) -> Result<Box<dyn SubgoalProposer>, Failure> {
-    if model == "rules" {
-        return Ok(Box::new(RuleProposer::new()));
-    }
-    let dir = Path::new(model);
-    if !dir.is_dir() {
-        return Err((
-            exit::BAD_INPUT,
-            format!("--model {model}: no such folder (or use `rules`)"),
-        ));
-    }
-    load_model(dir, decode)
-}
-
-#[cfg(feature = "lm")]
-fn load_model(dir: &Path, decode: Decode) -> Result<Box<dyn SubgoalProposer>, Failure> {
-    use roblm::lm::{Decoding, Gpt2Proposer, ProposerOptions};
-    let mut options = ProposerOptions {
-        rank_by_goal: decode.rank_by_goal,
-        threads: Some(decode.threads),
-        ..ProposerOptions::default()
-    };
-    if let Some(s) = decode.sampling {
-        options.decoding = Decoding::Sample {
-            temperature: s.temperature,
-            top_k: s.spec.top_k,
-            top_p: s.spec.top_p,
-            seed: s.seed,
-        };
-        options.num_samples = Some(s.num_samples);
-    } else if decode.beams <= 1 {
-        options.decoding = Decoding::Greedy;
-    } else if let Decoding::Beam { beams: b, .. } = &mut options.decoding {
-        *b = decode.beams;
-    }
-    let proposer = Gpt2Proposer::load(dir, options)
-        .map_err(|e| (exit::BAD_INPUT, format!("--model {}: {e}", dir.display())))?;
-    Ok(Box::new(proposer))
-}
-
-#[cfg(not(feature = "lm"))]
-fn load_model(dir: &Path, _decode: Decode) -> Result<Box<dyn SubgoalProposer>, Failure> {
-    Err((
-        exit::UNSUPPORTED,
-        format!(
-            "--model {}: language models need roblm built with `--features lm` (or use `--model rules`)",
-            dir.display()
-        ),
-    ))
-}
-
-/// The context a model folder was trained with (its `roblm.json`, else `training.json`'s
-/// `context`), if recorded.
-pub fn model_context(model: &str) -> Option<ContextMode> {
-    if let Ok(Some(m)) = ModelContext::load(Path::new(model)) {
-        return Some(m.context);
-    }
-    let text = std::fs::read_to_string(Path::new(model).join("training.json")).ok()?;
-    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
-    v.get("context")?.as_str()?.parse().ok()
-}
-
-/// `--context`, else the model's, else none.
-pub fn context_mode(arg: Option<&str>, model: &str) -> Result<ContextMode, Failure> {
-    match arg {
-        Some(s) => s
-            .parse()
-            .map_err(|e: roblm::pipeline::Error| (exit::BAD_INPUT, format!("--context: {e}"))),
-        None => Ok(model_context(model).unwrap_or(ContextMode::None)),
-    }
-}
-
-/// The solver named by `--solver`.
-pub fn make_solver(choice: SolverChoice) -> Result<Box<dyn SymbolicSolver>, Failure> {
-    match choice {
-        SolverChoice::Native => Ok(Box::new(NativeSolver::new(SearchConfig::default()))),
-        SolverChoice::FastDownward => roblm::solver::fast_downward::FastDownward::discover()
-            .map(|fd| Box::new(fd) as Box<dyn SymbolicSolver>)
-            .map_err(|e| (exit::EXTERNAL, format!("fast-downward: {e}"))),
-    }
-}
-
 /// Runs `plan`.
 pub fn run(args: PlanArgs) -> u8 {
     match run_inner(&args) {
@@ -306,7 +139,7 @@ fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
         .map_err(|e| bad(e.to_string()))?;
     let world = AlfredWorld::new(world)
         .map_err(|e| bad(e.to_string()))?
-        .with_context(crate::eval::context_source(&args.model)?);
+        .with_context(context_source(&args.model)?);
     let required = if args.task_goal {
         match world.dataset_goal() {
             Some(Ok((_, c))) => Some(c),
@@ -369,7 +202,7 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     };
     let world = PddlWorld::new(domain, problem, scene)
         .map_err(|e| bad(e.to_string()))?
-        .with_context(crate::eval::context_source(&args.model)?);
+        .with_context(context_source(&args.model)?);
     let required = args.task_goal.then(|| world.problem_goal().clone());
     let report = plan_in(&world, args, goal, mode, required)?;
     let actions = || {
