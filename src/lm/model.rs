@@ -155,18 +155,15 @@ impl Attention {
             v = layer.v.f_narrow(2, 0, own_past + t)?;
             shared = layer.shared.as_ref();
         }
-        let dropout = if train { self.attn_pdrop } else { 0.0 };
+        let attn_dropout = if train { self.attn_pdrop } else { 0.0 };
         let y = match (shared, view.mask) {
             (Some((shared_k, shared_v)), _) => {
                 self.attend_with_prefix(&q, (shared_k, shared_v), (&k, &v))?
             }
-            (None, mask) => self.attend(&q, &k, &v, mask, view, dropout)?,
+            (None, mask) => self.attend(&q, &k, &v, mask, view, attn_dropout)?,
         };
         let y = y.f_transpose(1, 2)?.f_contiguous()?.f_view([b, t, c])?;
-        Ok(self
-            .c_proj
-            .forward(&y)?
-            .f_dropout(self.resid_pdrop, train)?)
+        dropout(self.c_proj.forward(&y)?, self.resid_pdrop, train)
     }
 
     /// Attention over keys and values of the same rows (the cache's or the input's own).
@@ -278,10 +275,17 @@ impl Mlp {
             Activation::Gelu => h.f_gelu("none")?,
             Activation::Relu => h.f_relu()?,
         };
-        Ok(self
-            .c_proj
-            .forward(&h)?
-            .f_dropout(self.resid_pdrop, train)?)
+        dropout(self.c_proj.forward(&h)?, self.resid_pdrop, train)
+    }
+}
+
+/// Dropout while training; otherwise `x` itself (no operator run: decoding calls this
+/// several times a step).
+fn dropout(x: Tensor, p: f64, train: bool) -> Result<Tensor, Error> {
+    if train && p > 0.0 {
+        Ok(x.f_dropout(p, true)?)
+    } else {
+        Ok(x)
     }
 }
 
@@ -768,7 +772,7 @@ impl Gpt2 {
         let x = Tensor::f_embedding(&self.wte, input_ids, -1, false, false)?.f_add(
             &Tensor::f_embedding(&self.wpe, &positions, -1, false, false)?,
         )?;
-        let mut x = x.f_dropout(self.embd_pdrop, train)?;
+        let mut x = dropout(x, self.embd_pdrop, train)?;
         let view = AttentionView {
             past,
             mask: mask.as_ref(),
