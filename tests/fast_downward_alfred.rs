@@ -111,3 +111,49 @@ fn converted_alfred_task_is_in_action_costs_form() {
         "the repeated l3 is declared once"
     );
 }
+
+/// The demo kitchen's request planned with Fast Downward on every subgoal: each
+/// sub-problem it is given is pruned to a small part of the scene, every sub-plan holds
+/// in the full sub-problem, and the chained plan reaches the kitchen's task goal.
+#[test]
+fn subgoal_problems_reach_fast_downward_pruned() {
+    use roblm::alfred::Library;
+    use roblm::pipeline::rules::RuleProposer;
+    use roblm::pipeline::{AlfredWorld, ContextMode, PlanRequest, Planner, World};
+
+    let Some(fd) = fast_downward() else {
+        return;
+    };
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let traj = root.join("domains/household/scenes/demo/pick_clean_then_place_in_recep-Apple-None-DiningTable-90/trial_demo_kitchen/traj_data.json");
+    let world = Library::new(&root.join("domains/household/scenes/layouts"))
+        .world(&traj)
+        .unwrap();
+    let world = AlfredWorld::new(world).unwrap();
+    let planner = Planner::new(RuleProposer::new(), fd);
+    let request = PlanRequest::new("Put a washed apple on the table.").context(ContextMode::Graph);
+    let report = planner.plan(&world, &request).unwrap();
+    assert!(
+        report.achieved_without_fallback(),
+        "{:?}",
+        report.failure_reason()
+    );
+    assert_eq!(report.sub_plans.len(), 6);
+    for p in &report.sub_plans {
+        let size = p
+            .pruned
+            .unwrap_or_else(|| panic!("{:?} not pruned", p.subgoal));
+        assert!(
+            size.kept_objects * 4 <= size.total_objects,
+            "{:?}: {size:?}",
+            p.subgoal
+        );
+    }
+    let goal = world.dataset_goal().unwrap().unwrap().1;
+    let problem = world.goal_problem(&world.initial_state(), &goal);
+    let plan = roblm::pddl::Plan {
+        steps: report.steps.clone(),
+    };
+    let verdict = roblm::validate::validate(world.domain(), &problem, &plan).unwrap();
+    assert!(verdict.is_valid(), "{verdict}");
+}

@@ -389,3 +389,111 @@ fn an_unlabelled_trajectory_is_planned_for() {
     }
     assert!(planned >= 5, "{planned} of 10");
 }
+
+/// The native solver made to read PDDL problems, as an external solver does, so the
+/// planner gives it pruned subgoal problems.
+struct ProblemReader(NativeSolver);
+
+impl roblm::solver::SymbolicSolver for ProblemReader {
+    fn name(&self) -> &str {
+        "native-problems"
+    }
+
+    fn solve(
+        &self,
+        domain: &roblm::pddl::Domain,
+        problem: &roblm::pddl::Problem,
+        budget: &roblm::search::Budget,
+    ) -> Result<roblm::search::SolveReport, roblm::solver::Error> {
+        self.0.solve(domain, problem, budget)
+    }
+}
+
+/// Expert subgoals replayed on rebuilt scenes, `valid_seen` and held-out `train`,
+/// with a solver that reads problems: the pruned sub-problems keep a small share of the
+/// scene, their plans hold in the full problems (the planner checks that; the final
+/// plan is validated here against the task goal once more), and the plans reached are
+/// the ones the full sub-problems give.
+#[test]
+fn pruned_sub_problems_give_plans_valid_in_the_whole_scene() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let root = shared.join("alfred/json_2.1.0");
+    let mut files: Vec<PathBuf> =
+        roblm::alfred::dataset::trajectory_files(&root.join("valid_seen"), None)
+            .unwrap()
+            .into_iter()
+            .step_by(40)
+            .collect();
+    files.extend(
+        roblm::alfred::dataset::trajectory_files(&root.join("train"), None)
+            .unwrap()
+            .into_iter()
+            .filter(|f| roblm::alfred::dataset::is_held_out(f))
+            .step_by(60)
+            .take(5),
+    );
+    let mut library = Library::new(&shared.join("alfred/layouts"));
+    let (mut sub_plans, mut pruned, mut kept, mut total, mut requests) = (0, 0, 0, 0, 0);
+    let (mut fewest, mut most) = (usize::MAX, 0);
+    for file in &files {
+        let trajectory = Trajectory::load(file).unwrap();
+        let Ok(world) = library.world_of(file, &trajectory) else {
+            continue;
+        };
+        let world = AlfredWorld::new(world).unwrap();
+        let Ok(subgoals) = trajectory.expert_subgoals(file) else {
+            continue;
+        };
+        let goal = task_goal(&world);
+        let request = PlanRequest::new("expert replay").require_goal(goal);
+        let plan = |prune: bool| {
+            Planner::new(
+                FixedProposer::single(subgoals.clone()),
+                ProblemReader(native()),
+            )
+            .with_options(roblm::pipeline::PlannerOptions::default().with_pruning(prune))
+            .plan(&world, &request)
+            .unwrap()
+        };
+        let with = plan(true);
+        let without = plan(false);
+        assert_eq!(
+            with.achieved_without_fallback(),
+            without.achieved_without_fallback(),
+            "{}",
+            file.display()
+        );
+        if !with.achieved_without_fallback() {
+            continue;
+        }
+        requests += 1;
+        assert_valid(&world, &with.steps);
+        assert!(without.sub_plans.iter().all(|p| p.pruned.is_none()));
+        for p in &with.sub_plans {
+            sub_plans += 1;
+            if let Some(size) = p.pruned {
+                pruned += 1;
+                kept += size.kept_objects;
+                total += size.total_objects;
+                fewest = fewest.min(size.kept_objects);
+                most = most.max(size.kept_objects);
+            }
+        }
+    }
+    assert!(
+        requests >= 8,
+        "{requests} expert replays reached their goal"
+    );
+    // Nearly every sub-problem is pruned and keeps a small part of its scene.
+    assert!(
+        pruned * 10 >= sub_plans * 9,
+        "{pruned} of {sub_plans} pruned"
+    );
+    assert!(kept * 4 <= total, "{kept} of {total} objects kept");
+    eprintln!(
+        "{requests} replays: {pruned} of {sub_plans} sub-problems pruned, {kept} of {total} \
+         objects kept ({fewest} to {most} a sub-problem)"
+    );
+}

@@ -5,14 +5,17 @@
 use std::time::Instant;
 
 use super::request::PlanBudget;
-use super::trace::{AttemptFailure, PlanStatus, SubPlan, Timings};
+use log::debug;
+
+use super::trace::{AttemptFailure, PlanStatus, PrunedSize, SubPlan, Timings};
 use super::world::World;
 use super::Error;
 use crate::pddl::ast::{Condition, PlanStep};
 use crate::pddl::Problem;
 use crate::search::{Budget, CancelToken, Limit, Outcome};
-use crate::solver::SymbolicSolver;
+use crate::solver::{relevance, SymbolicSolver};
 use crate::subgoal::Subgoal;
+use crate::task::Task;
 
 /// The request's clock: its start, deadline and cancellation.
 pub(super) struct Clock {
@@ -132,6 +135,8 @@ pub(super) struct Solves<'a, S: ?Sized> {
     pub solver: &'a S,
     pub ground_views: bool,
     pub validate_sub_plans: bool,
+    /// Whether problems for a solver that grounds them itself are pruned first.
+    pub prune: bool,
     pub budget: &'a PlanBudget,
     pub clock: &'a Clock,
 }
@@ -207,11 +212,116 @@ impl<S: SymbolicSolver + ?Sized> Solves<'_, S> {
     }
 
     /// One solve of `problem` from `state` under the request's budget (on the world's
-    /// ground view when the solver takes one); the plan is validated against `problem`.
+    /// ground view when the solver takes one, else first on the problem cut down to what
+    /// matters to its goal); the plan is validated against `problem`.
     pub fn solve<W: World>(
         &self,
         world: &W,
         state: &W::State,
+        problem: &Problem,
+        subgoal: Option<&Subgoal>,
+        at: usize,
+        timings: &mut Timings,
+    ) -> Result<SolveEnd, Error> {
+        let view = if self.ground_views || self.prune {
+            let t = Instant::now();
+            let v = world.ground_view(state, &problem.goal);
+            timings.compile_s += t.elapsed().as_secs_f64();
+            v
+        } else {
+            None
+        };
+        if !self.ground_views {
+            if let Some(end) =
+                self.solve_pruned(world, view.as_ref(), problem, subgoal, at, timings)?
+            {
+                return Ok(end);
+            }
+        }
+        let task = view.filter(|_| self.ground_views);
+        let end = self.run(world, task.as_ref(), problem, subgoal, at, timings)?;
+        let SolveEnd::Solved(sub_plan) = end else {
+            return Ok(end);
+        };
+        if self.validate_sub_plans {
+            let t = Instant::now();
+            let checked = world.check_plan(problem, &sub_plan.steps);
+            timings.validate_s += t.elapsed().as_secs_f64();
+            if let Err(refusal) = checked {
+                let failure = AttemptFailure::InvalidSubPlan {
+                    at,
+                    reason: refusal.reason,
+                };
+                return Ok(SolveEnd::Failed(sub_plan, failure));
+            }
+        }
+        Ok(SolveEnd::Solved(sub_plan))
+    }
+
+    /// Solves `problem` cut down by relevance pruning, when pruning drops anything: the
+    /// plan is returned only when it holds in the full `problem` (the proof that what
+    /// was dropped did not matter). `None` sends the caller to the full problem.
+    fn solve_pruned<W: World>(
+        &self,
+        world: &W,
+        view: Option<&Task>,
+        problem: &Problem,
+        subgoal: Option<&Subgoal>,
+        at: usize,
+        timings: &mut Timings,
+    ) -> Result<Option<SolveEnd>, Error> {
+        let Some(view) = view else {
+            return Ok(None);
+        };
+        let t = Instant::now();
+        let pruned = relevance::prune(world.domain(), problem, view);
+        timings.compile_s += t.elapsed().as_secs_f64();
+        let Some(pruned) = pruned else {
+            return Ok(None);
+        };
+        let size = PrunedSize {
+            kept_objects: pruned.kept_objects,
+            total_objects: pruned.total_objects,
+        };
+        let end = self.run(world, None, &pruned.problem, subgoal, at, timings)?;
+        let mut sub_plan = match end {
+            SolveEnd::Solved(sub_plan) => sub_plan,
+            SolveEnd::Stopped(mut sub_plan) => {
+                sub_plan.pruned = Some(size);
+                return Ok(Some(SolveEnd::Stopped(sub_plan)));
+            }
+            SolveEnd::Failed(sub_plan, _) => {
+                debug!(
+                    "pruned sub-problem ({} of {} objects): {}; solving the full problem",
+                    size.kept_objects, size.total_objects, sub_plan.outcome
+                );
+                return Ok(None);
+            }
+        };
+        let t = Instant::now();
+        let checked = world.check_plan(problem, &sub_plan.steps);
+        timings.validate_s += t.elapsed().as_secs_f64();
+        match checked {
+            Ok(_) => {
+                sub_plan.pruned = Some(size);
+                Ok(Some(SolveEnd::Solved(sub_plan)))
+            }
+            Err(refusal) => {
+                debug!(
+                    "the pruned sub-problem's plan fails in the full problem ({}); solving the full problem",
+                    refusal.reason
+                );
+                Ok(None)
+            }
+        }
+    }
+
+    /// Runs the solver on `task` (a ground view) or else on `problem`, under the
+    /// request's budget; the plan is not validated.
+    fn run<W: World>(
+        &self,
+        world: &W,
+        task: Option<&Task>,
         problem: &Problem,
         subgoal: Option<&Subgoal>,
         at: usize,
@@ -228,17 +338,9 @@ impl<S: SymbolicSolver + ?Sized> Solves<'_, S> {
         };
         solve_budget.expansions = self.budget.expansions_per_solve;
         solve_budget.cancel = self.budget.cancel.clone();
-        let view = if self.ground_views {
-            let t = Instant::now();
-            let v = world.ground_view(state, &problem.goal);
-            timings.compile_s += t.elapsed().as_secs_f64();
-            v
-        } else {
-            None
-        };
         let t = Instant::now();
-        let solved = match view {
-            Some(task) => self.solver.solve_task(&task, &solve_budget),
+        let solved = match task {
+            Some(task) => self.solver.solve_task(task, &solve_budget),
             None => self.solver.solve(world.domain(), problem, &solve_budget),
         }
         .map_err(|source| Error::Solver {
@@ -252,36 +354,26 @@ impl<S: SymbolicSolver + ?Sized> Solves<'_, S> {
             steps: Vec::new(),
             cost: 0,
             stats: solved.stats,
+            pruned: None,
         };
-        let plan = match solved.outcome {
-            Outcome::Solved(plan) => plan,
-            Outcome::Cancelled => return Ok(SolveEnd::Stopped(sub_plan)),
+        match solved.outcome {
+            Outcome::Solved(plan) => {
+                sub_plan.steps = plan.steps;
+                sub_plan.cost = plan.cost;
+                Ok(SolveEnd::Solved(sub_plan))
+            }
+            Outcome::Cancelled => Ok(SolveEnd::Stopped(sub_plan)),
             Outcome::BudgetExhausted(Limit::Time) if self.clock.stop_reason().is_some() => {
-                return Ok(SolveEnd::Stopped(sub_plan))
+                Ok(SolveEnd::Stopped(sub_plan))
             }
             other => {
                 let outcome = other.name();
-                return Ok(SolveEnd::Failed(
+                Ok(SolveEnd::Failed(
                     sub_plan,
                     AttemptFailure::NotSolved { at, outcome },
-                ));
-            }
-        };
-        sub_plan.steps = plan.steps;
-        sub_plan.cost = plan.cost;
-        if self.validate_sub_plans {
-            let t = Instant::now();
-            let checked = world.check_plan(problem, &sub_plan.steps);
-            timings.validate_s += t.elapsed().as_secs_f64();
-            if let Err(refusal) = checked {
-                let failure = AttemptFailure::InvalidSubPlan {
-                    at,
-                    reason: refusal.reason,
-                };
-                return Ok(SolveEnd::Failed(sub_plan, failure));
+                ))
             }
         }
-        Ok(SolveEnd::Solved(sub_plan))
     }
 
     /// Solves `goal` from `state` directly (a fallback).

@@ -51,7 +51,8 @@ pub use pddl_world::{PddlGoal, PddlState, PddlWorld};
 pub use planner::{Planner, PlannerOptions, Selection};
 pub use request::{PlanBudget, PlanRequest};
 pub use trace::{
-    Attempt, AttemptFailure, GoalSource, PlanPath, PlanReport, PlanStatus, SubPlan, Timings,
+    Attempt, AttemptFailure, GoalSource, PlanPath, PlanReport, PlanStatus, PrunedSize, SubPlan,
+    Timings,
 };
 pub use world::{ContextMode, GroundingContext, Refusal, World};
 

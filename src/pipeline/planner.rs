@@ -34,6 +34,12 @@ pub struct PlannerOptions {
     pub validate_sub_plans: bool,
     /// Which of the accepted candidates is returned.
     pub selection: Selection,
+    /// Whether a solver that grounds problems itself (Fast Downward) is first given the
+    /// subgoal problem cut down to the objects that matter to it
+    /// ([`crate::solver::relevance`]); its plan is checked against the full problem,
+    /// which is solved instead when the pruned one fails. Solvers of ground views never
+    /// need it.
+    pub prune_sub_problems: bool,
 }
 
 impl Default for PlannerOptions {
@@ -43,6 +49,7 @@ impl Default for PlannerOptions {
             fallback: true,
             validate_sub_plans: true,
             selection: Selection::default(),
+            prune_sub_problems: true,
         }
     }
 }
@@ -63,6 +70,12 @@ impl PlannerOptions {
     /// With this selection.
     pub fn with_selection(mut self, selection: Selection) -> Self {
         self.selection = selection;
+        self
+    }
+
+    /// With or without relevance pruning of the problems given to the solver.
+    pub fn with_pruning(mut self, prune: bool) -> Self {
+        self.prune_sub_problems = prune;
         self
     }
 }
@@ -282,6 +295,7 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
             solver: &*self.solver,
             ground_views: self.solver.accepts_ground_tasks(),
             validate_sub_plans: self.options.validate_sub_plans,
+            prune: self.options.prune_sub_problems,
             budget: &request.budget,
             clock: &clock,
         };

@@ -117,6 +117,18 @@ pub struct SubPlan {
     pub cost: u64,
     /// The solver's statistics and timings.
     pub stats: Stats,
+    /// How far relevance pruning cut the problem the solver was given
+    /// ([`crate::solver::relevance`]); `None` when it solved the full problem.
+    pub pruned: Option<PrunedSize>,
+}
+
+/// The objects of a pruned sub-problem against those of the full one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PrunedSize {
+    /// Objects the pruned problem kept.
+    pub kept_objects: usize,
+    /// Objects of the full problem.
+    pub total_objects: usize,
 }
 
 /// Why an attempt stopped before reaching its goal.
@@ -370,5 +382,9 @@ fn sub_plan_json(p: &SubPlan) -> Value {
         "generated": p.stats.generated,
         "search_s": p.stats.search_s,
         "total_s": p.stats.total_s,
+        "objects": p.pruned.map(|s| json!({
+            "kept": s.kept_objects,
+            "total": s.total_objects,
+        })),
     })
 }

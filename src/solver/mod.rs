@@ -1,8 +1,10 @@
 //! The [`SymbolicSolver`] trait and its implementations: the native search and the
-//! Fast Downward adapter.
+//! Fast Downward adapter; [`relevance`] cuts the problems given to solvers that ground
+//! them themselves down to what matters to their goal.
 
 pub mod fast_downward;
 pub mod native;
+pub mod relevance;
 
 pub use fast_downward::FastDownward;
 pub use native::NativeSolver;

@@ -75,6 +75,10 @@ pub struct EvalArgs {
     /// Which of the candidates that reach their goal is returned.
     #[arg(long, value_enum, default_value = "best", value_name = "HOW")]
     pub selection: SelectionChoice,
+    /// Give a solver that grounds problems itself (`fast-downward`) each subgoal's whole
+    /// problem, not the problem cut down to the objects that matter to the subgoal.
+    #[arg(long)]
+    pub full_sub_problems: bool,
     /// Time limit for each sample's planning request, in seconds.
     #[arg(long, default_value = "60", value_name = "SECS", value_parser = crate::args::seconds)]
     pub time_limit: Duration,
@@ -283,7 +287,8 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
                     .with_options(
                         PlannerOptions::default()
                             .with_candidates(args.candidates)
-                            .with_selection(args.selection.into()),
+                            .with_selection(args.selection.into())
+                            .with_pruning(!args.full_sub_problems),
                     ),
             )
         })

@@ -62,6 +62,10 @@ pub struct PlanArgs {
     /// The solver for the subgoals.
     #[arg(long, value_enum, default_value = "native")]
     pub solver: SolverChoice,
+    /// Give a solver that grounds problems itself (`fast-downward`) each subgoal's whole
+    /// problem, not the problem cut down to the objects that matter to the subgoal.
+    #[arg(long)]
+    pub full_sub_problems: bool,
     /// Give the planner the task's own goal (the trajectory's `pddl_params`, or the
     /// problem's `:goal`) instead of the goal it reads from the request: an oracle, for
     /// comparison. Candidates must reach it and the fallback solves it.
@@ -254,7 +258,8 @@ fn plan_in<W: World>(
     let planner = Planner::from_boxes(proposer, solver).with_options(
         PlannerOptions::default()
             .with_candidates(args.candidates)
-            .with_selection(args.selection.into()),
+            .with_selection(args.selection.into())
+            .with_pruning(!args.full_sub_problems),
     );
     let mut budget = PlanBudget::unlimited();
     if let Some(t) = args.time_limit {
@@ -347,9 +352,12 @@ fn text(report: &PlanReport, mode: ContextMode) -> String {
             .subgoal
             .as_ref()
             .map_or("task goal (fallback)".to_string(), |s| s.to_string());
+        let pruned = p.pruned.map_or(String::new(), |s| {
+            format!(", {} of {} objects", s.kept_objects, s.total_objects)
+        });
         let _ = writeln!(
             out,
-            "  {name}: {}, {} actions, cost {}, {} expanded, {:.3} s",
+            "  {name}: {}, {} actions, cost {}, {} expanded, {:.3} s{pruned}",
             p.outcome,
             p.steps.len(),
             p.cost,
