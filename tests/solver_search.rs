@@ -185,7 +185,7 @@ fn lmcut_refuses_conditional_effects() {
     let config = SearchConfig::parse("astar(lmcut())").expect("parses");
     assert!(matches!(
         solve(&task, &config, &Budget::unlimited()),
-        Err(roblm::solver::Error::Unsupported(_))
+        Err(roblm::search::Error::Unsupported(_))
     ));
 }
 

@@ -270,7 +270,7 @@ fn cause_of(e: &Error) -> &'static str {
         Error::Plan { .. } => "plan does not apply",
         Error::Domain(_) => "domain",
         Error::Task(_) => "grounding",
-        Error::Solver(_) => "search",
+        Error::Search(_) => "search",
         _ => "other",
     }
 }

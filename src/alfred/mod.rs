@@ -143,7 +143,7 @@ pub enum Error {
     Task(#[from] crate::task::Error),
     /// The search failed (bad configuration, unsupported feature).
     #[error(transparent)]
-    Solver(#[from] crate::solver::Error),
+    Search(#[from] crate::search::Error),
     /// The household domain failed to load (a bug: it ships with the crate).
     #[error("household domain: {0}")]
     Domain(String),

@@ -9,7 +9,7 @@
 //!
 //! ```no_run
 //! use roblm::search::{solve, Budget, SearchConfig};
-//! # fn demo(task: &roblm::task::Task) -> Result<(), roblm::solver::Error> {
+//! # fn demo(task: &roblm::task::Task) -> Result<(), roblm::search::Error> {
 //! let config = SearchConfig::parse("lazy_greedy([ff()], preferred=[ff()])").unwrap();
 //! let report = solve(task, &config, &Budget::unlimited().with_time(std::time::Duration::from_secs(10)))?;
 //! if let Some(plan) = report.outcome.plan() {
@@ -29,6 +29,21 @@ pub use heuristics::{CostType, Heuristic, HeuristicKind, HeuristicSpec};
 
 /// The budgets live in [`crate::budget`]; they are re-exported here, beside the search.
 pub use crate::budget::{Budget, CancelToken, Limit, Stop};
+
+/// Why a search could not run: the task or the configuration, never "no plan" (that is
+/// an [`Outcome`]). The solvers above the search turn it into their own error, variant
+/// for variant.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The task is malformed for the search (a plan that does not replay...).
+    #[error("invalid task: {0}")]
+    InvalidTask(String),
+    /// The configuration needs something the task lacks (a heuristic that cannot read
+    /// conditional effects or action costs...).
+    #[error("unsupported: {0}")]
+    Unsupported(String),
+}
 
 use crate::pddl::ast::PlanStep;
 
@@ -139,7 +154,7 @@ pub fn solve(
     task: &crate::task::Task,
     config: &SearchConfig,
     budget: &Budget,
-) -> Result<SolveReport, crate::solver::Error> {
+) -> Result<SolveReport, Error> {
     let (outcome, mut stats) = engine::run(task, config, budget)?;
     stats.facts = task.num_facts() as u64;
     stats.ground_actions = task.operators().len() as u64;

@@ -32,6 +32,15 @@ pub enum Error {
     FastDownward(fast_downward::FdError),
 }
 
+impl From<crate::search::Error> for Error {
+    fn from(e: crate::search::Error) -> Self {
+        match e {
+            crate::search::Error::InvalidTask(m) => Error::InvalidTask(m),
+            crate::search::Error::Unsupported(m) => Error::Unsupported(m),
+        }
+    }
+}
+
 /// A planner that solves a PDDL task within a budget.
 ///
 /// Object-safe and `Send + Sync`, so callers can hold `Box<dyn SymbolicSolver>` and run

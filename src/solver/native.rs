@@ -111,6 +111,6 @@ impl SymbolicSolver for NativeSolver {
     }
 
     fn solve_task(&self, task: &Task, budget: &Budget) -> Result<SolveReport, Error> {
-        search::solve(task, &self.config, budget)
+        Ok(search::solve(task, &self.config, budget)?)
     }
 }

@@ -12,7 +12,7 @@ pub fn search(
     task: &Task,
     config: &SearchConfig,
     budget: &Budget,
-) -> Result<(Outcome, Stats), crate::solver::Error> {
+) -> Result<(Outcome, Stats), crate::search::Error> {
     let mut cx = Context::new(task, config, budget)?;
     let ne = config.evaluators.len();
     let np = if cx.uses_preferred() { ne } else { 0 };

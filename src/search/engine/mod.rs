@@ -129,7 +129,7 @@ impl<'t> Context<'t> {
         task: &'t Task,
         config: &SearchConfig,
         budget: &'t Budget,
-    ) -> Result<Self, crate::solver::Error> {
+    ) -> Result<Self, crate::search::Error> {
         let mut specs: Vec<HeuristicSpec> = Vec::new();
         let index = |s: &HeuristicSpec, specs: &mut Vec<HeuristicSpec>| {
             specs.iter().position(|x| x == s).unwrap_or_else(|| {
@@ -299,7 +299,7 @@ impl<'t> Context<'t> {
 
     /// The plan reaching `goal`; an error when its cost does not fit a [`Cost`]
     /// (action costs are bounded, so only a plan of billions of steps could).
-    pub(crate) fn plan(&self, goal: StateId) -> Result<SolvedPlan, crate::solver::Error> {
+    pub(crate) fn plan(&self, goal: StateId) -> Result<SolvedPlan, crate::search::Error> {
         let mut ops = Vec::new();
         let mut cur = goal.0;
         while self.nodes[cur as usize].parent != NONE {
@@ -308,7 +308,7 @@ impl<'t> Context<'t> {
         }
         ops.reverse();
         let cost = plan_cost(ops.iter().map(|&o| self.task.operator(o).cost)).ok_or_else(|| {
-            crate::solver::Error::Unsupported(format!(
+            crate::search::Error::Unsupported(format!(
                 "the cost of a plan of {} steps exceeds {}",
                 ops.len(),
                 Cost::MAX
@@ -339,10 +339,10 @@ pub fn run(
     task: &Task,
     config: &SearchConfig,
     budget: &Budget,
-) -> Result<(Outcome, Stats), crate::solver::Error> {
+) -> Result<(Outcome, Stats), crate::search::Error> {
     config
         .validate()
-        .map_err(|e| crate::solver::Error::InvalidTask(e.to_string()))?;
+        .map_err(|e| crate::search::Error::InvalidTask(e.to_string()))?;
     match config.engine {
         EngineKind::Eager => eager::search(task, config, budget),
         EngineKind::Lazy => lazy::search(task, config, budget),

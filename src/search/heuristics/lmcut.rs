@@ -8,7 +8,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::{CostType, Heuristic};
-use crate::solver::Error;
+use crate::search::Error;
 use crate::task::cost::capped_add;
 use crate::task::{Literal, OpId, State, Task};
 

@@ -117,7 +117,7 @@ impl HeuristicSpec {
     pub fn build<'t>(
         &self,
         task: &'t Task,
-    ) -> Result<Box<dyn Heuristic + 't>, crate::solver::Error> {
+    ) -> Result<Box<dyn Heuristic + 't>, crate::search::Error> {
         Ok(match self.kind {
             HeuristicKind::Blind => Box::new(blind::Blind::new(task, self.cost_type)),
             HeuristicKind::GoalCount => Box::new(goal_count::GoalCount::new(task)),
