@@ -4,9 +4,10 @@
 //! right-hand side is evaluated in the state before the action; the collected deletes are
 //! applied before the adds, so an atom both deleted and added ends up true.
 
-use super::condition::{find_binding, with_key, Arg, Cond, QVar};
+use std::collections::HashMap;
+
+use super::condition::{find_binding, with_key, Arg, Cond, QVar, Symbols};
 use super::state::{Fact, State};
-use super::world::World;
 use crate::pddl::ast::{AssignOp, BinaryOp};
 
 /// A numeric expression over slots.
@@ -61,7 +62,34 @@ pub(crate) struct Changes {
 #[derive(Debug)]
 pub(crate) struct Undefined(pub String);
 
-impl World {
+/// What effects and expressions read besides the state: the values of the functions no
+/// effect changes, and the names to print an undefined fluent with.
+pub(crate) struct Fluents<'w> {
+    /// Whether some effect changes each function (its values then live in the state).
+    pub dynamic: &'w [bool],
+    /// Values of the other functions, from the problem's init.
+    pub statics: &'w HashMap<Fact, f64>,
+    /// Names of functions and objects.
+    pub syms: &'w Symbols,
+}
+
+impl Fluents<'_> {
+    /// The value of the ground fluent `key` (function id, then argument objects) in
+    /// `state`; a 0-ary function without a value reads 0.
+    pub(crate) fn value(&self, state: &State, key: &[u32]) -> Option<f64> {
+        let f = key[0] as usize;
+        let value = if self.dynamic[f] {
+            state.fluents.get(key)
+        } else {
+            self.statics.get(key)
+        };
+        match value {
+            Some(v) => Some(*v),
+            None if key.len() == 1 => Some(0.0),
+            None => None,
+        }
+    }
+
     /// The value of a numeric expression in `state`.
     pub(crate) fn eval_expr(
         &self,
@@ -71,7 +99,7 @@ impl World {
     ) -> Result<f64, Undefined> {
         Ok(match expr {
             Expr::Number(x) => *x,
-            Expr::Fluent(f, args) => with_key(*f, args, env, |key| self.fluent_value(state, key))
+            Expr::Fluent(f, args) => with_key(*f, args, env, |key| self.value(state, key))
                 .ok_or_else(|| Undefined(self.print_fluent(*f, args, env)))?,
             Expr::Binary(op, a, b) => {
                 let (a, b) = (
@@ -93,7 +121,7 @@ impl World {
         let mut s = format!("({}", self.syms.functions[f as usize]);
         for a in args {
             s.push(' ');
-            s.push_str(&a.print(env, env.len(), &self.syms));
+            s.push_str(&a.print(env, env.len(), self.syms));
         }
         s.push(')');
         s
@@ -138,7 +166,7 @@ impl World {
             Eff::Assign(op, f, args, expr) => {
                 let delta = self.eval_expr(expr, state, env)?;
                 let key = with_key(*f, args, env, Fact::from_key);
-                if self.fluent_value(state, key.key()).is_none() {
+                if self.value(state, key.key()).is_none() {
                     return Err(Undefined(self.print_fluent(*f, args, env)));
                 }
                 let signed = match op {

@@ -1,87 +1,21 @@
-//! [`World`]: a domain and problem compiled for execution, and the step semantics.
-//!
-//! Names are interned once (objects, predicates, functions); conditions and effects are
-//! compiled to slot-based forms with the objects of each quantified type listed, so
-//! applying a step does no name look-ups beyond grounding the step itself.
+//! Compiling a domain and problem into a [`World`]: types, objects, predicates and
+//! functions interned; conditions, effects and expressions to slot-based forms; the
+//! initial state and the static fluents.
 
 use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 
-use super::condition::{stage, Arg, Cond, QVar, Symbols};
-use super::derived::{Axioms, Rule};
-use super::effect::{Changes, Eff, Expr, Undefined};
-use super::error::{Error, ErrorKind, Part};
-use super::report::{format_cost, Report, StepFailure};
-use super::state::{Fact, FunctionId, ObjectId, PredicateId, State};
-use super::MAX_CASES;
+use super::{Goal, Schema, World};
 use crate::pddl::ast::{
-    Action, Atom, Condition, Domain, Effect, FunctionTerm, InitElement, MetricDirection, Name,
-    NumericExpr, Plan, PlanStep, Problem, Span, Term, Type, TypedName,
+    Action, Atom, Condition, Domain, Effect, FunctionTerm, InitElement, Name, NumericExpr, Problem,
+    Span, Term, Type, TypedName,
 };
-
-/// A condition compiled against a [`World`], with no free variables (quantifiers are
-/// fine). Made by [`World::compile_goal`]; the problem's own goal is [`World::goal`].
-#[derive(Debug, Clone)]
-pub struct Goal {
-    cond: Cond,
-    slots: usize,
-}
-
-/// A plan step resolved against a [`World`]: the action schema and its argument objects.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct GroundAction {
-    action: usize,
-    args: Vec<u32>,
-}
-
-impl GroundAction {
-    /// The argument objects, in parameter order.
-    pub fn args(&self) -> impl ExactSizeIterator<Item = ObjectId> + '_ {
-        self.args.iter().map(|&a| ObjectId(a))
-    }
-}
-
-#[derive(Debug, Clone)]
-struct Schema {
-    name: Name,
-    params: Vec<QVar>,
-    precondition: Cond,
-    effect: Eff,
-    slots: usize,
-}
-
-/// A domain and a problem compiled for executing plans on the lifted semantics.
-///
-/// The objects are the domain's constants and the problem's objects together, so a
-/// domain may name constants that only its problems declare. Fluents that no effect
-/// changes (such as `(distance ?a ?b)`) are read from the problem's init; 0-ary
-/// functions without an initial value (such as an undeclared `(total-cost)` start)
-/// read 0. A `World` is immutable; [`State`]s are values passed through it.
-#[derive(Debug, Clone)]
-pub struct World {
-    pub(crate) syms: Symbols,
-    object_index: HashMap<String, u32>,
-    types: Vec<Name>,
-    type_index: HashMap<String, u32>,
-    /// Direct supertypes of each type.
-    type_parents: Vec<Vec<u32>>,
-    /// Objects of each type (with subtypes), sorted.
-    type_members: Vec<Vec<u32>>,
-    predicate_index: HashMap<String, u32>,
-    predicate_arity: Vec<usize>,
-    derived: Vec<bool>,
-    function_index: HashMap<String, u32>,
-    function_arity: Vec<usize>,
-    /// Whether some effect changes the function (its values then live in the state).
-    dynamic: Vec<bool>,
-    static_fluents: HashMap<Fact, f64>,
-    actions: Vec<Schema>,
-    action_index: HashMap<String, usize>,
-    axioms: Axioms,
-    init: State,
-    goal: Goal,
-    metric: Option<(MetricDirection, Expr)>,
-}
+use crate::validate::condition::{stage, Arg, Cond, QVar, Symbols};
+use crate::validate::derived::{Axioms, Rule};
+use crate::validate::effect::{Eff, Expr};
+use crate::validate::error::{Error, ErrorKind, Part};
+use crate::validate::state::{Fact, State};
+use crate::validate::MAX_CASES;
 
 /// Scope of variables while compiling: `vars[slot]` is the name bound to that slot.
 struct Scope {
@@ -665,7 +599,7 @@ impl World {
         })
     }
 
-    fn compile_goal_part(&self, c: &Condition, part: Part) -> Result<Goal, Error> {
+    pub(super) fn compile_goal_part(&self, c: &Condition, part: Part) -> Result<Goal, Error> {
         let mut scope = Scope::new(part);
         let cond = self.compile_cond(c, &mut scope)?;
         Ok(Goal {
@@ -674,7 +608,11 @@ impl World {
         })
     }
 
-    fn state_from_init_part(&self, init: &[InitElement], part: Part) -> Result<State, Error> {
+    pub(super) fn state_from_init_part(
+        &self,
+        init: &[InitElement],
+        part: Part,
+    ) -> Result<State, Error> {
         let scope = Scope::new(part);
         let mut state = State::default();
         for element in init {
@@ -737,343 +675,5 @@ impl World {
                 )),
             })
             .collect()
-    }
-
-    // ----- public queries -----------------------------------------------------------
-
-    /// The initial state of the problem.
-    pub fn initial_state(&self) -> &State {
-        &self.init
-    }
-
-    /// The problem's goal.
-    pub fn goal(&self) -> &Goal {
-        &self.goal
-    }
-
-    /// Builds a state from init elements (atoms and values of the fluents effects change),
-    /// over this world's objects; derived atoms are computed. Values of static fluents
-    /// (such as distances) stay those of the problem.
-    pub fn state_from_init(&self, init: &[InitElement]) -> Result<State, Error> {
-        self.state_from_init_part(init, Part::Query)
-    }
-
-    /// Compiles a goal condition over this world's objects, such as a subgoal. It must
-    /// have no free variables; `exists`/`forall` range over the typed objects.
-    pub fn compile_goal(&self, condition: &Condition) -> Result<Goal, Error> {
-        self.compile_goal_part(condition, Part::Query)
-    }
-
-    /// Whether `goal` holds in `state`.
-    pub fn holds(&self, state: &State, goal: &Goal) -> bool {
-        let mut env = vec![0u32; goal.slots];
-        goal.cond.holds(state, &mut env)
-    }
-
-    /// `None` when `goal` holds in `state`; otherwise the part of it that is false, as
-    /// ground PDDL text (`(on a b)`, `(not (clear c))`, `(exists (?x - block) ...)`).
-    pub fn unmet(&self, state: &State, goal: &Goal) -> Option<String> {
-        let mut env = vec![0u32; goal.slots];
-        goal.cond.explain(state, &mut env, 0, &self.syms)
-    }
-
-    /// Compiles `condition` and tells whether it holds in `state`.
-    pub fn check(&self, state: &State, condition: &Condition) -> Result<bool, Error> {
-        Ok(self.holds(state, &self.compile_goal(condition)?))
-    }
-
-    /// Resolves a plan step: the action by name, the objects by name, arity and types.
-    pub fn ground(&self, step: &PlanStep) -> Result<GroundAction, StepFailure> {
-        let &action = self.action_index.get(step.action.as_str()).ok_or_else(|| {
-            StepFailure::UnknownAction {
-                action: step.action.to_string(),
-            }
-        })?;
-        let schema = &self.actions[action];
-        if schema.params.len() != step.args.len() {
-            return Err(StepFailure::WrongArity {
-                action: schema.name.to_string(),
-                expected: schema.params.len(),
-                found: step.args.len(),
-            });
-        }
-        let mut args = Vec::with_capacity(step.args.len());
-        for (p, a) in schema.params.iter().zip(&step.args) {
-            let &o =
-                self.object_index
-                    .get(a.as_str())
-                    .ok_or_else(|| StepFailure::UnknownObject {
-                        object: a.to_string(),
-                    })?;
-            if p.domain.binary_search(&o).is_err() {
-                return Err(StepFailure::WrongType {
-                    parameter: p.name.to_string(),
-                    object: a.to_string(),
-                    expected: if p.ty.is_empty() {
-                        "object".into()
-                    } else {
-                        p.ty.clone()
-                    },
-                });
-            }
-            args.push(o);
-        }
-        Ok(GroundAction { action, args })
-    }
-
-    /// Applies a plan step to `state`: grounds it, checks its precondition and returns
-    /// the successor state, or why the step cannot be applied.
-    pub fn apply(&self, state: &State, step: &PlanStep) -> Result<State, StepFailure> {
-        let ground = self.ground(step)?;
-        self.apply_ground(state, &ground)
-    }
-
-    /// Whether a ground action's precondition holds in `state`.
-    pub fn applicable(&self, state: &State, action: &GroundAction) -> bool {
-        let schema = &self.actions[action.action];
-        let mut env = self.env_for(schema, action);
-        schema.precondition.holds(state, &mut env)
-    }
-
-    fn env_for(&self, schema: &Schema, action: &GroundAction) -> Vec<u32> {
-        let mut env = vec![0u32; schema.slots.max(action.args.len())];
-        env[..action.args.len()].copy_from_slice(&action.args);
-        env
-    }
-
-    /// Applies a ground action (see [`World::apply`]).
-    pub fn apply_ground(&self, state: &State, action: &GroundAction) -> Result<State, StepFailure> {
-        let schema = &self.actions[action.action];
-        let mut env = self.env_for(schema, action);
-        let bound = action.args.len();
-        if let Some(why) = schema
-            .precondition
-            .explain(state, &mut env, bound, &self.syms)
-        {
-            return Err(StepFailure::PreconditionFalse { condition: why });
-        }
-        let mut changes = Changes::default();
-        self.collect_effects(&schema.effect, state, &mut env, &mut changes)
-            .map_err(|Undefined(fluent)| StepFailure::UndefinedFluent { fluent })?;
-        let mut next = State {
-            basic: state.basic.clone(),
-            derived: Default::default(),
-            fluents: state.fluents.clone(),
-        };
-        for d in &changes.deletes {
-            next.basic.remove(d);
-        }
-        next.basic.extend(changes.adds);
-        for (key, delta) in changes.numeric {
-            let before = self.fluent_value(&next, key.key()).unwrap_or(0.0);
-            next.fluents.insert(key, before + delta);
-        }
-        if self.axioms.is_empty() {
-            next.derived = HashSet::new();
-        } else {
-            self.axioms.close(&mut next);
-        }
-        Ok(next)
-    }
-
-    pub(crate) fn fluent_value(&self, state: &State, key: &[u32]) -> Option<f64> {
-        let f = key[0] as usize;
-        let value = if self.dynamic[f] {
-            state.fluents.get(key)
-        } else {
-            self.static_fluents.get(key)
-        };
-        match value {
-            Some(v) => Some(*v),
-            None if key.len() == 1 => Some(0.0),
-            None => None,
-        }
-    }
-
-    /// The metric's value in `state`, when the problem has a metric.
-    pub fn metric_value(&self, state: &State) -> Option<Result<f64, StepFailure>> {
-        let (_, expr) = self.metric.as_ref()?;
-        Some(
-            self.eval_expr(expr, state, &[])
-                .map_err(|Undefined(fluent)| StepFailure::UndefinedFluent { fluent }),
-        )
-    }
-
-    /// The metric's direction, when the problem has a metric.
-    pub fn metric_direction(&self) -> Option<MetricDirection> {
-        self.metric.as_ref().map(|(d, _)| *d)
-    }
-
-    /// Runs `plan` from `start` and checks `goal` at the end.
-    ///
-    /// The cost is the metric's value in the final state when the problem has a metric
-    /// (from an intermediate `start`, this includes the cost already accumulated in
-    /// it); without a metric every step costs 1 and the cost is the plan's length.
-    pub fn validate_from(&self, start: &State, plan: &Plan, goal: &Goal) -> Report {
-        match self.run(start, plan) {
-            Err((index, failure)) => Report::Invalid {
-                step: index + 1,
-                action: plan.steps[index].to_string(),
-                reason: failure,
-            },
-            Ok(end) => {
-                if let Some(unmet) = self.unmet(&end, goal) {
-                    return Report::GoalNotReached { unmet };
-                }
-                let cost = match self.metric_value(&end) {
-                    None => plan.steps.len() as f64,
-                    Some(Ok(v)) => v,
-                    Some(Err(reason)) => {
-                        return Report::MetricUndefined {
-                            reason: reason.to_string(),
-                        }
-                    }
-                };
-                log::debug!(
-                    "valid plan of {} steps, cost {}",
-                    plan.steps.len(),
-                    format_cost(cost)
-                );
-                Report::Valid {
-                    cost,
-                    length: plan.steps.len(),
-                }
-            }
-        }
-    }
-
-    /// Applies every step of `plan` from `start`; the final state, or the 0-based index
-    /// of the first step that fails and why.
-    pub fn run(&self, start: &State, plan: &Plan) -> Result<State, (usize, StepFailure)> {
-        let mut state = start.clone();
-        for (i, step) in plan.steps.iter().enumerate() {
-            state = self.apply(&state, step).map_err(|f| (i, f))?;
-        }
-        Ok(state)
-    }
-
-    // ----- names and conversions ----------------------------------------------------
-
-    /// The object of this name (case-insensitive).
-    pub fn object(&self, name: &str) -> Option<ObjectId> {
-        self.object_index
-            .get(&name.to_lowercase())
-            .map(|&o| ObjectId(o))
-    }
-
-    /// The name of an object, as declared.
-    pub fn object_name(&self, object: ObjectId) -> &Name {
-        &self.syms.objects[object.index()]
-    }
-
-    /// All objects, in declaration order (domain constants first).
-    pub fn objects(&self) -> impl ExactSizeIterator<Item = ObjectId> {
-        (0..self.syms.objects.len() as u32).map(ObjectId)
-    }
-
-    /// The objects of a type (subtypes included), or `None` for an unknown type.
-    pub fn objects_of_type(&self, ty: &str) -> Option<impl Iterator<Item = ObjectId> + '_> {
-        let &t = self.type_index.get(&ty.to_lowercase())?;
-        Some(self.type_members[t as usize].iter().map(|&o| ObjectId(o)))
-    }
-
-    /// The predicate of this name (case-insensitive).
-    pub fn predicate(&self, name: &str) -> Option<PredicateId> {
-        self.predicate_index
-            .get(&name.to_lowercase())
-            .map(|&p| PredicateId(p))
-    }
-
-    /// The name of a predicate, as declared.
-    pub fn predicate_name(&self, predicate: PredicateId) -> &Name {
-        &self.syms.predicates[predicate.index()]
-    }
-
-    /// Whether a predicate is derived.
-    pub fn is_derived(&self, predicate: PredicateId) -> bool {
-        self.derived[predicate.index()]
-    }
-
-    /// The function of this name (case-insensitive).
-    pub fn function(&self, name: &str) -> Option<FunctionId> {
-        self.function_index
-            .get(&name.to_lowercase())
-            .map(|&f| FunctionId(f))
-    }
-
-    /// The value of a ground fluent in `state`, if defined.
-    pub fn fluent(&self, state: &State, function: FunctionId, args: &[ObjectId]) -> Option<f64> {
-        let key: Vec<u32> = std::iter::once(function.0)
-            .chain(args.iter().map(|a| a.0))
-            .collect();
-        if self.function_arity.get(function.index()) != Some(&args.len()) {
-            return None;
-        }
-        self.fluent_value(state, &key)
-    }
-
-    /// A fact as a PDDL atom with the declared spellings.
-    pub fn to_atom(&self, fact: &Fact) -> Atom {
-        Atom {
-            predicate: self.syms.predicates[fact.predicate().index()].clone(),
-            args: fact
-                .args()
-                .map(|o| Term::Const(self.syms.objects[o.index()].clone()))
-                .collect(),
-            span: Span::default(),
-        }
-    }
-
-    /// A fact as PDDL text, such as `(on a b)`.
-    pub fn fact_text(&self, fact: &Fact) -> String {
-        let mut s = format!("({}", self.syms.predicates[fact.predicate().index()]);
-        for o in fact.args() {
-            s.push(' ');
-            s.push_str(self.syms.objects[o.index()].original());
-        }
-        s.push(')');
-        s
-    }
-
-    /// The state as a problem's `:init`: its basic atoms (sorted) and the values of all
-    /// fluents, static ones included, so a new problem can start from it.
-    pub fn to_init(&self, state: &State) -> Vec<InitElement> {
-        let mut facts: Vec<&Fact> = state.basic.iter().collect();
-        facts.sort();
-        let mut init: Vec<InitElement> = facts
-            .into_iter()
-            .map(|f| InitElement::Atom(self.to_atom(f)))
-            .collect();
-        let mut fluents: Vec<(&Fact, f64)> = self
-            .static_fluents
-            .iter()
-            .chain(state.fluents.iter())
-            .map(|(k, v)| (k, *v))
-            .collect();
-        fluents.sort_by(|a, b| a.0.cmp(b.0));
-        for (key, value) in fluents {
-            let term = FunctionTerm {
-                function: self.syms.functions[key.key()[0] as usize].clone(),
-                args: key
-                    .args()
-                    .map(|o| Term::Const(self.syms.objects[o.index()].clone()))
-                    .collect(),
-                span: Span::default(),
-            };
-            init.push(InitElement::FunctionValue(term, value));
-        }
-        init
-    }
-
-    /// The text of a step for messages: `(action arg ...)` with declared spellings.
-    pub fn action_text(&self, action: &GroundAction) -> String {
-        let schema = &self.actions[action.action];
-        let mut s = format!("({}", schema.name);
-        for &o in &action.args {
-            s.push(' ');
-            s.push_str(self.syms.objects[o as usize].original());
-        }
-        s.push(')');
-        s
     }
 }
