@@ -2,8 +2,8 @@
 //!
 //! The stages are functions from one typed value to the next:
 //! [`normalize`] (types, constants, negation normal form, flattened
-//! effects), [`instantiate`] (relaxed reachability and ground
-//! operators), [`axioms`] (stratified derived predicates) and
+//! effects), `reach` (relaxed reachability), [`instantiate`] (ground
+//! operators from what is reached), [`axioms`] (stratified derived predicates) and
 //! [`goal`] (goal views). The result is a [`Task`]: interned [`FactId`]s and
 //! [`OpId`]s, bitset [`State`]s, operators with conditional effects, axioms in layers.
 //!
@@ -31,6 +31,7 @@ mod hash;
 mod ids;
 pub mod instantiate;
 pub mod normalize;
+mod reach;
 mod state;
 
 pub use cost::Cost;
