@@ -33,6 +33,7 @@ pub mod config;
 pub mod generate;
 pub mod model;
 pub mod proposer;
+mod rng;
 pub mod sample;
 pub mod tokenizer;
 pub mod train;

@@ -10,9 +10,9 @@
 //! A [`KvCache`] keeps each block's keys and values in preallocated buffers, so a decoding
 //! step costs one position; a padding mask lets prompts of different lengths share a batch
 //! (left-padded, positions counted over real tokens only, as Hugging Face does).
-
-use std::collections::HashMap;
-use std::path::Path;
+//!
+//! Checkpoints (Hugging Face folders, safetensors in and out) are read and written in
+//! `checkpoint`.
 
 use tch::nn::{self, Init};
 use tch::{Device, Kind, Tensor};
@@ -20,9 +20,9 @@ use tch::{Device, Kind, Tensor};
 use super::config::{Activation, Gpt2Config};
 use super::Error;
 
-/// Parameters that decay under AdamW (matrices) are in this optimiser group; biases,
-/// LayerNorms and embeddings are in group 0.
-pub(crate) const DECAY_GROUP: usize = 1;
+mod checkpoint;
+
+pub(crate) use checkpoint::save_tensors;
 
 /// Hugging Face's `Conv1D`: `y = b + x W` with `W` of shape `[in, out]`.
 #[derive(Debug)]
@@ -33,11 +33,7 @@ struct Conv1d {
 
 impl Conv1d {
     fn new(path: nn::Path, n_in: i64, n_out: i64, stdev: f64) -> Self {
-        let weight = path.set_group(DECAY_GROUP).var(
-            "weight",
-            &[n_in, n_out],
-            Init::Randn { mean: 0.0, stdev },
-        );
+        let weight = path.var("weight", &[n_in, n_out], Init::Randn { mean: 0.0, stdev });
         let bias = path.var("bias", &[n_out], Init::Const(0.0));
         Conv1d { weight, bias }
     }
@@ -479,145 +475,6 @@ impl Gpt2 {
         })
     }
 
-    /// Loads a Hugging Face folder (`config.json`, `model.safetensors`).
-    pub fn load(dir: impl AsRef<Path>, device: Device) -> Result<Self, Error> {
-        let dir = dir.as_ref();
-        let config = Gpt2Config::load(dir.join("config.json"))?;
-        let mut model = Gpt2::new(&config, device)?;
-        model.load_weights(dir.join("model.safetensors"))?;
-        Ok(model)
-    }
-
-    /// Copies weights from a safetensors file with Hugging Face GPT-2 names, with or without
-    /// the `transformer.` prefix; attention-mask buffers and a tied `lm_head.weight` are
-    /// skipped. Every parameter must be present with its shape.
-    pub fn load_weights(&mut self, path: impl AsRef<Path>) -> Result<(), Error> {
-        self.load_weights_grown(path.as_ref(), false)
-    }
-
-    /// Loads a Hugging Face folder for fine-tuning with a tokenizer of `vocab_size` tokens:
-    /// when that is more than the checkpoint has (added special tokens), the embedding
-    /// grows and the new rows keep their fresh initialisation.
-    pub fn load_for_vocab(
-        dir: impl AsRef<Path>,
-        vocab_size: i64,
-        device: Device,
-    ) -> Result<Self, Error> {
-        let dir = dir.as_ref();
-        let mut config = Gpt2Config::load(dir.join("config.json"))?;
-        let grow = vocab_size > config.vocab_size;
-        if grow {
-            config.vocab_size = vocab_size;
-        }
-        let mut model = Gpt2::new(&config, device)?;
-        model.load_weights_grown(&dir.join("model.safetensors"), grow)?;
-        Ok(model)
-    }
-
-    fn load_weights_grown(&mut self, path: &Path, grow_vocab: bool) -> Result<(), Error> {
-        let shown = path.display().to_string();
-        if !path.is_file() {
-            let bin = path.with_file_name("pytorch_model.bin");
-            let hint = if bin.is_file() {
-                " (only pytorch_model.bin is there: convert it to safetensors)"
-            } else {
-                ""
-            };
-            return Err(Error::Checkpoint {
-                path: shown,
-                message: format!("no such file{hint}"),
-            });
-        }
-        let tensors = Tensor::read_safetensors(path).map_err(|e| Error::Checkpoint {
-            path: shown.clone(),
-            message: e.to_string(),
-        })?;
-        let mut vars = self.vs.variables();
-        let mut seen = HashMap::new();
-        let untied = self
-            .config
-            .extra
-            .get("tie_word_embeddings")
-            .and_then(|v| v.as_bool())
-            == Some(false);
-        for (name, tensor) in tensors {
-            let key = if name.starts_with("transformer.") || name.starts_with("lm_head.") {
-                name.clone()
-            } else {
-                format!("transformer.{name}")
-            };
-            if key.ends_with(".attn.bias") || key.ends_with(".attn.masked_bias") {
-                continue;
-            }
-            if key == "lm_head.weight" {
-                if untied {
-                    return Err(Error::Unsupported(format!(
-                        "{shown}: an LM head not tied to the token embedding"
-                    )));
-                }
-                continue;
-            }
-            let Some(var) = vars.get_mut(&key) else {
-                return Err(Error::Checkpoint {
-                    path: shown,
-                    message: format!("unexpected tensor `{name}`"),
-                });
-            };
-            let grows = grow_vocab
-                && key == "transformer.wte.weight"
-                && var.size().len() == 2
-                && tensor.size().len() == 2
-                && var.size()[1] == tensor.size()[1]
-                && var.size()[0] >= tensor.size()[0];
-            if grows {
-                let rows = tensor.size()[0];
-                tch::no_grad(|| {
-                    var.f_narrow(0, 0, rows)?
-                        .f_copy_(&tensor.f_to_kind(var.kind())?)
-                })?;
-                seen.insert(key, ());
-                continue;
-            }
-            // NaN or infinite weights decode garbage without a word: refuse them.
-            if tensor.is_floating_point() && tensor.f_isfinite()?.f_all()?.f_int64_value(&[])? == 0
-            {
-                return Err(Error::Checkpoint {
-                    path: shown,
-                    message: format!("`{name}` holds NaN or infinite values"),
-                });
-            }
-            if var.size() != tensor.size() {
-                return Err(Error::Checkpoint {
-                    path: shown,
-                    message: format!(
-                        "`{name}` has shape {:?}, the config wants {:?}",
-                        tensor.size(),
-                        var.size()
-                    ),
-                });
-            }
-            tch::no_grad(|| var.f_copy_(&tensor.f_to_kind(var.kind())?))?;
-            seen.insert(key, ());
-        }
-        let mut missing: Vec<_> = vars.keys().filter(|k| !seen.contains_key(*k)).collect();
-        missing.sort();
-        if let Some(first) = missing.first() {
-            return Err(Error::Checkpoint {
-                path: shown,
-                message: format!("missing tensor `{first}` ({} missing)", missing.len()),
-            });
-        }
-        Ok(())
-    }
-
-    /// Saves `config.json` and `model.safetensors` (Hugging Face names, `format: pt`) in `dir`.
-    pub fn save(&self, dir: impl AsRef<Path>) -> Result<(), Error> {
-        let dir = dir.as_ref();
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        self.config.save(dir.join("config.json"))?;
-        save_tensors(&self.vs.variables(), dir.join("model.safetensors"))
-    }
-
     /// The configuration.
     pub fn config(&self) -> &Gpt2Config {
         &self.config
@@ -803,46 +660,4 @@ fn attention_mask(valid: &Tensor, past: i64, t: i64) -> Result<Tensor, Error> {
         .f_logical_and(&real)?
         .f_logical_or(&diagonal.f_unsqueeze(0)?)?;
     Ok(allowed.f_unsqueeze(1)?)
-}
-
-/// Writes named tensors as safetensors (`format: pt` metadata, as `transformers` expects),
-/// through a temporary file so a failed write leaves nothing half-written.
-pub(crate) fn save_tensors(
-    tensors: &HashMap<String, Tensor>,
-    path: impl AsRef<Path>,
-) -> Result<(), Error> {
-    use safetensors::tensor::{Dtype, TensorView};
-    let path = path.as_ref();
-    let mut names: Vec<&String> = tensors.keys().collect();
-    names.sort();
-    let mut buffers = Vec::with_capacity(names.len());
-    for name in &names {
-        let t = tensors[*name]
-            .f_detach()?
-            .f_to_device(Device::Cpu)?
-            .f_to_kind(Kind::Float)?
-            .f_contiguous()?;
-        let shape: Vec<usize> = t.size().iter().map(|&d| d as usize).collect();
-        let values = Vec::<f32>::try_from(t.f_flatten(0, -1)?)?;
-        let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
-        buffers.push((name.to_string(), shape, bytes));
-    }
-    let views = buffers
-        .iter()
-        .map(|(name, shape, bytes)| {
-            TensorView::new(Dtype::F32, shape.clone(), bytes)
-                .map(|v| (name.clone(), v))
-                .map_err(|e| Error::Checkpoint {
-                    path: path.display().to_string(),
-                    message: format!("{e:?}"),
-                })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let metadata = Some(HashMap::from([("format".to_string(), "pt".to_string())]));
-    let bytes =
-        safetensors::tensor::serialize(views, &metadata).map_err(|e| Error::Checkpoint {
-            path: path.display().to_string(),
-            message: format!("{e:?}"),
-        })?;
-    super::write_atomic(path, &bytes)
 }

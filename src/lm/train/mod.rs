@@ -7,18 +7,22 @@
 //! it the same way; fine-tuning a Hugging Face `gpt2` and training from scratch are the
 //! same code path, differing only in the model passed in.
 
-use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 use tch::Tensor;
 
-use super::generate::SplitMix64;
-use super::model::{save_tensors, Gpt2};
+use super::model::Gpt2;
 use super::sample::EncodedSample;
 use super::tokenizer::PlanTokenizer;
 use super::Error;
+
+mod data;
+mod optim;
+
+use data::{bucketed_batches, fingerprint, make_batch, Batch};
+use optim::AdamW;
 
 /// Training options (the paper fine-tunes GPT-2 with Adam at 5e-5 for 2 epochs; a small
 /// model from scratch wants a higher rate, the default here).
@@ -173,219 +177,6 @@ mod nan_as_null {
             Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
         }
     }
-}
-
-/// AdamW with decoupled weight decay on the matrices, state savable as safetensors.
-struct AdamW {
-    names: Vec<String>,
-    params: Vec<Tensor>,
-    decay: Vec<bool>,
-    m: Vec<Tensor>,
-    v: Vec<Tensor>,
-    t: i64,
-}
-
-impl AdamW {
-    fn new(model: &Gpt2) -> Result<Self, Error> {
-        let vars = model.var_store().variables();
-        let mut names: Vec<String> = vars.keys().cloned().collect();
-        names.sort();
-        let params: Vec<Tensor> = names.iter().map(|n| vars[n].shallow_clone()).collect();
-        // Decay the projection matrices, not biases, LayerNorms or embeddings.
-        let decay = names
-            .iter()
-            .zip(&params)
-            .map(|(n, p)| p.dim() == 2 && !n.contains(".wte.") && !n.contains(".wpe."))
-            .collect();
-        let m = params
-            .iter()
-            .map(|p| p.f_zeros_like())
-            .collect::<Result<Vec<_>, _>>()?;
-        let v = params
-            .iter()
-            .map(|p| p.f_zeros_like())
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(AdamW {
-            names,
-            params,
-            decay,
-            m,
-            v,
-            t: 0,
-        })
-    }
-
-    fn zero_grad(&mut self) {
-        for p in &mut self.params {
-            p.zero_grad();
-        }
-    }
-
-    /// The global gradient norm.
-    fn grad_norm(&self) -> Result<f64, Error> {
-        let norms = self
-            .params
-            .iter()
-            .map(|p| p.grad())
-            .filter(|g| g.defined())
-            .map(|g| g.f_norm())
-            .collect::<Result<Vec<_>, _>>()?;
-        if norms.is_empty() {
-            return Ok(0.0);
-        }
-        Ok(Tensor::f_stack(&norms, 0)?.f_norm()?.f_double_value(&[])?)
-    }
-
-    fn step(&mut self, lr: f64, options: &TrainOptions, grad_scale: f64) -> Result<(), Error> {
-        let _guard = tch::no_grad_guard();
-        self.t += 1;
-        let (b1, b2) = options.betas;
-        let bc1 = 1.0 - b1.powi(self.t as i32);
-        let bc2 = 1.0 - b2.powi(self.t as i32);
-        let eps = 1e-8;
-        // In place where libtorch allows it: a step of a small model is mostly op overhead.
-        for i in 0..self.params.len() {
-            let mut g = self.params[i].grad();
-            if !g.defined() {
-                continue;
-            }
-            if grad_scale != 1.0 {
-                let _ = g.f_mul_scalar_(grad_scale)?;
-            }
-            // m <- b1 m + (1 - b1) g;  v <- b2 v + (1 - b2) g^2.
-            let _ = self.m[i].f_lerp_(&g, 1.0 - b1)?;
-            let _ = self.v[i].f_lerp_(&g.f_square()?, 1.0 - b2)?;
-            let mut denom = self.v[i].f_div_scalar(bc2)?;
-            let _ = denom.f_sqrt_()?.f_add_scalar_(eps)?;
-            let mut update = self.m[i].f_div(&denom)?;
-            let _ = update.f_mul_scalar_(lr / bc1)?;
-            let p = &mut self.params[i];
-            if self.decay[i] && options.weight_decay > 0.0 {
-                let _ = p.f_mul_scalar_(1.0 - lr * options.weight_decay)?;
-            }
-            let _ = p.f_sub_(&update)?;
-        }
-        Ok(())
-    }
-
-    fn save(&self, path: &Path) -> Result<(), Error> {
-        let mut tensors = HashMap::new();
-        for (i, name) in self.names.iter().enumerate() {
-            tensors.insert(format!("m.{name}"), self.m[i].shallow_clone());
-            tensors.insert(format!("v.{name}"), self.v[i].shallow_clone());
-        }
-        tensors.insert("t".to_string(), Tensor::from_slice(&[self.t as f32]));
-        save_tensors(&tensors, path)
-    }
-
-    fn load(&mut self, path: &Path) -> Result<(), Error> {
-        let shown = path.display().to_string();
-        let tensors: HashMap<String, Tensor> = Tensor::read_safetensors(path)
-            .map_err(|e| Error::Checkpoint {
-                path: shown.clone(),
-                message: e.to_string(),
-            })?
-            .into_iter()
-            .collect();
-        let device = self.params.first().map_or(tch::Device::Cpu, |p| p.device());
-        let get = |key: &str| {
-            tensors.get(key).ok_or_else(|| Error::Checkpoint {
-                path: shown.clone(),
-                message: format!("missing `{key}`"),
-            })
-        };
-        for (i, name) in self.names.iter().enumerate() {
-            self.m[i] = get(&format!("m.{name}"))?.f_to_device(device)?;
-            self.v[i] = get(&format!("v.{name}"))?.f_to_device(device)?;
-        }
-        self.t = get("t")?.f_double_value(&[0])? as i64;
-        Ok(())
-    }
-}
-
-/// A padded batch: inputs `[B, L]`, and the targets only where there are some (the plan
-/// tokens): their flat positions in `[B * L]` and their ids.
-struct Batch {
-    inputs: Tensor,
-    target_positions: Tensor,
-    target_ids: Tensor,
-    /// Input tokens, padding excluded.
-    tokens: u64,
-    /// Targets.
-    targets: usize,
-}
-
-fn make_batch(samples: &[&EncodedSample], device: tch::Device) -> Result<Batch, Error> {
-    let len = samples
-        .iter()
-        .map(|s| s.ids.len().saturating_sub(1))
-        .max()
-        .unwrap_or(0);
-    let b = samples.len();
-    let mut inputs = vec![0i64; b * len];
-    let mut positions = Vec::new();
-    let mut ids = Vec::new();
-    let mut tokens = 0u64;
-    for (row, s) in samples.iter().enumerate() {
-        let n = s.ids.len().saturating_sub(1);
-        tokens += n as u64;
-        for i in 0..n {
-            inputs[row * len + i] = s.ids[i] as i64;
-            if i + 1 >= s.plan_start {
-                positions.push((row * len + i) as i64);
-                ids.push(s.ids[i + 1] as i64);
-            }
-        }
-    }
-    let shape = [b as i64, len as i64];
-    Ok(Batch {
-        inputs: Tensor::from_slice(&inputs)
-            .f_view(shape)?
-            .f_to_device(device)?,
-        target_positions: Tensor::from_slice(&positions).f_to_device(device)?,
-        target_ids: Tensor::from_slice(&ids).f_to_device(device)?,
-        tokens,
-        targets: ids.len(),
-    })
-}
-
-/// Batches of similar length: shuffle (seeded by epoch), sort by length (stable), cut into
-/// `batch_size` chunks, shuffle the chunks.
-fn bucketed_batches(samples: &[EncodedSample], batch_size: usize, seed: u64) -> Vec<Vec<usize>> {
-    let mut rng = SplitMix64::new(seed);
-    let mut order: Vec<usize> = (0..samples.len()).collect();
-    shuffle(&mut order, &mut rng);
-    order.sort_by_key(|&i| samples[i].ids.len());
-    let mut batches: Vec<Vec<usize>> = order
-        .chunks(batch_size.max(1))
-        .map(|c| c.to_vec())
-        .collect();
-    shuffle(&mut batches, &mut rng);
-    batches
-}
-
-fn shuffle<T>(items: &mut [T], rng: &mut SplitMix64) {
-    for i in (1..items.len()).rev() {
-        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
-        items.swap(i, j);
-    }
-}
-
-fn fingerprint(samples: &[EncodedSample]) -> u64 {
-    // FNV-1a over the ids and plan starts.
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut eat = |x: u64| {
-        h ^= x;
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    };
-    for s in samples {
-        eat(s.plan_start as u64);
-        for &t in &s.ids {
-            eat(t as u64);
-        }
-        eat(u64::MAX);
-    }
-    h
 }
 
 /// Runs training into an output folder.
@@ -658,7 +449,7 @@ impl Trainer {
         tokenizer.save(self.out_dir.join("tokenizer.json"))?;
         let text =
             serde_json::to_string_pretty(&report).map_err(|e| Error::Invalid(e.to_string()))?;
-        super::write_atomic(&self.out_dir.join("training.json"), text.as_bytes())?;
+        crate::lm::write_atomic(&self.out_dir.join("training.json"), text.as_bytes())?;
         Ok(report)
     }
 
@@ -676,7 +467,7 @@ impl Trainer {
         let text =
             serde_json::to_string_pretty(state).map_err(|e| Error::Invalid(e.to_string()))?;
         // Written last: a checkpoint counts only once its state is there.
-        super::write_atomic(&ckpt.join("trainer_state.json"), text.as_bytes())
+        crate::lm::write_atomic(&ckpt.join("trainer_state.json"), text.as_bytes())
     }
 }
 
