@@ -13,6 +13,45 @@
 //!
 //! The symbolic side ([`pddl`], [`validate`], [`task`], [`search`], [`solver`]) needs no
 //! language model and no libtorch.
+//!
+//! A request planned in a kitchen written in code: two places, an apple on the counter,
+//! the household domain the crate ships, the keyword proposer and the native solver.
+//!
+//! ```
+//! use roblm::pipeline::rules::RuleProposer;
+//! use roblm::{NativeSolver, PddlWorld, PlanRequest, Planner};
+//!
+//! let domain = roblm::alfred::domain()?;
+//! let problem = roblm::pddl::parse_problem(
+//!     "(define (problem kitchen) (:domain put_task)
+//!        (:objects agent1 - agent counter table - location
+//!                  countertop1 diningtable1 - receptacle apple1 - object
+//!                  AppleType - otype CounterTopType DiningTableType - rtype)
+//!        (:init (atLocation agent1 counter)
+//!               (receptacleAtLocation countertop1 counter)
+//!               (receptacleAtLocation diningtable1 table)
+//!               (receptacleType countertop1 CounterTopType)
+//!               (receptacleType diningtable1 DiningTableType)
+//!               (objectType apple1 AppleType)
+//!               (objectAtLocation apple1 counter) (inReceptacle apple1 countertop1)
+//!               (= (distance counter table) 4) (= (distance table counter) 4)
+//!               (= (distance counter counter) 0) (= (distance table table) 0)
+//!               (= (totalCost) 0))
+//!        (:goal (and)) (:metric minimize (totalCost)))",
+//!     "kitchen.pddl",
+//! )?;
+//! let world = PddlWorld::new(domain, problem, None)?;
+//! let planner = Planner::new(RuleProposer::new(), NativeSolver::default());
+//! let report = planner.plan(&world, &PlanRequest::new("put the apple on the table"))?;
+//! assert!(report.achieved());
+//! let steps: Vec<String> = report.steps.iter().map(|s| s.to_string()).collect();
+//! assert_eq!(steps, [
+//!     "(PickupObjectInReceptacle1 agent1 counter apple1 countertop1)",
+//!     "(GotoLocation agent1 counter table)",
+//!     "(PutObjectInReceptacle1 agent1 table AppleType apple1 diningtable1)",
+//! ]);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![deny(missing_docs)]
 
 pub mod alfred;
@@ -36,5 +75,9 @@ pub mod task;
 pub mod validate;
 
 pub use error::{Error, Result};
-pub use solver::SymbolicSolver;
+pub use pipeline::{
+    AlfredWorld, ContextMode, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner,
+    PlannerOptions, World,
+};
+pub use solver::{FastDownward, NativeSolver, SymbolicSolver};
 pub use subgoal::SubgoalProposer;

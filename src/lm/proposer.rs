@@ -315,7 +315,6 @@ impl SubgoalProposer for Gpt2Proposer {
     }
 
     fn propose(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError> {
-        self.propose_lm(request)
-            .map_err(|e| ProposerError::Failed(e.to_string()))
+        self.propose_lm(request).map_err(ProposerError::failed)
     }
 }

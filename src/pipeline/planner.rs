@@ -1018,4 +1018,27 @@ mod tests {
         assert!(r.to_json()["plan"].is_array());
         assert_eq!(r.to_json()["read_goal"], "have(apple)");
     }
+
+    #[test]
+    fn borrowed_and_boxed_parts_are_parts_too() {
+        let world = ToyWorld::new(&["apple"]);
+        let proposer = proposer(&[(Some("have(apple)"), &["apple"])]);
+        let solver = ToySolver::new(&["apple"]);
+        // One proposer and one solver serve two planners by reference...
+        let first = Planner::new(&proposer, &solver);
+        let second = Planner::new(&proposer, &solver);
+        for p in [&first, &second] {
+            assert!(p
+                .plan(&world, &PlanRequest::new("x"))
+                .unwrap()
+                .achieved_without_fallback());
+        }
+        // ... and boxed trait objects are parts of a generic planner.
+        let boxed: Box<dyn SymbolicSolver> = Box::new(ToySolver::new(&["apple"]));
+        let p = Planner::new(&proposer, boxed);
+        assert!(p
+            .plan(&world, &PlanRequest::new("x"))
+            .unwrap()
+            .achieved_without_fallback());
+    }
 }

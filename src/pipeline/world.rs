@@ -106,6 +106,8 @@ impl fmt::Display for Refusal {
     }
 }
 
+impl std::error::Error for Refusal {}
+
 /// What the planner plans in: a domain, one task's initial state, goal and subgoal
 /// compilation, chaining and plan validation.
 ///

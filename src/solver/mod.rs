@@ -77,3 +77,40 @@ pub trait SymbolicSolver: Send + Sync {
         )))
     }
 }
+
+/// Forwards every method, the defaults included, to the solver behind a pointer.
+macro_rules! forward_solver {
+    () => {
+        fn name(&self) -> &str {
+            (**self).name()
+        }
+
+        fn solve(
+            &self,
+            domain: &Domain,
+            problem: &Problem,
+            budget: &Budget,
+        ) -> Result<SolveReport, Error> {
+            (**self).solve(domain, problem, budget)
+        }
+
+        fn accepts_ground_tasks(&self) -> bool {
+            (**self).accepts_ground_tasks()
+        }
+
+        fn solve_task(&self, task: &Task, budget: &Budget) -> Result<SolveReport, Error> {
+            (**self).solve_task(task, budget)
+        }
+    };
+}
+
+/// A boxed solver solves as the solver in it does.
+impl<T: SymbolicSolver + ?Sized> SymbolicSolver for Box<T> {
+    forward_solver!();
+}
+
+/// A borrowed solver solves as the solver it borrows does, so one solver (one Fast
+/// Downward installation, one search configuration) can serve several planners.
+impl<T: SymbolicSolver + ?Sized> SymbolicSolver for &T {
+    forward_solver!();
+}

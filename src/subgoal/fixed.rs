@@ -87,6 +87,19 @@ mod tests {
     }
 
     #[test]
+    fn a_proposer_failure_keeps_its_cause() {
+        use std::error::Error as _;
+        let cause = std::io::Error::new(std::io::ErrorKind::NotFound, "no model.safetensors");
+        let e = ProposerError::failed(cause);
+        assert_eq!(e.to_string(), "proposer failed: no model.safetensors");
+        let source = e.source().expect("a source");
+        let io = source
+            .downcast_ref::<std::io::Error>()
+            .expect("the io error");
+        assert_eq!(io.kind(), std::io::ErrorKind::NotFound);
+    }
+
+    #[test]
     fn returns_the_candidates_in_rank_order_up_to_the_limit() {
         let p = FixedProposer::from_texts(&[
             "0.GotoLocation(fridge) 1.CoolObject(apple)",

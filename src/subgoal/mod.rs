@@ -161,9 +161,17 @@ pub struct ProposalRequest {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ProposerError {
-    /// The proposer's model or program failed.
+    /// The proposer's model or program failed; the underlying error is kept as the
+    /// source (`std::error::Error::source`), so callers can inspect or downcast it.
     #[error("proposer failed: {0}")]
-    Failed(String),
+    Failed(#[source] Box<dyn std::error::Error + Send + Sync>),
+}
+
+impl ProposerError {
+    /// A failure caused by `error` (any error type, or a message).
+    pub fn failed(error: impl Into<Box<dyn std::error::Error + Send + Sync>>) -> Self {
+        ProposerError::Failed(error.into())
+    }
 }
 
 /// Anything that proposes subgoal sequences for a goal: a language model, rules, a remote service.
@@ -173,6 +181,29 @@ pub trait SubgoalProposer: Send {
 
     /// Ranked candidates, best first (at most `request.max_candidates`).
     fn propose(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError>;
+}
+
+/// A boxed proposer proposes as the proposer in it does.
+impl<T: SubgoalProposer + ?Sized> SubgoalProposer for Box<T> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+
+    fn propose(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError> {
+        (**self).propose(request)
+    }
+}
+
+/// A borrowed proposer proposes as the proposer it borrows does, so one proposer can
+/// serve several planners.
+impl<T: SubgoalProposer + Sync + ?Sized> SubgoalProposer for &T {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+
+    fn propose(&self, request: &ProposalRequest) -> Result<Vec<Proposal>, ProposerError> {
+        (**self).propose(request)
+    }
 }
 
 mod fixed;
