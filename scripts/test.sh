@@ -12,6 +12,8 @@ bash scripts/setup_venv.sh
 bash scripts/setup_fast_downward.sh >/dev/null
 cargo fmt --all -- --check
 cargo clippy --all-targets -- -D warnings
+# The library as a robot's crate takes it: no command line, no plotting.
+cargo clippy --lib --no-default-features -- -D warnings
 cargo test --no-fail-fast
 # The GPT-2 suite rebuilds the crate with feature `lm`; the default-feature build of the
 # crate and its test binaries is not needed again, so it makes room first.

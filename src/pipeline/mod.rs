@@ -37,6 +37,7 @@ pub mod context;
 pub mod eval;
 mod pddl_world;
 mod planner;
+#[cfg(feature = "plot")]
 pub mod plot;
 mod request;
 pub mod rules;

@@ -2,6 +2,7 @@
 //! per-sample outcomes and the report ([`report`]), and the run over a split ([`run`]).
 
 pub mod metrics;
+#[cfg(feature = "plot")]
 pub mod paper;
 pub mod report;
 pub mod run;
