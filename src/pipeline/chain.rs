@@ -274,7 +274,7 @@ impl<S: SymbolicSolver + ?Sized> Solves<'_, S> {
             return Ok(None);
         };
         let t = Instant::now();
-        let pruned = relevance::prune(world.domain(), problem, view);
+        let pruned = relevance::prune(problem, view);
         timings.compile_s += t.elapsed().as_secs_f64();
         let Some(pruned) = pruned else {
             return Ok(None);

@@ -21,8 +21,8 @@
 
 use std::collections::HashSet;
 
-use crate::pddl::ast::{Condition, Effect, InitElement, Name, NumericExpr, Term};
-use crate::pddl::{Domain, Problem};
+use crate::pddl::ast::{Condition, InitElement, Name, NumericExpr, Term};
+use crate::pddl::Problem;
 use crate::search::heuristics::relaxed::{Combine, Relaxed};
 use crate::search::heuristics::CostType;
 use crate::task::{FactId, FactKind, Task};
@@ -44,10 +44,10 @@ pub struct PrunedProblem {
 /// relaxed goal is unreachable (the full problem has no plan either), or when the goal
 /// or metric would lose its meaning (it becomes false, or the metric names a dropped
 /// object).
-pub fn prune(domain: &Domain, problem: &Problem, task: &Task) -> Option<PrunedProblem> {
+pub fn prune(problem: &Problem, task: &Task) -> Option<PrunedProblem> {
     let mut kept = relaxed_plan_objects(task)?;
     let relaxed_kept = kept.clone();
-    let statics = static_predicates(domain);
+    let statics: HashSet<&str> = task.static_predicates().map(Name::as_str).collect();
     let is_object: HashSet<&str> = problem.objects.iter().map(|o| o.name.as_str()).collect();
     for element in &problem.init {
         let atom = match element {
@@ -153,38 +153,6 @@ fn relaxed_plan_objects(task: &Task) -> Option<HashSet<String>> {
     )
 }
 
-/// The (lower-case) predicates no action changes and no axiom derives.
-fn static_predicates(domain: &Domain) -> HashSet<String> {
-    let mut changed: HashSet<&str> = domain
-        .derived
-        .iter()
-        .map(|d| d.head.name.as_str())
-        .collect();
-    for action in &domain.actions {
-        if let Some(effect) = &action.effect {
-            changed_by(effect, &mut changed);
-        }
-    }
-    domain
-        .predicates
-        .iter()
-        .map(|p| p.name.as_str())
-        .filter(|p| !changed.contains(p))
-        .map(str::to_string)
-        .collect()
-}
-
-fn changed_by<'a>(effect: &'a Effect, out: &mut HashSet<&'a str>) {
-    match effect {
-        Effect::And(parts) => parts.iter().for_each(|e| changed_by(e, out)),
-        Effect::Add(a) | Effect::Delete(a) => {
-            out.insert(a.predicate.as_str());
-        }
-        Effect::Forall(_, e) | Effect::When(_, e) => changed_by(e, out),
-        _ => {}
-    }
-}
-
 fn truth() -> Condition {
     Condition::And(Vec::new())
 }
@@ -225,32 +193,8 @@ fn restrict(condition: &Condition, keeps: &dyn Fn(&Name) -> bool) -> Condition {
             }
         }
         Condition::Not(c) => negate(restrict(c, keeps)),
-        Condition::And(parts) => {
-            let mut out = Vec::new();
-            for p in parts {
-                let p = restrict(p, keeps);
-                if is_false(&p) {
-                    return falsity();
-                }
-                if !is_true(&p) {
-                    out.push(p);
-                }
-            }
-            single_or(out, Condition::And)
-        }
-        Condition::Or(parts) => {
-            let mut out = Vec::new();
-            for p in parts {
-                let p = restrict(p, keeps);
-                if is_true(&p) {
-                    return truth();
-                }
-                if !is_false(&p) {
-                    out.push(p);
-                }
-            }
-            single_or(out, Condition::Or)
-        }
+        Condition::And(parts) => restrict_all(parts, keeps, is_false, is_true, Condition::And),
+        Condition::Or(parts) => restrict_all(parts, keeps, is_true, is_false, Condition::Or),
         Condition::Imply(a, b) => {
             let a = restrict(a, keeps);
             let b = restrict(b, keeps);
@@ -293,12 +237,30 @@ fn negate(c: Condition) -> Condition {
     }
 }
 
-/// One part stands alone; several are joined by `join`.
-fn single_or(mut parts: Vec<Condition>, join: fn(Vec<Condition>) -> Condition) -> Condition {
-    if parts.len() == 1 {
-        parts.remove(0)
+/// The parts of a conjunction or disjunction restricted: one that `absorbs` (false in a
+/// conjunction) decides the whole, neutral ones (true in a conjunction) drop out, a
+/// single remaining part stands alone, several are joined by `join`.
+fn restrict_all(
+    parts: &[Condition],
+    keeps: &dyn Fn(&Name) -> bool,
+    absorbs: fn(&Condition) -> bool,
+    neutral: fn(&Condition) -> bool,
+    join: fn(Vec<Condition>) -> Condition,
+) -> Condition {
+    let mut out = Vec::new();
+    for p in parts {
+        let p = restrict(p, keeps);
+        if absorbs(&p) {
+            return p;
+        }
+        if !neutral(&p) {
+            out.push(p);
+        }
+    }
+    if out.len() == 1 {
+        out.remove(0)
     } else {
-        join(parts)
+        join(out)
     }
 }
 
@@ -316,7 +278,7 @@ fn numeric_names_kept(expr: &NumericExpr, keeps: &dyn Fn(&Name) -> bool) -> bool
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::pddl::{parse_domain, parse_problem};
+    use crate::pddl::{parse_domain, parse_problem, Domain};
     use crate::search::{Budget, Outcome, SearchConfig};
     use crate::solver::{NativeSolver, SymbolicSolver};
     use crate::validate::Validator;
@@ -363,7 +325,7 @@ mod tests {
         let domain = parse_domain(DOMAIN, "d.pddl").expect("domain");
         let problem = problem(goal, door_open);
         let task = Task::ground(&domain, &problem).expect("grounds");
-        let pruned = prune(&domain, &problem, &task);
+        let pruned = prune(&problem, &task);
         (domain, problem, pruned)
     }
 
@@ -475,7 +437,7 @@ mod tests {
         let problem = problem(goal, false);
         let task = Task::ground(&domain, &problem).expect("grounds");
         // No action adds `open`: unreachable, nothing to prune.
-        assert!(prune(&domain, &problem, &task).is_none());
+        assert!(prune(&problem, &task).is_none());
         let goal = "(and (at b1 e) (at b2 e) (at b3 e) (at b4 a) (at b5 a))";
         let (domain, full, pruned) = pruned(goal, false);
         // Every ball and room is needed (and each room's door, tied to it by a static

@@ -353,6 +353,17 @@ impl Task {
         &self.core.symbols.predicates[predicate as usize].name
     }
 
+    /// The predicates no action changes and no axiom derives (true exactly in the
+    /// initial state), as the grounding classified them.
+    pub fn static_predicates(&self) -> impl Iterator<Item = &Name> + '_ {
+        self.core
+            .symbols
+            .predicates
+            .iter()
+            .filter(|p| p.kind == PredKind::Static)
+            .map(|p| &p.name)
+    }
+
     /// An object's name.
     pub fn object_name(&self, object: u32) -> &Name {
         &self.core.symbols.objects[object as usize]
