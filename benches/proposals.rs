@@ -42,6 +42,7 @@ fn requests(shared: &Path, trajectories: usize) -> Vec<ProposalRequest> {
                     context: context.text,
                     scene_types: context.scene_types,
                     goal_vocabulary: context.goal_vocabulary,
+                    vocabulary: Some(world.vocabulary()),
                     max_candidates: 1,
                 });
             }

@@ -73,6 +73,11 @@ impl SubgoalProposer for RecipeBook {
             vec![CARRY]
         };
         let goal = goal.to_goal();
+        // The verbs of the world the planner asks for (the household verbs here).
+        let verbs = request
+            .vocabulary
+            .clone()
+            .unwrap_or_else(roblm::household::vocabulary);
         Ok(templates
             .into_iter()
             .take(request.max_candidates.max(1))
@@ -88,7 +93,7 @@ impl SubgoalProposer for RecipeBook {
                     .collect::<Vec<_>>()
                     .join(" ");
                 // An unparseable text is an empty proposal, which the planner skips.
-                Proposal::new(parse_plan(&text).unwrap_or_default(), -(k as f64))
+                Proposal::new(parse_plan(&text, &verbs).unwrap_or_default(), -(k as f64))
                     .with_goal(goal.clone())
             })
             .collect())

@@ -15,6 +15,8 @@ cargo clippy --all-targets -- -D warnings
 # The library as a robot's crate takes it: no command line, no plotting.
 cargo clippy --lib --no-default-features -- -D warnings
 cargo test --no-fail-fast
+# A world of one's own (the warehouse domain, its verbs and proposer): the example runs.
+cargo run --quiet --example custom_world
 # The GPT-2 suite rebuilds the crate with feature `lm`; the default-feature build of the
 # crate and its test binaries is not needed again, so it makes room first.
 cargo clean --quiet -p roblm

@@ -122,7 +122,7 @@ fn an_object_is_not_put_straight_back_where_it_was_taken() {
                 assert_ne!(Some(step.args[4].as_str().to_string()), source, "{sg}");
             }
         }
-        if sg.action == roblm::subgoal::SubgoalAction::PutObject {
+        if sg.is(roblm::household::HouseholdAction::PutObject) {
             // The move was the GotoLocation's: the put needs none.
             assert_eq!(roblm::alfred::detour(sg, &plan.steps), 0);
         }

@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 
 use roblm::alfred::dataset::DiscreteAction;
 use roblm::alfred::{Episode, Error, FloorPlanIndex, Layout, Library, Trajectory};
+use roblm::household::HouseholdAction;
 use roblm::pddl::ast::{Name, PlanStep, Span};
-use roblm::subgoal::{Subgoal, SubgoalAction};
+use roblm::subgoal::Subgoal;
 
 const LOOK_AT: &str = "valid_seen/look_at_obj_in_light-AlarmClock-None-DeskLamp-323/trial_T20190909_044715_250790/traj_data.json";
 const SIMPLE: &str = "valid_seen/pick_and_place_simple-Book-None-SideTable-329/trial_T20190908_050633_745514/traj_data.json";
@@ -51,8 +52,8 @@ fn agent_at(e: &Episode) -> String {
 fn hand_plan(e: &Episode, goal: &roblm::alfred::Goal) -> Vec<PlanStep> {
     let mut steps = Vec::new();
     let here = agent_at(e);
-    match goal.subgoal.action {
-        SubgoalAction::PickupObject => {
+    match HouseholdAction::of(&goal.subgoal).expect("a household verb") {
+        HouseholdAction::PickupObject => {
             let x = &goal.target;
             let l = fact_arg(e, "objectAtLocation", 0, x, 1).expect("object has a location");
             if l != here {
@@ -63,7 +64,7 @@ fn hand_plan(e: &Episode, goal: &roblm::alfred::Goal) -> Vec<PlanStep> {
                 None => steps.push(step("PickupObjectNoReceptacle", &["agent1", &l, x])),
             }
         }
-        SubgoalAction::PutObject => {
+        HouseholdAction::PutObject => {
             let x = &goal.target;
             let r = goal.receptacle.as_ref().expect("put has a receptacle");
             let l = fact_arg(e, "receptacleAtLocation", 0, r, 1).expect("receptacle location");
@@ -218,13 +219,13 @@ fn bad_subgoals_are_typed_errors() {
     };
     let world = Library::new(&layouts).world(&data.join(SIMPLE)).unwrap();
     let e = Episode::new(world).unwrap();
-    let absent = e.compile(&Subgoal::new(SubgoalAction::PickupObject, &["spaceship"]));
+    let absent = e.compile(&Subgoal::new(HouseholdAction::PickupObject, &["spaceship"]));
     assert!(
         matches!(absent, Err(Error::TypeAbsent { .. })),
         "{absent:?}"
     );
     let arity = e.compile(&Subgoal {
-        action: SubgoalAction::PutObject,
+        action: HouseholdAction::PutObject.to_string(),
         args: vec!["book".into()],
     });
     assert!(
@@ -248,7 +249,7 @@ fn bad_subgoals_are_typed_errors() {
         "{unknown:?}"
     );
     // A receptacle type cannot be picked up.
-    let fixed = e.compile(&Subgoal::new(SubgoalAction::PickupObject, &["sidetable"]));
+    let fixed = e.compile(&Subgoal::new(HouseholdAction::PickupObject, &["sidetable"]));
     assert!(matches!(fixed, Err(Error::TypeAbsent { .. })), "{fixed:?}");
 }
 
@@ -260,8 +261,8 @@ fn two_objects_chain_binds_instances_and_never_takes_back_the_first() {
     let world = Library::new(&layouts).world(&data.join(TWO)).unwrap();
     let mut e = Episode::new(world).unwrap();
     let (_, task_goal) = e.dataset_goal().unwrap().unwrap();
-    let pick = Subgoal::new(SubgoalAction::PickupObject, &["alarmclock"]);
-    let put = Subgoal::new(SubgoalAction::PutObject, &["alarmclock", "dresser"]);
+    let pick = Subgoal::new(HouseholdAction::PickupObject, &["alarmclock"]);
+    let put = Subgoal::new(HouseholdAction::PutObject, &["alarmclock", "dresser"]);
 
     let g1 = e.compile(&pick).unwrap();
     let plan = hand_plan(&e, &g1);
@@ -312,7 +313,7 @@ fn a_subgoal_already_true_is_not_a_candidate_and_bad_plans_are_refused() {
     // Every book the goal may name is not already on that side table.
     let g = e
         .compile(&Subgoal::new(
-            SubgoalAction::PutObject,
+            HouseholdAction::PutObject,
             &["book", "sidetable"],
         ))
         .unwrap();

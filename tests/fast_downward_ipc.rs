@@ -1,5 +1,6 @@
 //! Fast Downward solves IPC tasks through the adapter (STRIPS, ADL, derived predicates,
-//! action costs), and every plan passes our validator with the cost Fast Downward gave.
+//! action costs), and every plan passes our validator with the cost Fast Downward gave;
+//! on the project's warehouse domain its optimal costs are those of the shipped plans.
 
 mod common;
 mod fast_downward_support;
@@ -113,4 +114,24 @@ fn optimal_search_string_matches_known_optimum() {
     let plan = solved(&report, "blocks astar");
     assert_valid(&domain, &problem, plan, "blocks astar");
     assert_eq!(plan.cost, 10);
+}
+
+/// The shipped warehouse plans are optimal: Fast Downward's A* with LM-cut finds plans
+/// of the same costs, and they validate.
+#[test]
+fn warehouse_plans_cost_what_fast_downward_finds_optimal() {
+    let Some(fd) = fast_downward() else {
+        return;
+    };
+    let fd = fd.search("astar(lmcut())");
+    let dir = common::domain_file("warehouse");
+    for (name, cost) in [("p01", 10), ("p02", 23), ("p03", 20)] {
+        let (domain, problem) = load(&dir.join("domain.pddl"), &dir.join(format!("{name}.pddl")));
+        let report = fd
+            .solve(&domain, &problem, &Budget::unlimited())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let plan = solved(&report, name);
+        assert_eq!(plan.cost, cost, "{name}");
+        assert_valid(&domain, &problem, plan, name);
+    }
 }

@@ -112,7 +112,10 @@ fn generate_decodes_and_constrains() {
     );
     // Constrained: whatever the random model writes is a plan prefix over the types.
     let text = run(&["--constrain", "mug,coffeemachine,fridge"]);
-    let grammar = roblm::subgoal::PlanGrammar::new(["mug", "coffeemachine", "fridge"]);
+    let grammar = roblm::subgoal::PlanGrammar::new(
+        roblm::household::vocabulary(),
+        ["mug", "coffeemachine", "fridge"],
+    );
     assert_ne!(
         grammar.check(text.trim()),
         roblm::subgoal::PrefixState::Invalid,
@@ -332,6 +335,7 @@ fn train_with_the_graph_context_records_how_prompts_are_written() {
             context: c.text,
             scene_types: c.scene_types,
             goal_vocabulary: c.goal_vocabulary,
+            vocabulary: Some(roblm::household::vocabulary()),
             max_candidates: 2,
         };
         for p in proposer.propose_lm(&request).unwrap() {
@@ -399,7 +403,11 @@ fn plan_and_eval_agree_with_the_shipped_model() {
         .as_str()
         .is_some_and(|p| p.starts_with("proposal"))
     {
-        let selected = roblm::subgoal::parse_plan(line["selected"].as_str().unwrap()).unwrap();
+        let selected = roblm::subgoal::parse_plan(
+            line["selected"].as_str().unwrap(),
+            &roblm::household::vocabulary(),
+        )
+        .unwrap();
         let selected: Vec<String> = selected.iter().map(|s| s.to_string()).collect();
         let subgoals: Vec<&str> = v["subgoals"]
             .as_array()

@@ -156,6 +156,7 @@ fn shipped_graph_model_reads_where_things_are() {
             context: context.text.clone(),
             scene_types: context.scene_types.clone(),
             goal_vocabulary: context.goal_vocabulary.clone(),
+            vocabulary: None,
             max_candidates: 1,
         };
         let best = &proposer.propose(&request).unwrap()[0];

@@ -172,7 +172,11 @@ fn fine_tuning_a_hugging_face_checkpoint_grows_the_vocabulary() {
         sentence: "cool the mug".into(),
         context: "fnk fridge".into(),
         task_goal: None,
-        plan: parse_plan("0.GotoLocation(fridge) 1.CoolObject(mug)").unwrap(),
+        plan: parse_plan(
+            "0.GotoLocation(fridge) 1.CoolObject(mug)",
+            &roblm::household::vocabulary(),
+        )
+        .unwrap(),
     }];
     let enc: Vec<_> = samples.iter().map(|s| s.encode(&extra).unwrap()).collect();
     let out = tmp("finetune");
@@ -218,7 +222,8 @@ fn reads_the_alfred_train_split() {
             .trim()
             .trim_end_matches("<EOS>")
             .trim();
-        let (goal, plan) = roblm::subgoal::parse_proposal(target).unwrap();
+        let (goal, plan) =
+            roblm::subgoal::parse_proposal(target, &roblm::household::vocabulary()).unwrap();
         assert_eq!(plan, s.plan, "{}", t.file.display());
         assert_eq!(goal, s.task_goal, "{}", t.file.display());
     }

@@ -111,7 +111,7 @@ fn a_proposal_that_misses_its_goal_falls_back_to_it() {
     let wrong = FixedProposer::from_texts(&[
         "inReceptacle(apple,diningtable) isClean(apple) !opened(*receptacle) ; \
          0.GotoLocation(apple) 1.PickupObject(apple) 2.GotoLocation(diningtable) 3.PutObject(apple,diningtable)",
-    ])
+    ], &roblm::household::vocabulary())
     .unwrap();
     let planner = Planner::new(wrong, native());
     let r = planner.plan(&w, &PlanRequest::new("x")).unwrap();
@@ -125,6 +125,7 @@ fn a_proposal_that_misses_its_goal_falls_back_to_it() {
     // (an oracle), the planner falls back to that instead.
     let plain = roblm::subgoal::parse_plan(
         "0.GotoLocation(apple) 1.PickupObject(apple) 2.GotoLocation(diningtable) 3.PutObject(apple,diningtable)",
+        &roblm::household::vocabulary(),
     )
     .unwrap();
     let planner = Planner::new(FixedProposer::single(plain), native());
@@ -306,11 +307,14 @@ fn the_typed_grammar_accepts_every_expert_plan() {
             .unwrap()
             .scene_types;
         let text = roblm::subgoal::format_plan(&samples[0].subgoals);
-        if PlanGrammar::new(&types).check(&text) != PrefixState::Complete {
+        if PlanGrammar::new(roblm::household::vocabulary(), &types).check(&text)
+            != PrefixState::Complete
+        {
             untyped_refused += 1;
             continue;
         }
-        let typed = PlanGrammar::typed(&types, Knowledge::builtin());
+        let typed =
+            PlanGrammar::typed(roblm::household::vocabulary(), &types, Knowledge::builtin());
         assert_eq!(
             typed.check(&text),
             PrefixState::Complete,

@@ -438,7 +438,11 @@ fn plan_and_eval_agree_on_a_sample() {
             .iter()
             .filter_map(|s| s.as_str())
             .collect();
-        let selected = roblm::subgoal::parse_plan(line["selected"].as_str().unwrap()).unwrap();
+        let selected = roblm::subgoal::parse_plan(
+            line["selected"].as_str().unwrap(),
+            &roblm::household::vocabulary(),
+        )
+        .unwrap();
         let selected: Vec<String> = selected.iter().map(|s| s.to_string()).collect();
         assert_eq!(subgoals, selected, "{line}");
         assert_eq!(v["achieved"], line["planned"], "{line}");

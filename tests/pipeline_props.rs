@@ -9,6 +9,7 @@
 use std::time::Duration;
 
 use proptest::prelude::*;
+use roblm::household::{vocabulary, HouseholdAction};
 use roblm::pddl::ast::{Condition, PlanStep};
 use roblm::pddl::{parse_problem, Plan};
 use roblm::pipeline::rules::RuleProposer;
@@ -17,7 +18,7 @@ use roblm::pipeline::{
 };
 use roblm::search::SearchConfig;
 use roblm::solver::native::NativeSolver;
-use roblm::subgoal::{parse_plan, FixedProposer, Subgoal, SubgoalAction};
+use roblm::subgoal::{parse_plan, FixedProposer, Subgoal};
 
 /// Receptacle types: (type, openable).
 const RECEPTACLES: [(&str, bool); 7] = [
@@ -297,11 +298,18 @@ fn goal_text() -> impl Strategy<Value = String> {
     ]
 }
 
-/// Adversarial subgoals built directly (no parser): any action, any arity, any name.
+/// Adversarial subgoals built directly (no parser): any household verb or one no world
+/// knows, any arity, any name.
 fn adversarial() -> impl Strategy<Value = Vec<Subgoal>> {
     prop::collection::vec(
         (
-            prop::sample::select(SubgoalAction::ALL.to_vec()),
+            prop::sample::select(
+                HouseholdAction::ALL
+                    .map(|a| a.as_str())
+                    .into_iter()
+                    .chain(["Fly"])
+                    .collect::<Vec<_>>(),
+            ),
             prop::collection::vec(prop::sample::select(&NAMES[..]), 0..3),
         )
             .prop_map(|(a, args)| Subgoal::new(a, &args)),
@@ -377,7 +385,7 @@ proptest! {
         texts in prop::collection::vec(subgoal_text(), 1..4),
     ) {
         let w = world(&s);
-        let candidates = texts.iter().map(|t| parse_plan(t).unwrap_or_default()).collect();
+        let candidates = texts.iter().map(|t| parse_plan(t, &vocabulary()).unwrap_or_default()).collect();
         let planner = Planner::new(FixedProposer::new(candidates), native());
         let request = PlanRequest::new("anything").budget(budget());
         let r = planner
@@ -398,7 +406,7 @@ proptest! {
         let candidates = goals
             .iter()
             .zip(texts.iter().cycle())
-            .map(|(g, t)| (g.parse().ok(), parse_plan(t).unwrap_or_default()))
+            .map(|(g, t)| (g.parse().ok(), parse_plan(t, &vocabulary()).unwrap_or_default()))
             .collect();
         let planner = Planner::new(FixedProposer::with_goals(candidates), native());
         let r = planner

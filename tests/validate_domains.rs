@@ -34,6 +34,9 @@ fn shipped_plans_are_valid_with_their_costs() {
         ("logistics-costs", "p02", 92.0),
         ("briefcase", "p01", 7.0),
         ("briefcase", "p02", 4.0),
+        ("warehouse", "p01", 10.0),
+        ("warehouse", "p02", 23.0),
+        ("warehouse", "p03", 20.0),
     ];
     for (domain, problem, cost) in expected {
         let report = shipped(domain, problem);

@@ -4,16 +4,18 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
+use roblm::household::vocabulary;
 use roblm::subgoal::{format_plan, parse_plan, PlanGrammar};
 
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
-    match parse_plan(&text) {
+    let verbs = vocabulary();
+    match parse_plan(&text, &verbs) {
         Ok(plan) => {
             let written = format_plan(&plan);
-            let again = parse_plan(&written).expect("a formatted plan parses");
+            let again = parse_plan(&written, &verbs).expect("a formatted plan parses");
             assert_eq!(again, plan);
-            let _ = PlanGrammar::any_types().check(&written);
+            let _ = PlanGrammar::any_types(verbs).check(&written);
         }
         Err(e) => {
             let _ = e.to_string();

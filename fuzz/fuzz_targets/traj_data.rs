@@ -30,7 +30,7 @@ fuzz_target!(|data: &[u8]| {
     match t.expert_subgoals(file) {
         Ok(subgoals) => {
             let text = roblm::subgoal::format_plan(&subgoals);
-            let _ = roblm::subgoal::parse_plan(&text);
+            let _ = roblm::subgoal::parse_plan(&text, &roblm::household::vocabulary());
         }
         Err(issue) => {
             let _ = issue.to_string();

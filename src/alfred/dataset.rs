@@ -12,7 +12,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::Error;
-use crate::subgoal::{Subgoal, SubgoalAction};
+use crate::household::HouseholdAction;
+use crate::subgoal::Subgoal;
 
 /// The seven ALFRED task types.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -100,7 +101,7 @@ impl DiscreteAction {
     /// The typed subgoal: an unknown action, a wrong number of arguments or an empty
     /// argument is an error (`NoOp` is an unknown action here).
     pub fn to_subgoal(&self) -> Result<Subgoal, Error> {
-        let action = SubgoalAction::from_name(&self.action)
+        let action = HouseholdAction::from_name(&self.action)
             .ok_or_else(|| Error::UnknownAction(self.action.clone()))?;
         if self.args.len() != action.arity() {
             return Err(Error::WrongArity {

@@ -38,9 +38,10 @@ use super::facts::{Fact, State};
 use super::problem::{domain, problem};
 use super::world::{Ref, World, AGENT};
 use super::Error;
+use crate::household::HouseholdAction;
 use crate::pddl::ast::{Atom, Condition, Domain, PlanStep, Problem};
 use crate::search::{Budget, SearchConfig, SolveReport};
-use crate::subgoal::{Subgoal, SubgoalAction};
+use crate::subgoal::Subgoal;
 use crate::validate;
 
 /// A compiled subgoal: the PDDL goal and the instances it was grounded on.
@@ -236,7 +237,7 @@ impl Episode {
     pub fn problem(&self, goal: &Goal) -> Problem {
         let name = format!(
             "{}_{}",
-            goal.subgoal.action.as_str().to_ascii_lowercase(),
+            goal.subgoal.action.to_ascii_lowercase(),
             self.steps.len()
         );
         problem(&self.world, &self.facts, goal.condition.clone(), &name)
@@ -468,7 +469,7 @@ impl Episode {
         if let Some(h) = held.iter().find(|h| all.contains(h)) {
             return Ok(h.clone());
         }
-        if subgoal.action == SubgoalAction::PickupObject {
+        if subgoal.is(HouseholdAction::PickupObject) {
             if let Some(b) = self.sliced_bound(t, &all) {
                 return Ok(b);
             }
@@ -477,7 +478,7 @@ impl Episode {
         let candidates = if open.is_empty() { all } else { open };
         // Acting on an object (slice, toggle...) means the bound instance even when the
         // agent placed it; only a new pickup avoids taking back what was placed.
-        if subgoal.action != SubgoalAction::PickupObject {
+        if !subgoal.is(HouseholdAction::PickupObject) {
             if let Some(b) = self.bound_among(t, &candidates) {
                 return Ok(b);
             }
@@ -502,7 +503,8 @@ impl Episode {
         subgoal: &Subgoal,
         next: Option<&Subgoal>,
     ) -> Result<Goal, Error> {
-        let action = subgoal.action;
+        let action = HouseholdAction::of(subgoal)
+            .ok_or_else(|| Error::UnknownAction(subgoal.action.clone()))?;
         if subgoal.args.len() != action.arity() {
             return Err(Error::WrongArity {
                 action: action.to_string(),
@@ -519,7 +521,7 @@ impl Episode {
         };
         let movable = |o: &str| matches!(self.world.lookup(o), Some(Ref::Object(i)) if self.world.objects[i].movable);
         match action {
-            SubgoalAction::GotoLocation => {
+            HouseholdAction::GotoLocation => {
                 let held = self.held();
                 let mut here: Vec<(String, usize)> = self
                     .receptacles_of(&t)
@@ -554,11 +556,11 @@ impl Episode {
                     None,
                 ))
             }
-            SubgoalAction::PickupObject => {
+            HouseholdAction::PickupObject => {
                 let x = self.subject(subgoal, &t, "movable object", movable, |_| false)?;
                 Ok(goal(Fact::new("holds", [AGENT, &x]), x, None))
             }
-            SubgoalAction::PutObject => {
+            HouseholdAction::PutObject => {
                 let rt = self.resolve(subgoal, &subgoal.args[1])?;
                 let x = self.subject(subgoal, &t, "movable object", movable, |_| false)?;
                 let (targets, into_object) = self.put_targets(&x, &rt);
@@ -576,17 +578,19 @@ impl Episode {
                 };
                 Ok(goal(Fact::new(predicate, [&x, &r]), x, Some(r)))
             }
-            SubgoalAction::HeatObject | SubgoalAction::CoolObject | SubgoalAction::CleanObject => {
+            HouseholdAction::HeatObject
+            | HouseholdAction::CoolObject
+            | HouseholdAction::CleanObject => {
                 let p = match action {
-                    SubgoalAction::HeatObject => "isHot",
-                    SubgoalAction::CoolObject => "isCool",
+                    HouseholdAction::HeatObject => "isHot",
+                    HouseholdAction::CoolObject => "isCool",
                     _ => "isClean",
                 };
                 let x =
                     self.subject(subgoal, &t, "movable object", movable, |o| self.flag(p, o))?;
                 Ok(goal(Fact::new(p, [&x]), x, None))
             }
-            SubgoalAction::SliceObject => {
+            HouseholdAction::SliceObject => {
                 let x = self.subject(
                     subgoal,
                     &t,
@@ -596,7 +600,7 @@ impl Episode {
                 )?;
                 Ok(goal(Fact::new("isSliced", [&x]), x, None))
             }
-            SubgoalAction::ToggleObject => {
+            HouseholdAction::ToggleObject => {
                 let x = self.subject(
                     subgoal,
                     &t,
@@ -644,8 +648,8 @@ impl Episode {
     /// receptacle it will go into).
     fn next_objects(&self, next: &Subgoal) -> Option<Vec<String>> {
         let t = self.resolve(next, next.args.first()?).ok()?;
-        let list: Vec<String> = match next.action {
-            SubgoalAction::PutObject => {
+        let list: Vec<String> = match HouseholdAction::of(next)? {
+            HouseholdAction::PutObject => {
                 // Where the held instance of its object will go.
                 let held = self.held();
                 let x = self.objects_of(&t).find(|o| held.iter().any(|h| h == o))?;
@@ -656,9 +660,9 @@ impl Episode {
                     None => targets,
                 }
             }
-            SubgoalAction::PickupObject
-            | SubgoalAction::SliceObject
-            | SubgoalAction::ToggleObject => {
+            HouseholdAction::PickupObject
+            | HouseholdAction::SliceObject
+            | HouseholdAction::ToggleObject => {
                 let held = self.held();
                 let all: Vec<String> = self
                     .objects_of(&t)
@@ -668,11 +672,13 @@ impl Episode {
                 // As in `subject`: a pickup avoids what the agent placed, slicing and
                 // toggling mean the bound instance wherever it is.
                 let bound = self.bound_among(&t, &all);
-                match (next.action, bound) {
-                    (SubgoalAction::PickupObject, _) if self.sliced_bound(&t, &all).is_some() => {
+                match (HouseholdAction::of(next), bound) {
+                    (Some(HouseholdAction::PickupObject), _)
+                        if self.sliced_bound(&t, &all).is_some() =>
+                    {
                         self.sliced_bound(&t, &all).into_iter().collect()
                     }
-                    (SubgoalAction::PickupObject, _) | (_, None) => {
+                    (Some(HouseholdAction::PickupObject), _) | (_, None) => {
                         let all = self.prefer_unplaced(all);
                         match self.bound_among(&t, &all) {
                             Some(b) => vec![b],
@@ -751,8 +757,8 @@ impl Episode {
 /// The high-level action a step of the household domain (or of ALFRED's own domain
 /// files) performs (`pickupobjectinreceptacle1` is a `PickupObject`); `None` for opening
 /// and closing, which serve any action, and for names the domain does not have.
-pub fn step_action(step: &PlanStep) -> Option<SubgoalAction> {
-    use SubgoalAction::*;
+pub fn step_action(step: &PlanStep) -> Option<HouseholdAction> {
+    use HouseholdAction::*;
     Some(match step.action.as_str() {
         "gotolocation" => GotoLocation,
         "pickupobject" | "pickupobjectinreceptacle1" | "pickupobjectnoreceptacle" => PickupObject,
@@ -775,7 +781,7 @@ pub fn step_action(step: &PlanStep) -> Option<SubgoalAction> {
 /// and how the proposal said (opening and closing are free).
 pub fn detour(subgoal: &Subgoal, plan: &[PlanStep]) -> usize {
     plan.iter()
-        .filter(|s| step_action(s).is_some_and(|a| a != subgoal.action))
+        .filter(|s| step_action(s).is_some_and(|a| !subgoal.is(a)))
         .count()
 }
 
@@ -783,7 +789,7 @@ pub fn detour(subgoal: &Subgoal, plan: &[PlanStep]) -> usize {
 mod tests {
     use super::*;
     use crate::pddl::ast::{Name, Span};
-    use SubgoalAction::*;
+    use HouseholdAction::*;
 
     fn step(action: &str) -> PlanStep {
         PlanStep {

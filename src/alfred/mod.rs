@@ -20,7 +20,8 @@
 //! ```no_run
 //! use std::path::Path;
 //! use roblm::alfred::{Episode, Library};
-//! use roblm::subgoal::{Subgoal, SubgoalAction};
+//! use roblm::household::HouseholdAction;
+//! use roblm::subgoal::Subgoal;
 //! # fn main() -> Result<(), roblm::alfred::Error> {
 //! let mut lib = Library::new(Path::new("../shared/alfred/layouts"));
 //! let file = Path::new("../shared/alfred/json_2.1.0/valid_seen/TASK/TRIAL/traj_data.json");
@@ -30,7 +31,7 @@
 //! if let Some(problem) = episode.dataset_problem() {
 //!     println!("{}", roblm::pddl::write_problem(&problem?));
 //! }
-//! let goal = episode.compile(&Subgoal::new(SubgoalAction::PickupObject, &["apple"]))?;
+//! let goal = episode.compile(&Subgoal::new(HouseholdAction::PickupObject, &["apple"]))?;
 //! let subproblem = episode.problem(&goal); // solve it, then episode.advance(&plan, Some(&goal))
 //! # let _ = subproblem; Ok(()) }
 //! ```

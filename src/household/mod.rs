@@ -5,8 +5,12 @@
 //! - [`goal`]: [`HouseholdGoal`], the household requests (put an object somewhere,
 //!   changed first: cleaned, heated, cooled, sliced; two of them; inside a movable
 //!   receptacle; held under a switched-on lamp) as [`Goal`](crate::goal::Goal)s, and
-//!   [`goal_vocabulary`], what goals in a scene of given types may say.
+//!   [`goal_vocabulary`], what goals in a scene of given types may say;
+//! - [`action`]: ALFRED's eight high-level actions ([`HouseholdAction`]) and the
+//!   subgoal [`vocabulary`] they form.
 
+pub mod action;
 pub mod goal;
 
+pub use action::{vocabulary, HouseholdAction};
 pub use goal::{goal_tokens, goal_vocabulary, HouseholdGoal, ObjectState};

@@ -7,17 +7,19 @@
 //! [`parse_proposal`]), so each proposal carries the goal its subgoals serve. With
 //! [`ProposerOptions::constrained`] and scene types in the request, decoding keeps to
 //! the proposal language over those types: the goal to the request's goal vocabulary
-//! (literals the world can state), the plan to the eight actions, and (with
-//! [`ProposerOptions::typed`]) each argument to the types that afford its role.
+//! (literals the world can state), the plan to the verbs of the request's vocabulary
+//! (the household verbs the shipped models were trained on when the request names
+//! none), and (with [`ProposerOptions::typed`]) each argument to the types that afford
+//! its role.
 
 use std::path::Path;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use crate::goal::GoalGrammar;
 use crate::scene::knowledge::Knowledge;
 use crate::subgoal::{
     parse_proposal, PlanGrammar, Proposal, ProposalGrammar, ProposalRequest, ProposerError,
-    SubgoalProposer,
+    SubgoalProposer, SubgoalVocabulary,
 };
 
 use super::generate::{Decoding, GenerateOptions, Generator};
@@ -90,6 +92,8 @@ pub struct Gpt2Proposer {
     tokenizer: PlanTokenizer,
     token_texts: Vec<Option<String>>,
     options: ProposerOptions,
+    /// The verbs the model writes when a request names no vocabulary.
+    vocabulary: Arc<SubgoalVocabulary>,
     /// libtorch modules are not meant to run one forward from many threads at once.
     lock: Mutex<()>,
 }
@@ -124,6 +128,7 @@ impl Gpt2Proposer {
             tokenizer,
             token_texts,
             options,
+            vocabulary: crate::household::vocabulary(),
             lock: Mutex::new(()),
         })
     }
@@ -150,6 +155,13 @@ impl Gpt2Proposer {
                 .unwrap_or_default()
         );
         Ok(proposer)
+    }
+
+    /// With the verbs the model was trained to write (the household verbs by
+    /// default), used when a request names no vocabulary of its own.
+    pub fn with_vocabulary(mut self, vocabulary: Arc<SubgoalVocabulary>) -> Self {
+        self.vocabulary = vocabulary;
+        self
     }
 
     /// The model.
@@ -190,13 +202,18 @@ impl Gpt2Proposer {
             other => other.clone(),
         };
         let goals = self.options.goals.unwrap_or(false);
+        let vocabulary = request
+            .vocabulary
+            .clone()
+            .unwrap_or_else(|| self.vocabulary.clone());
         let grammar = (self.options.constrained).then(|| {
+            let v = vocabulary.clone();
             let plan = if request.scene_types.is_empty() {
-                PlanGrammar::any_types()
+                PlanGrammar::any_types(v)
             } else if self.options.typed {
-                PlanGrammar::typed(&request.scene_types, Knowledge::builtin())
+                PlanGrammar::typed(v, &request.scene_types, Knowledge::builtin())
             } else {
-                PlanGrammar::new(&request.scene_types)
+                PlanGrammar::new(v, &request.scene_types)
             };
             if goals {
                 let goal = match &request.goal_vocabulary {
@@ -235,7 +252,7 @@ impl Gpt2Proposer {
         let mut proposals: Vec<Proposal> = Vec::new();
         for g in generated.into_iter().flatten() {
             let text = self.tokenizer.decode(&g.ids, true)?.trim().to_string();
-            match parse_proposal(&text) {
+            match parse_proposal(&text, &vocabulary) {
                 Ok((goal, subgoals)) if g.finished => {
                     if proposals
                         .iter()

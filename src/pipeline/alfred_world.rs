@@ -22,6 +22,8 @@
 //! println!("{}", world.robot_json(&report.steps));
 //! ```
 
+use std::sync::Arc;
+
 use serde_json::{json, Value};
 
 use crate::alfred::{Episode, Goal};
@@ -29,7 +31,7 @@ use crate::goal::Goal as RequestGoal;
 use crate::pddl::ast::{Condition, PlanStep};
 use crate::pddl::{Domain, Plan, Problem};
 use crate::scene::Scene;
-use crate::subgoal::Subgoal;
+use crate::subgoal::{Subgoal, SubgoalVocabulary};
 use crate::task::Task;
 use crate::validate;
 
@@ -141,6 +143,10 @@ impl World for AlfredWorld {
 
     fn domain(&self) -> &Domain {
         self.initial.domain()
+    }
+
+    fn vocabulary(&self) -> Arc<SubgoalVocabulary> {
+        crate::household::vocabulary()
     }
 
     fn initial_state(&self) -> Episode {

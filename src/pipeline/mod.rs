@@ -12,8 +12,9 @@
 //!   validator. A goal given with the request ([`PlanRequest::require_goal`]) replaces
 //!   the goals read: that is how a dataset's answer is planned for, as an oracle.
 //! - [`World`] is what the planner plans in: a rebuilt ALFRED trajectory
-//!   ([`AlfredWorld`]), a household PDDL problem ([`PddlWorld`]), or any other domain
-//!   that can compile goals and subgoals; [`context`] writes the proposer's context.
+//!   ([`AlfredWorld`]), a household PDDL problem ([`PddlWorld`]), any PDDL domain whose
+//!   subgoal verbs have meanings ([`DomainWorld`]), or any other world that can compile
+//!   goals and subgoals; [`context`] writes the proposer's context.
 //! - [`trace`] holds the result: the goal read and where the checked goal came from, the
 //!   full ground plan, the subgoals, each sub-plan with its solve statistics, timings,
 //!   and which path was taken.
@@ -34,7 +35,9 @@
 mod alfred_world;
 mod chain;
 pub mod context;
+mod domain_world;
 pub mod eval;
+mod grounded;
 mod pddl_world;
 mod planner;
 #[cfg(feature = "plot")]
@@ -48,6 +51,7 @@ mod world;
 
 pub use alfred_world::AlfredWorld;
 pub use context::{tools_for, ContextSource, ModelContext, SLICING_TOOLS};
+pub use domain_world::DomainWorld;
 pub use pddl_world::{PddlGoal, PddlState, PddlWorld};
 pub use planner::{Planner, PlannerOptions, Selection};
 pub use request::{PlanBudget, PlanRequest};

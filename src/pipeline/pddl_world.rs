@@ -11,17 +11,19 @@
 //! is grounded once, on first use, and the native solver searches goal views over it.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
-use crate::goal::{compile, CompileOptions, Goal as RequestGoal, ProblemScope};
+use crate::goal::Goal as RequestGoal;
+use crate::household::HouseholdAction;
 use crate::pddl::ast::{Atom, Condition, Name, PlanStep, Span, Term};
-use crate::pddl::{Domain, Plan, Problem};
+use crate::pddl::{Domain, Problem};
 use crate::scene::Scene;
-use crate::subgoal::{Subgoal, SubgoalAction};
+use crate::subgoal::{Subgoal, SubgoalVocabulary};
 use crate::task::Task;
 use crate::validate;
 
 use super::context::ContextSource;
+use super::grounded::GroundedProblem;
 use super::world::{ContextMode, GroundingContext, Refusal, World};
 
 type Fact = (String, Vec<String>);
@@ -29,18 +31,13 @@ type Fact = (String, Vec<String>);
 /// A household-domain PDDL problem as a planner world.
 #[derive(Debug, Clone)]
 pub struct PddlWorld {
-    domain: Domain,
-    problem: Problem,
-    exec: validate::World,
+    core: GroundedProblem,
     scene: Option<Scene>,
     context: ContextSource,
     /// Lower-case instance name -> lower-case type (`apple`).
     type_of: BTreeMap<String, String>,
     /// Lower-case type -> the spelling of its type object (`AppleType`).
     type_objects: BTreeMap<String, String>,
-    /// The problem grounded once (with an empty goal), on first use; `None` when it
-    /// cannot be grounded.
-    ground: Arc<OnceLock<Option<Arc<Task>>>>,
 }
 
 /// A chain state: the validator's state and the bindings made so far.
@@ -57,7 +54,7 @@ pub struct PddlState {
 pub struct PddlGoal {
     condition: Condition,
     options: Vec<(Fact, Vec<String>)>,
-    action: SubgoalAction,
+    action: HouseholdAction,
 }
 
 impl PddlGoal {
@@ -85,26 +82,27 @@ fn fact(predicate: &str, args: &[&str]) -> Fact {
 impl PddlWorld {
     /// The world of `problem` in `domain`; `scene` gives the context's geometry.
     pub fn new(domain: Domain, problem: Problem, scene: Option<Scene>) -> Result<Self, Refusal> {
-        let exec =
-            validate::World::new(&domain, &problem).map_err(|e| Refusal::new(e.to_string()))?;
         let mut w = PddlWorld {
-            domain,
-            problem,
-            exec,
+            core: GroundedProblem::new(domain, problem)?,
             scene,
             context: ContextSource::default(),
             type_of: BTreeMap::new(),
             type_objects: BTreeMap::new(),
-            ground: Arc::new(OnceLock::new()),
         };
-        for o in w.problem.objects.iter().chain(&w.domain.constants) {
+        for o in w
+            .core
+            .problem
+            .objects
+            .iter()
+            .chain(&w.core.domain.constants)
+        {
             let n = o.name.as_str();
             if let Some(t) = n.strip_suffix("type") {
                 w.type_objects
                     .insert(t.to_string(), o.name.original().to_string());
             }
         }
-        for (p, args) in w.facts(w.exec.initial_state()) {
+        for (p, args) in w.facts(w.core.exec.initial_state()) {
             if (p == "objecttype" || p == "receptacletype") && args.len() == 2 {
                 let t = args[1].strip_suffix("type").unwrap_or(&args[1]).to_string();
                 w.type_of.insert(args[0].clone(), t);
@@ -122,26 +120,7 @@ impl PddlWorld {
     /// The problem's own `:goal`, for a request that requires it
     /// ([`PlanRequest::require_goal`](super::PlanRequest::require_goal)).
     pub fn problem_goal(&self) -> &Condition {
-        &self.problem.goal
-    }
-
-    /// The problem grounded with an empty goal, once.
-    fn grounded(&self) -> Option<&Task> {
-        self.ground
-            .get_or_init(|| {
-                let p = Problem {
-                    goal: Condition::And(Vec::new()),
-                    ..self.problem.clone()
-                };
-                match Task::ground(&self.domain, &p) {
-                    Ok(t) => Some(Arc::new(t)),
-                    Err(e) => {
-                        log::debug!("no grounding of the problem ({e}); solvers read problems");
-                        None
-                    }
-                }
-            })
-            .as_deref()
+        &self.core.problem.goal
     }
 
     /// Lower-case type -> the instances of that type.
@@ -149,9 +128,10 @@ impl PddlWorld {
         let mut out: BTreeMap<String, Vec<String>> = BTreeMap::new();
         for (name, t) in &self.type_of {
             let spelled = self
+                .core
                 .exec
                 .object(name)
-                .map(|o| self.exec.object_name(o).original().to_string())
+                .map(|o| self.core.exec.object_name(o).original().to_string())
                 .unwrap_or_else(|| name.clone());
             out.entry(t.clone()).or_default().push(spelled);
         }
@@ -162,7 +142,7 @@ impl PddlWorld {
         state
             .facts()
             .map(|f| {
-                let a = self.exec.to_atom(f);
+                let a = self.core.exec.to_atom(f);
                 (
                     a.predicate.as_str().to_string(),
                     a.args
@@ -206,12 +186,16 @@ impl World for PddlWorld {
     type Goal = PddlGoal;
 
     fn domain(&self) -> &Domain {
-        &self.domain
+        &self.core.domain
+    }
+
+    fn vocabulary(&self) -> Arc<SubgoalVocabulary> {
+        crate::household::vocabulary()
     }
 
     fn initial_state(&self) -> PddlState {
         PddlState {
-            state: self.exec.initial_state().clone(),
+            state: self.core.exec.initial_state().clone(),
             bindings: BTreeMap::new(),
             placed: BTreeSet::new(),
         }
@@ -250,7 +234,12 @@ impl World for PddlWorld {
         subgoal: &Subgoal,
         next: Option<&Subgoal>,
     ) -> Result<(PddlGoal, Problem), Refusal> {
-        let action = subgoal.action;
+        let action = HouseholdAction::of(subgoal).ok_or_else(|| {
+            Refusal::new(format!(
+                "{subgoal}: `{}` is not a household verb",
+                subgoal.action
+            ))
+        })?;
         if subgoal.args.len() != action.arity() {
             return Err(Refusal::new(format!(
                 "{subgoal}: {action} takes {} argument(s)",
@@ -287,7 +276,7 @@ impl World for PddlWorld {
         };
         let mut options: Vec<(Fact, Vec<String>)> = Vec::new();
         match action {
-            SubgoalAction::GotoLocation => {
+            HouseholdAction::GotoLocation => {
                 let mut spots: Vec<(String, String)> = Vec::new();
                 for i in self.instances(&t) {
                     if held.contains(&i) {
@@ -302,10 +291,12 @@ impl World for PddlWorld {
                 }
                 if let Some(n) = next.filter(|n| {
                     matches!(
-                        n.action,
-                        SubgoalAction::PickupObject
-                            | SubgoalAction::SliceObject
-                            | SubgoalAction::ToggleObject
+                        HouseholdAction::of(n),
+                        Some(
+                            HouseholdAction::PickupObject
+                                | HouseholdAction::SliceObject
+                                | HouseholdAction::ToggleObject
+                        )
                     )
                 }) {
                     // The next subgoal is not checked yet: it may lack its argument.
@@ -330,12 +321,12 @@ impl World for PddlWorld {
                     options.push((fact("atLocation", &[&agent, &l]), vec![i]));
                 }
             }
-            SubgoalAction::PickupObject => {
+            HouseholdAction::PickupObject => {
                 for x in subject(&|_| true) {
                     options.push((fact("holds", &[&agent, &x]), vec![x]));
                 }
             }
-            SubgoalAction::PutObject => {
+            HouseholdAction::PutObject => {
                 let rt = self.resolve(subgoal, &subgoal.args[1])?;
                 let outers = self.instances(&rt);
                 for x in subject(&|_| true) {
@@ -351,22 +342,24 @@ impl World for PddlWorld {
                     }
                 }
             }
-            SubgoalAction::HeatObject | SubgoalAction::CoolObject | SubgoalAction::CleanObject => {
+            HouseholdAction::HeatObject
+            | HouseholdAction::CoolObject
+            | HouseholdAction::CleanObject => {
                 let p = match action {
-                    SubgoalAction::HeatObject => "isHot",
-                    SubgoalAction::CoolObject => "isCool",
+                    HouseholdAction::HeatObject => "isHot",
+                    HouseholdAction::CoolObject => "isCool",
                     _ => "isClean",
                 };
                 for x in subject(&|o| !has(p, &[o])) {
                     options.push((fact(p, &[&x]), vec![x]));
                 }
             }
-            SubgoalAction::SliceObject => {
+            HouseholdAction::SliceObject => {
                 for x in subject(&|o| has("sliceable", &[o]) && !has("isSliced", &[o])) {
                     options.push((fact("isSliced", &[&x]), vec![x]));
                 }
             }
-            SubgoalAction::ToggleObject => {
+            HouseholdAction::ToggleObject => {
                 for x in subject(&|o| has("toggleable", &[o]) && !has("isToggled", &[o])) {
                     options.push((fact("isToggled", &[&x]), vec![x]));
                 }
@@ -377,7 +370,13 @@ impl World for PddlWorld {
                 "{subgoal}: nothing in this scene to act on"
             )));
         }
-        let declared = |p: &str| self.domain.predicates.iter().any(|d| d.name.as_str() == p);
+        let declared = |p: &str| {
+            self.core
+                .domain
+                .predicates
+                .iter()
+                .any(|d| d.name.as_str() == p)
+        };
         if let Some(((p, _), _)) = options.iter().find(|((p, _), _)| !declared(p)) {
             return Err(Refusal::new(format!("{subgoal}: the domain has no `{p}`")));
         }
@@ -399,11 +398,7 @@ impl World for PddlWorld {
         } else {
             Condition::Or(atoms)
         };
-        let problem = Problem {
-            init: self.exec.to_init(&s.state),
-            goal: condition.clone(),
-            ..self.problem.clone()
-        };
+        let problem = self.core.goal_problem(&s.state, &condition);
         Ok((
             PddlGoal {
                 condition,
@@ -415,39 +410,16 @@ impl World for PddlWorld {
     }
 
     fn compile_goal(&self, goal: &RequestGoal) -> Result<Condition, Refusal> {
-        let mut scope = ProblemScope::new(
-            &self.domain,
-            &self.exec,
-            self.exec.initial_state(),
-            self.type_instances(),
-        );
-        if let Some(task) = self.grounded() {
-            scope = scope.with_grounding(task);
-        }
-        compile(goal, &scope, &CompileOptions::default()).map_err(|e| Refusal::new(e.to_string()))
+        let init = self.core.exec.initial_state();
+        self.core.compile_goal(goal, init, self.type_instances())
     }
 
     fn goal_problem(&self, s: &PddlState, goal: &Condition) -> Problem {
-        Problem {
-            init: self.exec.to_init(&s.state),
-            goal: goal.clone(),
-            ..self.problem.clone()
-        }
+        self.core.goal_problem(&s.state, goal)
     }
 
     fn ground_view(&self, s: &PddlState, goal: &Condition) -> Option<Task> {
-        let task = self.grounded()?;
-        let atoms: Vec<Atom> = s.state.facts().map(|f| self.exec.to_atom(f)).collect();
-        let view = task
-            .with_initial_atoms(atoms.iter())
-            .and_then(|t| t.with_goal(goal));
-        match view {
-            Ok(v) => Some(v),
-            Err(e) => {
-                log::debug!("no goal view ({e}); the solver grounds the problem");
-                None
-            }
-        }
+        self.core.ground_view(&s.state, goal)
     }
 
     fn advance(
@@ -456,13 +428,7 @@ impl World for PddlWorld {
         goal: Option<&PddlGoal>,
         plan: &[PlanStep],
     ) -> Result<PddlState, Refusal> {
-        let plan = Plan {
-            steps: plan.to_vec(),
-        };
-        let state = self
-            .exec
-            .run(&s.state, &plan)
-            .map_err(|(i, e)| Refusal::new(format!("step {}: {e}", i + 1)))?;
+        let state = self.core.run(&s.state, plan)?;
         let mut next = PddlState {
             state,
             bindings: s.bindings.clone(),
@@ -482,10 +448,10 @@ impl World for PddlWorld {
         }
         if let Some(x) = names.first() {
             match goal.action {
-                SubgoalAction::PutObject => {
+                HouseholdAction::PutObject => {
                     next.placed.insert(x.clone());
                 }
-                SubgoalAction::PickupObject => {
+                HouseholdAction::PickupObject => {
                     next.placed.remove(x);
                 }
                 _ => {}
@@ -499,14 +465,6 @@ impl World for PddlWorld {
     }
 
     fn check_plan(&self, problem: &Problem, plan: &[PlanStep]) -> Result<u64, Refusal> {
-        let plan = Plan {
-            steps: plan.to_vec(),
-        };
-        let report = validate::validate(&self.domain, problem, &plan)
-            .map_err(|e| Refusal::new(e.to_string()))?;
-        match report.cost() {
-            Some(c) => Ok(c.max(0.0).round() as u64),
-            None => Err(Refusal::new(report.to_string())),
-        }
+        self.core.check_plan(problem, plan)
     }
 }

@@ -270,6 +270,7 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
                 context: context.text,
                 scene_types: context.scene_types,
                 goal_vocabulary: context.goal_vocabulary,
+                vocabulary: Some(world.vocabulary()),
                 max_candidates: wanted,
             })
             .map_err(|source| Error::Proposer {
@@ -730,7 +731,7 @@ mod tests {
         assert!(r.steps.is_empty());
         assert_eq!(
             r.failure_reason().unwrap(),
-            "PickupObject(sofa): no sofa in this scene"
+            "Get(sofa): no sofa in this scene"
         );
     }
 

@@ -32,11 +32,10 @@
 //! ```
 
 use crate::goal::Goal;
+use crate::household::HouseholdAction;
 use crate::household::{HouseholdGoal, ObjectState};
 use crate::scene::knowledge::{Knowledge, Property};
-use crate::subgoal::{
-    Proposal, ProposalRequest, ProposerError, Subgoal, SubgoalAction, SubgoalProposer,
-};
+use crate::subgoal::{Proposal, ProposalRequest, ProposerError, Subgoal, SubgoalProposer};
 
 /// Everyday words for ALFRED types.
 const SYNONYMS: &[(&str, &[&str])] = &[
@@ -361,35 +360,39 @@ impl Reading {
     pub fn subgoals(&self) -> Vec<Subgoal> {
         let mut out = Vec::new();
         let go = |out: &mut Vec<Subgoal>, t: &str| {
-            out.push(Subgoal::new(SubgoalAction::GotoLocation, &[t]))
+            out.push(Subgoal::new(HouseholdAction::GotoLocation, &[t]))
         };
-        let act = |out: &mut Vec<Subgoal>, a: SubgoalAction, args: &[&str]| {
+        let act = |out: &mut Vec<Subgoal>, a: HouseholdAction, args: &[&str]| {
             out.push(Subgoal::new(a, args))
         };
         let object = self.object.as_str();
         if let Some(lamp) = &self.lamp {
             go(&mut out, object);
-            act(&mut out, SubgoalAction::PickupObject, &[object]);
+            act(&mut out, HouseholdAction::PickupObject, &[object]);
             go(&mut out, lamp);
-            act(&mut out, SubgoalAction::ToggleObject, &[lamp]);
+            act(&mut out, HouseholdAction::ToggleObject, &[lamp]);
             return out;
         }
         if let Some(k) = &self.knife {
             go(&mut out, k);
-            act(&mut out, SubgoalAction::PickupObject, &[k]);
+            act(&mut out, HouseholdAction::PickupObject, &[k]);
             go(&mut out, object);
-            act(&mut out, SubgoalAction::SliceObject, &[object]);
+            act(&mut out, HouseholdAction::SliceObject, &[object]);
             let drop = self.destination.as_deref().unwrap_or("countertop");
             go(&mut out, drop);
-            act(&mut out, SubgoalAction::PutObject, &[k, drop]);
+            act(&mut out, HouseholdAction::PutObject, &[k, drop]);
         }
         let once = |out: &mut Vec<Subgoal>| {
             go(out, object);
-            act(out, SubgoalAction::PickupObject, &[object]);
+            act(out, HouseholdAction::PickupObject, &[object]);
             for (state, appliance, action) in [
-                (ObjectState::Clean, "sinkbasin", SubgoalAction::CleanObject),
-                (ObjectState::Hot, "microwave", SubgoalAction::HeatObject),
-                (ObjectState::Cool, "fridge", SubgoalAction::CoolObject),
+                (
+                    ObjectState::Clean,
+                    "sinkbasin",
+                    HouseholdAction::CleanObject,
+                ),
+                (ObjectState::Hot, "microwave", HouseholdAction::HeatObject),
+                (ObjectState::Cool, "fridge", HouseholdAction::CoolObject),
             ] {
                 if self.states.contains(&state) {
                     go(out, appliance);
@@ -403,22 +406,22 @@ impl Reading {
         };
         if let Some(container) = &self.via {
             go(&mut out, container);
-            act(&mut out, SubgoalAction::PutObject, &[object, container]);
-            act(&mut out, SubgoalAction::PickupObject, &[container]);
+            act(&mut out, HouseholdAction::PutObject, &[object, container]);
+            act(&mut out, HouseholdAction::PickupObject, &[container]);
             go(&mut out, destination);
             act(
                 &mut out,
-                SubgoalAction::PutObject,
+                HouseholdAction::PutObject,
                 &[container, destination],
             );
             return out;
         }
         go(&mut out, destination);
-        act(&mut out, SubgoalAction::PutObject, &[object, destination]);
+        act(&mut out, HouseholdAction::PutObject, &[object, destination]);
         for _ in 1..self.count {
             once(&mut out);
             go(&mut out, destination);
-            act(&mut out, SubgoalAction::PutObject, &[object, destination]);
+            act(&mut out, HouseholdAction::PutObject, &[object, destination]);
         }
         out
     }

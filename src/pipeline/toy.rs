@@ -1,19 +1,21 @@
 //! A tiny world and solver for the planner's own tests: items to collect.
 //!
-//! The state is the set of items held; `PickupObject(x)` means "hold x"; a goal such as
+//! The state is the set of items held; its vocabulary has one verb, `Get(x)`: "hold x";
+//! a goal such as
 //! `have(apple) have(knife)` is to hold those items (each type is one item). The solver
 //! plans `(get x)` for each missing item it can reach, so tests can make subgoals
 //! unsolvable by leaving items out of reach.
 
 use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, OnceLock};
 
 use crate::goal::{Goal, Term as GoalTerm};
 use crate::pddl::ast::{Atom, Condition, InitElement, Name, PlanStep, Span, Term};
 use crate::pddl::{Domain, Problem};
 use crate::search::{Budget, CancelToken, Outcome, SolveReport, SolvedPlan, Stats};
 use crate::solver::{Error as SolverError, SymbolicSolver};
-use crate::subgoal::{FixedProposer, Subgoal, SubgoalAction};
+use crate::subgoal::{Accepts, FixedProposer, Role, Subgoal, SubgoalVocabulary, Verb};
 
 use super::world::{ContextMode, GroundingContext, Refusal, World};
 
@@ -47,6 +49,17 @@ fn init_items(p: &Problem) -> BTreeSet<String> {
         .collect()
 }
 
+/// The toy vocabulary: `Get(item)`.
+pub(crate) fn vocabulary() -> Arc<SubgoalVocabulary> {
+    static VOCABULARY: OnceLock<Arc<SubgoalVocabulary>> = OnceLock::new();
+    VOCABULARY
+        .get_or_init(|| {
+            let get = Verb::new("Get", vec![Role::new("item", Accepts::Any)]);
+            Arc::new(SubgoalVocabulary::new(vec![get]).unwrap_or_else(|e| panic!("{e}")))
+        })
+        .clone()
+}
+
 /// Holding every item of `items`, as a PDDL goal.
 pub(crate) fn holding(items: &[&str]) -> Condition {
     Condition::And(items.iter().map(|i| Condition::Atom(have(i))).collect())
@@ -59,10 +72,7 @@ pub(crate) fn proposer(candidates: &[(Option<&str>, &[&str])]) -> FixedProposer 
             .iter()
             .map(|(goal, items)| {
                 let goal = goal.map(|g| g.parse::<Goal>().unwrap_or_else(|e| panic!("{g}: {e}")));
-                let subgoals = items
-                    .iter()
-                    .map(|i| Subgoal::new(SubgoalAction::PickupObject, &[i]))
-                    .collect();
+                let subgoals = items.iter().map(|i| Subgoal::new("Get", &[i])).collect();
                 (goal, subgoals)
             })
             .collect(),
@@ -125,6 +135,10 @@ impl World for ToyWorld {
         &self.domain
     }
 
+    fn vocabulary(&self) -> Arc<SubgoalVocabulary> {
+        vocabulary()
+    }
+
     fn initial_state(&self) -> Self::State {
         BTreeSet::new()
     }
@@ -156,7 +170,7 @@ impl World for ToyWorld {
         _: Option<&Subgoal>,
     ) -> Result<(String, Problem), Refusal> {
         let item = subgoal.args.first().cloned().unwrap_or_default();
-        if subgoal.action != SubgoalAction::PickupObject || !self.items.contains(&item) {
+        if !subgoal.is("Get") || !self.items.contains(&item) {
             return Err(Refusal::new(format!("no {item} in this scene")));
         }
         let problem = self.problem(state, std::slice::from_ref(&item));

@@ -8,11 +8,12 @@
 
 use std::fmt;
 use std::str::FromStr;
+use std::sync::Arc;
 
 use crate::goal::{Goal, GoalVocabulary};
 use crate::pddl::ast::{Condition, PlanStep};
 use crate::pddl::{Domain, Problem};
-use crate::subgoal::Subgoal;
+use crate::subgoal::{Subgoal, SubgoalVocabulary};
 use crate::task::Task;
 
 /// Which scene text the proposer reads beside the goal (the paper's contexts).
@@ -122,6 +123,10 @@ pub trait World {
 
     /// The PDDL domain every problem of this world uses.
     fn domain(&self) -> &Domain;
+
+    /// The verbs its subgoals are written in; the planner hands them to the proposer,
+    /// and [`compile`](Self::compile) refuses any other.
+    fn vocabulary(&self) -> Arc<SubgoalVocabulary>;
 
     /// The task's initial chain state.
     fn initial_state(&self) -> Self::State;

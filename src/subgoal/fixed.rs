@@ -6,7 +6,7 @@
 
 use super::{
     parse_proposal, Proposal, ProposalParseError, ProposalRequest, ProposerError, Subgoal,
-    SubgoalProposer,
+    SubgoalProposer, SubgoalVocabulary,
 };
 use crate::goal::Goal;
 
@@ -37,11 +37,15 @@ impl FixedProposer {
 
     /// Candidates written as proposal text (`0.GotoLocation(fridge) 1.CoolObject(apple)`,
     /// or with its goal: `isCool(apple) ; 0.GotoLocation(fridge) 1.CoolObject(apple)`),
-    /// in rank order; the first text that does not parse is the error.
-    pub fn from_texts<S: AsRef<str>>(texts: &[S]) -> Result<Self, ProposalParseError> {
+    /// in rank order, verbs of `vocabulary`; the first text that does not parse is the
+    /// error.
+    pub fn from_texts<S: AsRef<str>>(
+        texts: &[S],
+        vocabulary: &SubgoalVocabulary,
+    ) -> Result<Self, ProposalParseError> {
         let candidates = texts
             .iter()
-            .map(|t| parse_proposal(t.as_ref()))
+            .map(|t| parse_proposal(t.as_ref(), vocabulary))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(FixedProposer { candidates })
     }
@@ -77,6 +81,7 @@ impl SubgoalProposer for FixedProposer {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::household::vocabulary;
 
     fn request(max_candidates: usize) -> ProposalRequest {
         ProposalRequest {
@@ -101,11 +106,14 @@ mod tests {
 
     #[test]
     fn returns_the_candidates_in_rank_order_up_to_the_limit() {
-        let p = FixedProposer::from_texts(&[
-            "0.GotoLocation(fridge) 1.CoolObject(apple)",
-            "isCool(apple) ; 0.PickupObject(apple)",
-            "0.GotoLocation(countertop)",
-        ])
+        let p = FixedProposer::from_texts(
+            &[
+                "0.GotoLocation(fridge) 1.CoolObject(apple)",
+                "isCool(apple) ; 0.PickupObject(apple)",
+                "0.GotoLocation(countertop)",
+            ],
+            &vocabulary(),
+        )
         .unwrap();
         let out = p.propose(&request(2)).unwrap();
         assert_eq!(out.len(), 2);
@@ -122,9 +130,15 @@ mod tests {
 
     #[test]
     fn a_malformed_text_is_an_error() {
-        assert!(
-            FixedProposer::from_texts(&["0.GotoLocation(fridge", "0.PickupObject(apple)"]).is_err()
-        );
-        assert!(FixedProposer::from_texts(&["isCool(apple ; 0.PickupObject(apple)"]).is_err());
+        assert!(FixedProposer::from_texts(
+            &["0.GotoLocation(fridge", "0.PickupObject(apple)"],
+            &vocabulary()
+        )
+        .is_err());
+        assert!(FixedProposer::from_texts(
+            &["isCool(apple ; 0.PickupObject(apple)"],
+            &vocabulary()
+        )
+        .is_err());
     }
 }

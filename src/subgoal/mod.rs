@@ -1,101 +1,38 @@
 //! Typed subgoals, the plan-text parser, and the [`SubgoalProposer`] trait.
 //!
-//! A subgoal is one of ALFRED's eight high-level actions with lower-case type
-//! arguments, e.g. `PickupObject(apple)` or `PutObject(apple,fridge)`. Proposers
-//! (the GPT-2 in `lm`, or any rule-based or remote model) turn a goal sentence and
-//! a scene context into ranked candidate subgoal sequences.
+//! A subgoal is a verb of the world's [`SubgoalVocabulary`] with lower-case type
+//! arguments, e.g. `PickupObject(apple)` or `PutObject(apple,fridge)` in ALFRED's
+//! household vocabulary, `Deliver(crate,dock)` in a warehouse's. Proposers (the GPT-2 in
+//! `lm`, or any rule-based or remote model) turn a goal sentence and a scene context
+//! into ranked candidate subgoal sequences; the parser and the plan grammar read the
+//! vocabulary ([`vocabulary`]).
 
 use std::fmt;
+use std::sync::Arc;
 
 use crate::goal::{Goal, GoalVocabulary};
 
-/// The eight ALFRED high-level actions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum SubgoalAction {
-    /// Go to where an instance of a type is.
-    GotoLocation,
-    /// Pick up an object.
-    PickupObject,
-    /// Put the held object into or onto a receptacle.
-    PutObject,
-    /// Cool an object (in a fridge).
-    CoolObject,
-    /// Heat an object (in a microwave).
-    HeatObject,
-    /// Clean an object (in a sink).
-    CleanObject,
-    /// Slice an object (holding a knife).
-    SliceObject,
-    /// Toggle an object (e.g. turn on a lamp).
-    ToggleObject,
-}
-
-impl SubgoalAction {
-    /// All eight actions, in a fixed order.
-    pub const ALL: [SubgoalAction; 8] = [
-        SubgoalAction::GotoLocation,
-        SubgoalAction::PickupObject,
-        SubgoalAction::PutObject,
-        SubgoalAction::CoolObject,
-        SubgoalAction::HeatObject,
-        SubgoalAction::CleanObject,
-        SubgoalAction::SliceObject,
-        SubgoalAction::ToggleObject,
-    ];
-
-    /// The action's name as ALFRED writes it (`GotoLocation`).
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            SubgoalAction::GotoLocation => "GotoLocation",
-            SubgoalAction::PickupObject => "PickupObject",
-            SubgoalAction::PutObject => "PutObject",
-            SubgoalAction::CoolObject => "CoolObject",
-            SubgoalAction::HeatObject => "HeatObject",
-            SubgoalAction::CleanObject => "CleanObject",
-            SubgoalAction::SliceObject => "SliceObject",
-            SubgoalAction::ToggleObject => "ToggleObject",
-        }
-    }
-
-    /// Parses an action name, case-insensitively.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL
-            .iter()
-            .copied()
-            .find(|a| a.as_str().eq_ignore_ascii_case(name))
-    }
-
-    /// How many arguments the action takes (`PutObject` two, the others one).
-    pub fn arity(&self) -> usize {
-        match self {
-            SubgoalAction::PutObject => 2,
-            _ => 1,
-        }
-    }
-}
-
-impl fmt::Display for SubgoalAction {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-/// One subgoal: an action and its lower-case type arguments.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+/// One subgoal: a verb and its lower-case arguments.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Subgoal {
-    /// The high-level action.
-    pub action: SubgoalAction,
+    /// The verb, spelled as its vocabulary spells it (`PutObject`).
+    pub action: String,
     /// Lower-case type names (`apple`, `countertop`).
     pub args: Vec<String>,
 }
 
 impl Subgoal {
-    /// A subgoal; arguments are lower-cased.
-    pub fn new(action: SubgoalAction, args: &[&str]) -> Self {
+    /// A subgoal of the verb `action`; arguments are lower-cased.
+    pub fn new(action: impl AsRef<str>, args: &[&str]) -> Self {
         Subgoal {
-            action,
+            action: action.as_ref().to_string(),
             args: args.iter().map(|a| a.to_lowercase()).collect(),
         }
+    }
+
+    /// Whether its verb is `verb` (compared without case).
+    pub fn is(&self, verb: impl AsRef<str>) -> bool {
+        self.action.eq_ignore_ascii_case(verb.as_ref())
     }
 }
 
@@ -153,6 +90,10 @@ pub struct ProposalRequest {
     /// The literal forms the world's goals may take, for proposers that read goals and
     /// constrain their output to goals the world can state.
     pub goal_vocabulary: Option<GoalVocabulary>,
+    /// The verbs the world's subgoals are written in; `None` leaves the proposer to
+    /// its own (a GPT-2 trained on ALFRED: the household verbs). The planner passes the
+    /// world's.
+    pub vocabulary: Option<Arc<SubgoalVocabulary>>,
     /// How many candidates to return at most.
     pub max_candidates: usize,
 }
@@ -210,6 +151,7 @@ mod fixed;
 mod parse;
 mod prefix;
 mod proposal;
+pub mod vocabulary;
 
 pub use fixed::FixedProposer;
 pub use parse::{format_plan, parse_plan, PlanParseError};
@@ -218,3 +160,4 @@ pub use proposal::{
     format_proposal, parse_proposal, ProposalCursor, ProposalGrammar, ProposalParseError,
     GOAL_SEPARATOR,
 };
+pub use vocabulary::{Accepts, Role, SubgoalVocabulary, Verb, VocabularyError};

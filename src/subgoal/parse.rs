@@ -1,9 +1,9 @@
 //! The plan-text parser: `0.GotoLocation(countertop) 1.PickupObject(soap)` -> [`Subgoal`]s.
 //!
 //! The text is a sequence of steps separated by white space; step `i` is written
-//! `i.Action(arg[,arg])` with the index counting from 0, one of the eight ALFRED actions
-//! (names compared case-insensitively) and as many lower-case type arguments as the
-//! action takes. Malformed text is reported with the exact byte offset, line and column
+//! `i.Verb(arg[,arg...])` with the index counting from 0, a verb of the vocabulary
+//! (names compared case-insensitively, stored as the vocabulary spells them) and as
+//! many lower-case arguments as the verb has roles. Malformed text is reported with the exact byte offset, line and column
 //! where it breaks, what was expected there and what was found.
 
 use std::fmt;
@@ -13,7 +13,7 @@ use nom::character::complete::digit1;
 use nom::multi::separated_list1;
 use nom::{IResult, Parser};
 
-use super::{Subgoal, SubgoalAction};
+use super::{Subgoal, SubgoalVocabulary};
 
 /// Where and why plan text is malformed.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -80,24 +80,28 @@ fn is_arg_char(c: char) -> bool {
 }
 
 fn action_name(input: &str) -> IResult<&str, &str> {
-    take_while1(|c: char| c.is_ascii_alphabetic()).parse(input)
+    take_while1(|c: char| c.is_ascii_alphanumeric() || c == '_').parse(input)
 }
 
 fn arguments(input: &str) -> IResult<&str, Vec<&str>> {
     separated_list1(tag(","), take_while(is_arg_char)).parse(input)
 }
 
-/// Parses plan text into subgoals (see the module doc for the grammar).
+/// Parses plan text into subgoals of `vocabulary` (see the module doc for the grammar).
 ///
 /// ```
-/// use roblm::subgoal::{parse_plan, SubgoalAction};
-/// let plan = parse_plan("0.GotoLocation(countertop) 1.PickupObject(soap)").unwrap();
-/// assert_eq!(plan[1].action, SubgoalAction::PickupObject);
+/// use roblm::household::vocabulary;
+/// use roblm::subgoal::parse_plan;
+/// let plan = parse_plan("0.GotoLocation(countertop) 1.pickupobject(soap)", &vocabulary()).unwrap();
+/// assert_eq!(plan[1].action, "PickupObject");
 /// assert_eq!(plan[1].args, ["soap"]);
-/// let err = parse_plan("0.GotoLocation(countertop) 1.PickupObject soap").unwrap_err();
+/// let err = parse_plan("0.GotoLocation(countertop) 1.PickupObject soap", &vocabulary()).unwrap_err();
 /// assert_eq!((err.column, err.expected.as_str()), (42, "`(`"));
 /// ```
-pub fn parse_plan(text: &str) -> Result<Vec<Subgoal>, PlanParseError> {
+pub fn parse_plan(
+    text: &str,
+    vocabulary: &SubgoalVocabulary,
+) -> Result<Vec<Subgoal>, PlanParseError> {
     let offset = |rest: &str| text.len() - rest.len();
     let mut subgoals = Vec::new();
     let mut rest = text.trim_start();
@@ -119,14 +123,12 @@ pub fn parse_plan(text: &str) -> Result<Vec<Subgoal>, PlanParseError> {
         let name_start = offset(r);
         let (r, name) =
             action_name(r).map_err(|_| PlanParseError::at(text, name_start, "an action name"))?;
-        let action = SubgoalAction::from_name(name).ok_or_else(|| {
-            PlanParseError::at(
-                text,
-                name_start,
-                "one of GotoLocation, PickupObject, PutObject, CoolObject, HeatObject, \
-                 CleanObject, SliceObject, ToggleObject",
-            )
+        let verb = vocabulary.verb(name).ok_or_else(|| {
+            let names: Vec<&str> = vocabulary.names().collect();
+            PlanParseError::at(text, name_start, format!("one of {}", names.join(", ")))
         })?;
+        let action = verb.name();
+        let arity = verb.arity();
         let (r, _) = tag::<_, _, nom::error::Error<&str>>("(")
             .parse(r)
             .map_err(|_| PlanParseError::at(text, offset(r), "`(`"))?;
@@ -145,16 +147,17 @@ pub fn parse_plan(text: &str) -> Result<Vec<Subgoal>, PlanParseError> {
             }
             arg_offset += arg.len() + 1;
         }
-        if args.len() != action.arity() {
-            let expected = if args.len() < action.arity() {
-                format!("`,` ({action} takes {} arguments)", action.arity())
+        if args.len() != arity {
+            let plural = if arity == 1 { "" } else { "s" };
+            let expected = if args.len() < arity {
+                format!("`,` ({action} takes {arity} argument{plural})")
             } else {
-                format!("`)` ({action} takes {} argument)", action.arity())
+                format!("`)` ({action} takes {arity} argument{plural})")
             };
             // Point at the character after the last argument that still fits.
             let fit: usize = args
                 .iter()
-                .take(action.arity())
+                .take(arity)
                 .map(|a| a.len() + 1)
                 .sum::<usize>()
                 .saturating_sub(1);
@@ -173,7 +176,7 @@ pub fn parse_plan(text: &str) -> Result<Vec<Subgoal>, PlanParseError> {
             }
         }
         subgoals.push(Subgoal {
-            action,
+            action: action.to_string(),
             args: args.iter().map(|a| a.to_string()).collect(),
         });
         rest = r.trim_start();
@@ -187,8 +190,8 @@ pub fn parse_plan(text: &str) -> Result<Vec<Subgoal>, PlanParseError> {
 /// Writes subgoals as plan text, the inverse of [`parse_plan`].
 ///
 /// ```
-/// use roblm::subgoal::{format_plan, Subgoal, SubgoalAction};
-/// let plan = [Subgoal::new(SubgoalAction::PutObject, &["apple", "fridge"])];
+/// use roblm::subgoal::{format_plan, Subgoal};
+/// let plan = [Subgoal::new("PutObject", &["apple", "fridge"])];
 /// assert_eq!(format_plan(&plan), "0.PutObject(apple,fridge)");
 /// ```
 pub fn format_plan(subgoals: &[Subgoal]) -> String {
@@ -205,6 +208,11 @@ pub fn format_plan(subgoals: &[Subgoal]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::household::{vocabulary, HouseholdAction};
+
+    fn parse_plan(text: &str) -> Result<Vec<Subgoal>, PlanParseError> {
+        super::parse_plan(text, &vocabulary())
+    }
 
     #[test]
     fn parses_alfred_plan() {
@@ -216,7 +224,7 @@ mod tests {
         assert_eq!(plan.len(), 4);
         assert_eq!(
             plan[3],
-            Subgoal::new(SubgoalAction::PutObject, &["apple", "fridge"])
+            Subgoal::new(HouseholdAction::PutObject, &["apple", "fridge"])
         );
         assert_eq!(parse_plan(&format_plan(&plan)).unwrap(), plan);
     }
@@ -224,7 +232,7 @@ mod tests {
     #[test]
     fn action_names_are_case_insensitive_and_whitespace_is_free() {
         let plan = parse_plan("  0.gotolocation(sink)\n 1.CLEANOBJECT(mug) ").unwrap();
-        assert_eq!(plan[1].action, SubgoalAction::CleanObject);
+        assert_eq!(plan[1].action, "CleanObject");
     }
 
     #[test]

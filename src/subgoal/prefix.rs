@@ -2,19 +2,21 @@
 //!
 //! Constrained decoding asks, after each candidate token, whether the text generated so
 //! far can still be completed into plan text that [`parse_plan`](super::parse_plan)
-//! accepts, using only the eight actions (with their arities) and, when given, only the
-//! types present in the scene; [`PlanGrammar::typed`] further keeps each argument to the
-//! scene types that afford it (AI2-THOR's object knowledge: only pickupable things are
-//! picked up, heated, cooled, cleaned or put; only receptacles take them, never the held
-//! object itself; only sliceable things are sliced and toggleable ones toggled).
+//! accepts, using only the vocabulary's verbs (with their arities) and, when given, only
+//! the types present in the scene; [`PlanGrammar::typed`] further keeps each argument to
+//! the scene types that afford its role (in the household vocabulary, after AI2-THOR's
+//! object knowledge: only pickupable things are picked up, heated, cooled, cleaned or
+//! put; only receptacles take them, never the held object itself; only sliceable things
+//! are sliced and toggleable ones toggled).
 //! [`PlanGrammar::check`] answers [`PrefixState::Invalid`],
 //! [`PrefixState::Partial`] (can go on, not a plan yet) or [`PrefixState::Complete`] (a
 //! full plan that may also go on with another step).
 
 use std::collections::BTreeSet;
+use std::sync::Arc;
 
-use super::SubgoalAction;
-use crate::scene::knowledge::{Knowledge, Property};
+use super::{Accepts, SubgoalVocabulary};
+use crate::scene::knowledge::Knowledge;
 
 /// How far a text is from a valid plan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,37 +29,29 @@ pub enum PrefixState {
     Complete,
 }
 
-/// The plan language over the eight actions and a set of types.
+/// The plan language over a vocabulary's verbs and a set of types.
 ///
 /// ```
+/// use roblm::household::vocabulary;
 /// use roblm::subgoal::{PlanGrammar, PrefixState};
-/// let g = PlanGrammar::new(["apple", "fridge", "countertop"]);
+/// let g = PlanGrammar::new(vocabulary(), ["apple", "fridge", "countertop"]);
 /// assert_eq!(g.check("0.GotoLocation(count"), PrefixState::Partial);
 /// assert_eq!(g.check("0.GotoLocation(sink"), PrefixState::Invalid);
 /// assert_eq!(g.check("0.PickupObject(apple)"), PrefixState::Complete);
 /// ```
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct PlanGrammar {
+    vocabulary: Arc<SubgoalVocabulary>,
     /// Allowed argument types; `None` allows any lower-case word.
     types: Option<BTreeSet<String>>,
-    /// The types each kind of argument slot allows ([`PlanGrammar::typed`]).
-    slots: Option<Slots>,
-    /// Actions no step of which can be completed over these types (decided once, when
-    /// the grammar is built, so decoding never enters a dead end).
-    dead: Vec<SubgoalAction>,
-}
-
-/// Scene types by what they afford; a type the knowledge does not know is in every set.
-#[derive(Debug, Clone, Default)]
-struct Slots {
-    /// Pickupable: picked up, heated, cooled, cleaned, put.
-    objects: BTreeSet<String>,
-    /// Receptacles: what things are put into or onto.
-    receptacles: BTreeSet<String>,
-    /// Sliceable.
-    sliceable: BTreeSet<String>,
-    /// Toggleable.
-    toggleable: BTreeSet<String>,
+    /// Per verb and role, the types the slot allows when narrower than `types`.
+    slots: Vec<Vec<Option<BTreeSet<String>>>>,
+    /// Whether roles that must differ from the first argument are kept distinct
+    /// ([`PlanGrammar::typed`]).
+    typed: bool,
+    /// Verbs (by index) no step of which can be completed over these types (decided
+    /// once, when the grammar is built, so decoding never enters a dead end).
+    dead: Vec<usize>,
 }
 
 /// Where a [`PrefixCursor`] stands in the plan language.
@@ -65,10 +59,10 @@ struct Slots {
 enum At {
     /// Inside a step's index, `digits` of it matched.
     Index { digits: usize },
-    /// Inside an action name (the cursor's buffer holds it so far).
+    /// Inside a verb name (the cursor's buffer holds it so far).
     Action,
-    /// Inside argument `done` of `action` (the buffer holds it so far).
-    Args { action: SubgoalAction, done: usize },
+    /// Inside argument `done` of verb `verb` (the buffer holds it so far).
+    Args { verb: usize, done: usize },
     /// Right after a step's `)`.
     AfterStep,
     /// After the space that separates two steps.
@@ -89,37 +83,35 @@ pub struct PrefixCursor {
 }
 
 impl PlanGrammar {
-    /// The grammar with arguments restricted to `types` (lower-cased).
-    pub fn new<I, S>(types: I) -> Self
+    /// The grammar of `vocabulary` with arguments restricted to `types` (lower-cased);
+    /// roles that accept fixed types keep to those.
+    pub fn new<I, S>(vocabulary: Arc<SubgoalVocabulary>, types: I) -> Self
     where
         I: IntoIterator<Item = S>,
         S: AsRef<str>,
     {
-        PlanGrammar {
-            types: Some(
-                types
-                    .into_iter()
-                    .map(|t| t.as_ref().to_lowercase())
-                    .collect(),
-            ),
-            slots: None,
-            dead: Vec::new(),
-        }
-        .with_dead_actions()
+        let types = types
+            .into_iter()
+            .map(|t| t.as_ref().to_lowercase())
+            .collect();
+        PlanGrammar::build(vocabulary, Some(types), None)
     }
 
-    /// The grammar that allows any lower-case word as an argument.
-    pub fn any_types() -> Self {
-        PlanGrammar::default()
+    /// The grammar of `vocabulary` that allows any lower-case word as an argument
+    /// (roles that accept fixed types still keep to those).
+    pub fn any_types(vocabulary: Arc<SubgoalVocabulary>) -> Self {
+        PlanGrammar::build(vocabulary, None, None)
     }
 
     /// The grammar over `types` (lower-cased) with each argument slot kept to the types
-    /// that afford it according to `knowledge`:
+    /// that afford its role according to `knowledge`, and roles that must differ from
+    /// the first argument kept distinct:
     ///
     /// ```
+    /// use roblm::household::vocabulary;
     /// use roblm::scene::knowledge::Knowledge;
     /// use roblm::subgoal::{PlanGrammar, PrefixState};
-    /// let g = PlanGrammar::typed(["apple", "fridge", "knife"], Knowledge::builtin());
+    /// let g = PlanGrammar::typed(vocabulary(), ["apple", "fridge", "knife"], Knowledge::builtin());
     /// assert_eq!(g.check("0.PickupObject(apple)"), PrefixState::Complete);
     /// assert_eq!(g.check("0.PickupObject(fridge)"), PrefixState::Invalid);
     /// assert_eq!(g.check("0.PutObject(apple,fridge)"), PrefixState::Complete);
@@ -127,87 +119,120 @@ impl PlanGrammar {
     /// assert_eq!(g.check("0.SliceObject(knife)"), PrefixState::Invalid);
     /// assert_eq!(g.check("0.GotoLocation(knife)"), PrefixState::Complete);
     /// ```
-    pub fn typed<I, S>(types: I, knowledge: &Knowledge) -> Self
+    pub fn typed<I, S>(vocabulary: Arc<SubgoalVocabulary>, types: I, knowledge: &Knowledge) -> Self
     where
         I: IntoIterator<Item = S>,
         S: AsRef<str>,
     {
-        let mut grammar = PlanGrammar::new(types);
-        let mut slots = Slots::default();
-        for t in grammar.types.iter().flatten() {
-            let entry = knowledge.get(t);
-            let affords = |p: Property| entry.is_none_or(|e| e.has(p) || e.has_partially(p));
-            for (set, p) in [
-                (&mut slots.objects, Property::Pickupable),
-                (&mut slots.receptacles, Property::Receptacle),
-                (&mut slots.sliceable, Property::Sliceable),
-                (&mut slots.toggleable, Property::Toggleable),
-            ] {
-                if affords(p) {
-                    set.insert(t.clone());
-                }
-            }
-        }
-        grammar.slots = Some(slots);
-        grammar.with_dead_actions()
-    }
-
-    /// With [`dead`](Self::dead) filled in for the grammar's types and slots.
-    fn with_dead_actions(mut self) -> Self {
-        self.dead = SubgoalAction::ALL
+        let types = types
             .into_iter()
-            .filter(|&a| !self.completable(a))
+            .map(|t| t.as_ref().to_lowercase())
             .collect();
-        self
+        PlanGrammar::build(vocabulary, Some(types), Some(knowledge))
     }
 
-    /// Whether a step of `action` can be decoded: it is not dead.
-    fn viable(&self, action: SubgoalAction) -> bool {
-        !self.dead.contains(&action)
+    /// The grammar's vocabulary.
+    pub fn vocabulary(&self) -> &Arc<SubgoalVocabulary> {
+        &self.vocabulary
     }
 
-    /// The types argument `slot` of `action` may take (`None`: any word).
-    fn slot_types(&self, action: SubgoalAction, slot: usize) -> Option<&BTreeSet<String>> {
-        let Some(slots) = &self.slots else {
-            return self.types.as_ref();
+    fn build(
+        vocabulary: Arc<SubgoalVocabulary>,
+        types: Option<BTreeSet<String>>,
+        knowledge: Option<&Knowledge>,
+    ) -> Self {
+        let slots = vocabulary
+            .verbs()
+            .iter()
+            .map(|verb| {
+                verb.roles()
+                    .iter()
+                    .map(|role| match (&role.accepts, knowledge, &types) {
+                        (Accepts::Any, _, _) | (Accepts::Affording(_), None, _) => None,
+                        (Accepts::Affording(p), Some(k), Some(types)) => Some(
+                            types
+                                .iter()
+                                .filter(|t| {
+                                    k.get(t).is_none_or(|e| e.has(*p) || e.has_partially(*p))
+                                })
+                                .cloned()
+                                .collect(),
+                        ),
+                        (Accepts::Affording(_), Some(_), None) => None,
+                        (Accepts::Types(allowed), _, Some(types)) => {
+                            Some(allowed.intersection(types).cloned().collect())
+                        }
+                        (Accepts::Types(allowed), _, None) => Some(allowed.clone()),
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut grammar = PlanGrammar {
+            vocabulary,
+            types,
+            slots,
+            typed: knowledge.is_some(),
+            dead: Vec::new(),
         };
-        Some(match (action, slot) {
-            (SubgoalAction::GotoLocation, _) => return self.types.as_ref(),
-            (SubgoalAction::PutObject, 1) => &slots.receptacles,
-            (SubgoalAction::SliceObject, _) => &slots.sliceable,
-            (SubgoalAction::ToggleObject, _) => &slots.toggleable,
-            _ => &slots.objects,
-        })
+        grammar.dead = (0..grammar.vocabulary.verbs().len())
+            .filter(|&v| !grammar.completable(v))
+            .collect();
+        grammar
     }
 
-    /// Whether some step of `action` can be completed (every slot has a type, the second
-    /// one a type other than the first's).
-    fn completable(&self, action: SubgoalAction) -> bool {
-        let slot = |i| self.slot_types(action, i);
-        if (0..action.arity()).any(|i| slot(i).is_some_and(BTreeSet::is_empty)) {
+    fn arity(&self, verb: usize) -> usize {
+        self.slots[verb].len()
+    }
+
+    /// Whether a step of `verb` can be decoded: it is not dead.
+    fn viable(&self, verb: usize) -> bool {
+        !self.dead.contains(&verb)
+    }
+
+    /// The types argument `slot` of `verb` may take (`None`: any word).
+    fn slot_types(&self, verb: usize, slot: usize) -> Option<&BTreeSet<String>> {
+        match &self.slots[verb][slot] {
+            Some(narrow) => Some(narrow),
+            None => self.types.as_ref(),
+        }
+    }
+
+    /// Whether slot `slot` of `verb` must differ from the first argument here.
+    fn distinct(&self, verb: usize, slot: usize) -> bool {
+        self.typed && slot > 0 && self.vocabulary.verbs()[verb].roles()[slot].distinct_from_first
+    }
+
+    /// Whether some step of `verb` can be completed (every slot has a type, the
+    /// distinct ones a type other than the first's).
+    fn completable(&self, verb: usize) -> bool {
+        let arity = self.arity(verb);
+        if (0..arity).any(|i| self.slot_types(verb, i).is_some_and(BTreeSet::is_empty)) {
             return false;
         }
-        match (action.arity(), slot(0)) {
-            (2, Some(first)) => first.iter().any(|f| self.second_possible(action, f)),
+        match self.slot_types(verb, 0) {
+            Some(first) if arity > 1 => first.iter().any(|f| self.rest_possible(verb, f)),
             _ => true,
         }
     }
 
-    /// Whether slot 1 of `action` has a type other than `first`.
-    fn second_possible(&self, action: SubgoalAction, first: &str) -> bool {
-        self.slots.is_none()
-            || self
-                .slot_types(action, 1)
-                .is_none_or(|t| t.iter().any(|x| x != first))
+    /// Whether every later slot of `verb` that must differ from `first` has a type
+    /// other than `first`.
+    fn rest_possible(&self, verb: usize, first: &str) -> bool {
+        (1..self.arity(verb)).all(|slot| {
+            !self.distinct(verb, slot)
+                || self
+                    .slot_types(verb, slot)
+                    .is_none_or(|t| t.iter().any(|x| x != first))
+        })
     }
 
-    /// Whether `arg` starts a type of the slot (in slot 1 of a typed grammar, one other
-    /// than the step's `first` argument).
-    fn arg_prefix_ok(&self, action: SubgoalAction, slot: usize, arg: &str, first: &str) -> bool {
-        match self.slot_types(action, slot) {
+    /// Whether `arg` starts a type of the slot (in a distinct slot, one other than the
+    /// step's `first` argument).
+    fn arg_prefix_ok(&self, verb: usize, slot: usize, arg: &str, first: &str) -> bool {
+        match self.slot_types(verb, slot) {
             None => true,
             Some(types) => {
-                let exclude = (self.slots.is_some() && slot == 1).then_some(first);
+                let exclude = self.distinct(verb, slot).then_some(first);
                 types
                     .range::<str, _>((std::ops::Bound::Included(arg), std::ops::Bound::Unbounded))
                     .take_while(|t| t.starts_with(arg))
@@ -216,11 +241,11 @@ impl PlanGrammar {
         }
     }
 
-    fn arg_complete(&self, action: SubgoalAction, slot: usize, arg: &str, first: &str) -> bool {
+    fn arg_complete(&self, verb: usize, slot: usize, arg: &str, first: &str) -> bool {
         !arg.is_empty()
-            && self.slot_types(action, slot).is_none_or(|t| t.contains(arg))
+            && self.slot_types(verb, slot).is_none_or(|t| t.contains(arg))
             // Nothing is put into itself.
-            && (self.slots.is_none() || slot == 0 || arg != first)
+            && (!self.distinct(verb, slot) || arg != first)
     }
 
     /// Checks `text` (see [`PrefixState`]). Steps are separated by exactly one space, as
@@ -278,35 +303,34 @@ impl PlanGrammar {
                 }
             }
             At::Action => {
+                let verbs = self.vocabulary.verbs();
                 if c == '(' {
-                    match SubgoalAction::ALL
-                        .iter()
-                        .find(|a| a.as_str() == cursor.buffer && self.viable(**a))
+                    match (0..verbs.len())
+                        .find(|&v| verbs[v].name() == cursor.buffer && self.viable(v))
                     {
-                        Some(&action) => {
+                        Some(verb) => {
                             cursor.buffer.clear();
-                            At::Args { action, done: 0 }
+                            At::Args { verb, done: 0 }
                         }
                         None => return false,
                     }
                 } else {
                     cursor.buffer.push(c);
                     let name = cursor.buffer.as_str();
-                    if !SubgoalAction::ALL
-                        .iter()
-                        .any(|a| a.as_str().starts_with(name) && self.viable(*a))
+                    if !(0..verbs.len())
+                        .any(|v| verbs[v].name().starts_with(name) && self.viable(v))
                     {
                         return false;
                     }
                     At::Action
                 }
             }
-            At::Args { action, done } => match c {
+            At::Args { verb, done } => match c {
                 ',' | ')' => {
-                    let last = done + 1 == action.arity();
+                    let last = done + 1 == self.arity(verb);
                     if (c == ')') != last
-                        || !self.arg_complete(action, done, &cursor.buffer, &cursor.first)
-                        || (done == 0 && !last && !self.second_possible(action, &cursor.buffer))
+                        || !self.arg_complete(verb, done, &cursor.buffer, &cursor.first)
+                        || (done == 0 && !last && !self.rest_possible(verb, &cursor.buffer))
                     {
                         return false;
                     }
@@ -318,17 +342,17 @@ impl PlanGrammar {
                         At::AfterStep
                     } else {
                         At::Args {
-                            action,
+                            verb,
                             done: done + 1,
                         }
                     }
                 }
                 c if c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' => {
                     cursor.buffer.push(c);
-                    if !self.arg_prefix_ok(action, done, &cursor.buffer, &cursor.first) {
+                    if !self.arg_prefix_ok(verb, done, &cursor.buffer, &cursor.first) {
                         return false;
                     }
-                    At::Args { action, done }
+                    At::Args { verb, done }
                 }
                 _ => return false,
             },
@@ -355,7 +379,14 @@ impl PlanGrammar {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::subgoal::parse_plan;
+    use crate::household::vocabulary;
+    use crate::subgoal::{Role, Verb};
+
+    fn parse_plan(
+        text: &str,
+    ) -> Result<Vec<crate::subgoal::Subgoal>, crate::subgoal::PlanParseError> {
+        crate::subgoal::parse_plan(text, &vocabulary())
+    }
 
     #[test]
     fn prefixes_of_a_valid_plan_are_partial_or_complete() {
@@ -363,7 +394,10 @@ mod tests {
                     3.CoolObject(apple) 4.GotoLocation(diningtable) 5.PutObject(apple,diningtable) \
                     6.GotoLocation(x) 7.GotoLocation(x) 8.GotoLocation(x) 9.GotoLocation(x) \
                     10.GotoLocation(x)";
-        let g = PlanGrammar::new(["countertop", "apple", "fridge", "diningtable", "x"]);
+        let g = PlanGrammar::new(
+            vocabulary(),
+            ["countertop", "apple", "fridge", "diningtable", "x"],
+        );
         for end in 0..=text.len() {
             let state = g.check(&text[..end]);
             assert_ne!(state, PrefixState::Invalid, "{}", &text[..end]);
@@ -378,7 +412,7 @@ mod tests {
 
     #[test]
     fn feeding_pieces_agrees_with_checking_the_whole_text() {
-        let g = PlanGrammar::new(["countertop", "apple", "fridge"]);
+        let g = PlanGrammar::new(vocabulary(), ["countertop", "apple", "fridge"]);
         let text = "0.GotoLocation(countertop) 1.PickupObject(apple) 2.PutObject(apple,fridge)";
         for split in 0..=text.len() {
             let mut cursor = g.start();
@@ -405,7 +439,7 @@ mod tests {
         let knowledge = Knowledge::builtin();
         // Nothing sliceable or toggleable; the mug is the only receptacle and the only
         // pickupable type, so nothing can be put anywhere.
-        let g = PlanGrammar::typed(["mug", "countertop"], knowledge);
+        let g = PlanGrammar::typed(vocabulary(), ["mug", "countertop"], knowledge);
         assert_eq!(g.check("0.SliceObject"), PrefixState::Invalid);
         assert_eq!(g.check("0.Toggle"), PrefixState::Invalid);
         assert_eq!(
@@ -413,7 +447,7 @@ mod tests {
             PrefixState::Complete
         );
         assert_eq!(g.check("0.PutObject(mug,mug"), PrefixState::Invalid);
-        let lone = PlanGrammar::typed(["mug"], knowledge);
+        let lone = PlanGrammar::typed(vocabulary(), ["mug"], knowledge);
         assert_eq!(lone.check("0.PutObject"), PrefixState::Invalid);
         assert_eq!(lone.check("0.PickupObject(mug)"), PrefixState::Complete);
         // Every valid prefix of every generated text has a continuation: checked over
@@ -453,7 +487,7 @@ mod tests {
 
     #[test]
     fn rejects_what_the_parser_rejects() {
-        let g = PlanGrammar::new(["apple", "fridge", "sink"]);
+        let g = PlanGrammar::new(vocabulary(), ["apple", "fridge", "sink"]);
         for bad in [
             "1.",
             "0,",
@@ -471,9 +505,51 @@ mod tests {
             assert_eq!(g.check(bad), PrefixState::Invalid, "{bad}");
         }
         assert_eq!(
-            PlanGrammar::any_types().check("0.GotoLocation(tv)"),
+            PlanGrammar::any_types(vocabulary()).check("0.GotoLocation(tv)"),
             PrefixState::Complete
         );
         assert_eq!(g.check(""), PrefixState::Partial);
+    }
+
+    #[test]
+    fn a_vocabulary_of_ones_own_sets_the_verbs_arities_and_slot_types() {
+        let crates = Accepts::Types(["crate".to_string(), "pallet".to_string()].into());
+        let verbs = crate::subgoal::SubgoalVocabulary::new(vec![
+            Verb::new("Fetch", vec![Role::new("load", crates.clone())]),
+            Verb::new(
+                "Stack",
+                vec![
+                    Role::new("top", crates.clone()),
+                    Role::new("under", crates).distinct(),
+                ],
+            ),
+            Verb::new("Go", vec![Role::new("to", Accepts::Any)]),
+        ])
+        .unwrap();
+        let verbs = Arc::new(verbs);
+        let g = PlanGrammar::new(verbs.clone(), ["crate", "dock", "pallet"]);
+        assert_eq!(g.check("0.Fetch(crate) 1.Go(dock)"), PrefixState::Complete);
+        assert_eq!(g.check("0.Fetch(dock"), PrefixState::Invalid);
+        assert_eq!(g.check("0.PickupObject("), PrefixState::Invalid);
+        assert_eq!(g.check("0.Stack(crate,crate)"), PrefixState::Complete);
+        let typed = PlanGrammar::typed(
+            verbs.clone(),
+            ["crate", "dock", "pallet"],
+            Knowledge::builtin(),
+        );
+        assert_eq!(typed.check("0.Stack(crate,crate"), PrefixState::Invalid);
+        assert_eq!(typed.check("0.Stack(crate,pallet)"), PrefixState::Complete);
+        // One crate type and no pallet: stacking is dead from its first letter.
+        let lone = PlanGrammar::typed(verbs.clone(), ["crate", "dock"], Knowledge::builtin());
+        assert_eq!(lone.check("0.S"), PrefixState::Invalid);
+        assert_eq!(lone.check("0.Fetch(crate)"), PrefixState::Complete);
+        // Parser and grammar agree on the vocabulary's plans.
+        let text = "0.Go(dock) 1.Fetch(pallet) 2.Stack(pallet,crate)";
+        let plan = crate::subgoal::parse_plan(text, &verbs).unwrap();
+        assert_eq!(plan[2].args, ["pallet", "crate"]);
+        assert_eq!(crate::subgoal::format_plan(&plan), text);
+        assert_eq!(g.check(text), PrefixState::Complete);
+        let e = crate::subgoal::parse_plan("0.PickupObject(crate)", &verbs).unwrap_err();
+        assert_eq!(e.expected, "one of Fetch, Stack, Go");
     }
 }

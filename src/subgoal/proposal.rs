@@ -10,6 +10,7 @@ use crate::goal::{Goal, GoalCursor, GoalGrammar, GoalParseError};
 
 use super::{
     format_plan, parse_plan, PlanGrammar, PlanParseError, PrefixCursor, PrefixState, Subgoal,
+    SubgoalVocabulary,
 };
 
 /// What separates the goal from the plan in proposal text.
@@ -27,24 +28,33 @@ pub enum ProposalParseError {
     Plan(PlanParseError),
 }
 
-/// Splits proposal text into its goal (when it has one) and its subgoals.
+/// Splits proposal text into its goal (when it has one) and its subgoals, verbs of
+/// `vocabulary`.
 ///
 /// ```
+/// use roblm::household::vocabulary;
 /// use roblm::subgoal::parse_proposal;
-/// let (goal, plan) = parse_proposal("isCool(apple) ; 0.GotoLocation(fridge) 1.CoolObject(apple)").unwrap();
+/// let text = "isCool(apple) ; 0.GotoLocation(fridge) 1.CoolObject(apple)";
+/// let (goal, plan) = parse_proposal(text, &vocabulary()).unwrap();
 /// assert_eq!(goal.unwrap().to_string(), "isCool(apple)");
 /// assert_eq!(plan.len(), 2);
-/// let (goal, plan) = parse_proposal("0.PickupObject(apple)").unwrap();
+/// let (goal, plan) = parse_proposal("0.PickupObject(apple)", &vocabulary()).unwrap();
 /// assert!(goal.is_none() && plan.len() == 1);
 /// ```
-pub fn parse_proposal(text: &str) -> Result<(Option<Goal>, Vec<Subgoal>), ProposalParseError> {
+pub fn parse_proposal(
+    text: &str,
+    vocabulary: &SubgoalVocabulary,
+) -> Result<(Option<Goal>, Vec<Subgoal>), ProposalParseError> {
     match text.split_once(GOAL_SEPARATOR) {
         Some((goal, plan)) => {
             let goal: Goal = goal.parse().map_err(ProposalParseError::Goal)?;
-            let plan = parse_plan(plan).map_err(ProposalParseError::Plan)?;
+            let plan = parse_plan(plan, vocabulary).map_err(ProposalParseError::Plan)?;
             Ok((Some(goal), plan))
         }
-        None => Ok((None, parse_plan(text).map_err(ProposalParseError::Plan)?)),
+        None => Ok((
+            None,
+            parse_plan(text, vocabulary).map_err(ProposalParseError::Plan)?,
+        )),
     }
 }
 
@@ -58,7 +68,7 @@ pub fn format_proposal(goal: Option<&Goal>, subgoals: &[Subgoal]) -> String {
 
 /// The prefix grammar of proposal text: a goal (when `goal` is set), the separator,
 /// then a plan.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct ProposalGrammar {
     goal: Option<GoalGrammar>,
     plan: PlanGrammar,
@@ -117,9 +127,11 @@ impl ProposalGrammar {
     /// Checks a whole text.
     ///
     /// ```
-    /// use roblm::goal::{GoalGrammar};
+    /// use roblm::goal::GoalGrammar;
+    /// use roblm::household::vocabulary;
     /// use roblm::subgoal::{PlanGrammar, PrefixState, ProposalGrammar};
-    /// let g = ProposalGrammar::goal_then_plan(GoalGrammar::any(), PlanGrammar::new(["apple"]));
+    /// let plans = PlanGrammar::new(vocabulary(), ["apple"]);
+    /// let g = ProposalGrammar::goal_then_plan(GoalGrammar::any(), plans);
     /// assert_eq!(g.check("holds(agent,apple) ; 0.PickupObject(app"), PrefixState::Partial);
     /// assert_eq!(g.check("holds(agent,apple) ; 0.PickupObject(apple)"), PrefixState::Complete);
     /// assert_eq!(g.check("holds(agent,apple) 0."), PrefixState::Invalid);
@@ -176,12 +188,17 @@ impl ProposalGrammar {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::household::vocabulary;
+
+    fn parse_proposal(text: &str) -> Result<(Option<Goal>, Vec<Subgoal>), ProposalParseError> {
+        super::parse_proposal(text, &vocabulary())
+    }
 
     #[test]
     fn every_prefix_of_a_proposal_is_live() {
         let g = ProposalGrammar::goal_then_plan(
             GoalGrammar::any(),
-            PlanGrammar::new(["apple", "fridge"]),
+            PlanGrammar::new(vocabulary(), ["apple", "fridge"]),
         );
         let text =
             "isCool(apple) inReceptacle(apple,fridge) ; 0.GotoLocation(fridge) 1.CoolObject(apple)";
@@ -201,7 +218,7 @@ mod tests {
         ] {
             assert_eq!(g.check(bad), PrefixState::Invalid, "{bad}");
         }
-        let plans = ProposalGrammar::plan(PlanGrammar::new(["apple"]));
+        let plans = ProposalGrammar::plan(PlanGrammar::new(vocabulary(), ["apple"]));
         assert_eq!(plans.check("0.PickupObject(apple)"), PrefixState::Complete);
         assert_eq!(plans.check("isCool("), PrefixState::Invalid);
     }

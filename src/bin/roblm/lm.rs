@@ -189,9 +189,10 @@ mod imp {
         let goals = ModelRecord::load(&args.model)?.goals;
         let grammar = args.constrain.as_deref().map(|types| {
             let plan = if types == "any" {
-                PlanGrammar::any_types()
+                PlanGrammar::any_types(roblm::household::vocabulary())
             } else {
-                PlanGrammar::new(types.split(',').map(str::trim).filter(|t| !t.is_empty()))
+                let types = types.split(',').map(str::trim).filter(|t| !t.is_empty());
+                PlanGrammar::new(roblm::household::vocabulary(), types)
             };
             // A model that writes goals writes one first; any goal text is allowed.
             if goals {

@@ -17,7 +17,8 @@
 //!
 //! ```
 //! use roblm::pipeline::eval::metrics::compare_plans;
-//! use roblm::subgoal::{Subgoal, SubgoalAction::*};
+//! use roblm::household::HouseholdAction::*;
+//! use roblm::subgoal::Subgoal;
 //! let expert = [Subgoal::new(GotoLocation, &["sink"]), Subgoal::new(PickupObject, &["soapbar"])];
 //! let guess = [Subgoal::new(GotoLocation, &["sink"]), Subgoal::new(PickupObject, &["cloth"])];
 //! let m = compare_plans(&guess, &expert);
@@ -28,7 +29,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::subgoal::{Subgoal, SubgoalAction};
+use crate::subgoal::Subgoal;
 
 /// How a predicted plan compares with the expert's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -66,7 +67,8 @@ pub fn compare_plans(predicted: &[Subgoal], expert: &[Subgoal]) -> PlanMatch {
 ///
 /// ```
 /// use roblm::pipeline::eval::metrics::{compare_plans, compare_plans_zip};
-/// use roblm::subgoal::{Subgoal, SubgoalAction::*};
+/// use roblm::household::HouseholdAction::*;
+/// use roblm::subgoal::Subgoal;
 /// let expert = [Subgoal::new(GotoLocation, &["sink"]), Subgoal::new(CleanObject, &["cloth"])];
 /// let short = [Subgoal::new(GotoLocation, &["sink"])];
 /// assert!(compare_plans_zip(&short, &expert).full());
@@ -116,7 +118,7 @@ pub struct Accuracy {
     /// Full-plan accuracy.
     pub full: Rate,
     /// Per-action accuracy, over the expert's steps of each action.
-    pub per_action: BTreeMap<SubgoalAction, Rate>,
+    pub per_action: BTreeMap<String, Rate>,
     /// Zip-style action accuracy ([`compare_plans_zip`]).
     pub zip_actions: Rate,
     /// Zip-style argument accuracy.
@@ -138,7 +140,7 @@ impl Accuracy {
         self.zip_full.add(z.full());
         for (i, e) in expert.iter().enumerate() {
             self.per_action
-                .entry(e.action)
+                .entry(e.action.clone())
                 .or_default()
                 .add(predicted.get(i) == Some(e));
         }
@@ -148,9 +150,9 @@ impl Accuracy {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::subgoal::SubgoalAction::*;
+    use crate::household::HouseholdAction::{self, *};
 
-    fn sg(a: SubgoalAction, args: &[&str]) -> Subgoal {
+    fn sg(a: HouseholdAction, args: &[&str]) -> Subgoal {
         Subgoal::new(a, args)
     }
 
@@ -181,7 +183,7 @@ mod tests {
     #[test]
     fn a_wrong_action_keeps_argument_accuracy() {
         let mut p = expert();
-        p[3].action = HeatObject;
+        p[3].action = HeatObject.to_string();
         let m = compare_plans(&p, &expert());
         assert!(!m.actions);
         assert!(m.arguments);
@@ -231,9 +233,9 @@ mod tests {
         assert_eq!(acc.arguments, Rate { hits: 1, total: 3 });
         assert_eq!(acc.full, Rate { hits: 1, total: 3 });
         // GotoLocation: 2 expert steps per sample; right 2 + 1 + 0 of 6.
-        assert_eq!(acc.per_action[&GotoLocation], Rate { hits: 3, total: 6 });
-        assert_eq!(acc.per_action[&CleanObject], Rate { hits: 2, total: 3 });
-        assert!(!acc.per_action.contains_key(&PutObject));
+        assert_eq!(acc.per_action["GotoLocation"], Rate { hits: 3, total: 6 });
+        assert_eq!(acc.per_action["CleanObject"], Rate { hits: 2, total: 3 });
+        assert!(!acc.per_action.contains_key("PutObject"));
     }
 
     #[test]
@@ -248,7 +250,7 @@ mod tests {
         p[2].args[0] = "bathtubbasin".into();
         let z = compare_plans_zip(&p[..3], &expert());
         assert!(z.actions && !z.arguments);
-        p[0].action = PickupObject;
+        p[0].action = PickupObject.to_string();
         assert!(!compare_plans_zip(&p, &expert()).actions);
         // A step with an extra argument differs even where the words agree so far.
         let a = [sg(PutObject, &["apple", "fridge"])];

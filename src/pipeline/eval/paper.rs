@@ -17,9 +17,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::report::{EvalReport, GroupReport};
+use crate::household::HouseholdAction;
 use crate::pipeline::plot::{bar_panels, plot_named_reports, Metric, Panel, Series, ACCURACIES};
 use crate::pipeline::Error;
-use crate::subgoal::SubgoalAction;
 
 /// The experiments, by file prefix.
 pub const EXPERIMENTS: [&str; 4] = ["fig5", "table3", "table4", "fig6"];
@@ -341,7 +341,7 @@ impl SplitRuns {
             }
         }
         let _ = writeln!(out, "{header}\n{rule}");
-        for action in SubgoalAction::ALL {
+        for action in HouseholdAction::ALL {
             let name = action.as_str();
             let seen = lm.iter().any(|r| {
                 r.report.per_action_accuracy.contains_key(name)

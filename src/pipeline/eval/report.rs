@@ -9,8 +9,9 @@ use serde::{Deserialize, Serialize};
 
 use super::metrics::{Accuracy, Rate};
 use crate::goal::Goal;
+use crate::household::HouseholdAction;
 use crate::pipeline::trace::{AttemptFailure, PlanPath, PlanReport, PlanStatus};
-use crate::subgoal::{format_plan, Subgoal, SubgoalAction};
+use crate::subgoal::{format_plan, Subgoal};
 
 /// A whole-task baseline's result on one sample.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,7 +59,7 @@ pub struct SampleOutcome {
     /// The planner's reason when nothing was planned.
     pub reason: Option<String>,
     /// The best candidate's subgoals as far as they were attempted, each with whether it was reached.
-    pub subgoals: Vec<(SubgoalAction, bool)>,
+    pub subgoals: Vec<(String, bool)>,
     /// Seconds the planner took (context, proposals, solves, validation).
     pub seconds: f64,
     /// Of those, seconds spent writing the context and asking the proposer: the
@@ -136,7 +137,11 @@ impl SampleOutcome {
         let mut subgoals = Vec::new();
         if let Some(a) = best {
             let subs = &a.proposal.subgoals;
-            subgoals.extend(subs.iter().take(a.reached).map(|s| (s.action, true)));
+            subgoals.extend(
+                subs.iter()
+                    .take(a.reached)
+                    .map(|s| (s.action.clone(), true)),
+            );
             let failed_at = match &a.failure {
                 Some(AttemptFailure::Refused { at, .. })
                 | Some(AttemptFailure::NotSolved { at, .. })
@@ -144,7 +149,7 @@ impl SampleOutcome {
                 _ => None,
             };
             if let Some(s) = failed_at.and_then(|at| subs.get(at)) {
-                subgoals.push((s.action, false));
+                subgoals.push((s.action.clone(), false));
             }
         }
         let planned = report.achieved();
@@ -463,7 +468,7 @@ impl Group {
 }
 
 /// Success per subgoal type, keyed by the type's name.
-fn subgoal_reports(rates: &BTreeMap<SubgoalAction, Rate>) -> BTreeMap<String, SubgoalReport> {
+fn subgoal_reports(rates: &BTreeMap<String, Rate>) -> BTreeMap<String, SubgoalReport> {
     rates
         .iter()
         .map(|(a, r)| {
@@ -471,7 +476,7 @@ fn subgoal_reports(rates: &BTreeMap<SubgoalAction, Rate>) -> BTreeMap<String, Su
                 attempted: r.total,
                 success: r.value(),
             };
-            (a.as_str().to_string(), report)
+            (a.clone(), report)
         })
         .collect()
 }
@@ -495,9 +500,8 @@ impl EvalReport {
     pub fn from_outcomes(outcomes: &[SampleOutcome], skipped: usize, oracle: bool) -> Self {
         let mut all = Group::default();
         let mut by_type: BTreeMap<String, Group> = BTreeMap::new();
-        let mut by_subgoal: BTreeMap<SubgoalAction, Rate> = BTreeMap::new();
-        let mut baselines: BTreeMap<String, (Rate, f64, BTreeMap<SubgoalAction, Rate>)> =
-            BTreeMap::new();
+        let mut by_subgoal: BTreeMap<String, Rate> = BTreeMap::new();
+        let mut baselines: BTreeMap<String, (Rate, f64, BTreeMap<String, Rate>)> = BTreeMap::new();
         let mut planned = Rate::default();
         let mut planned_no_fallback = Rate::default();
         let mut ends: BTreeMap<String, usize> = BTreeMap::new();
@@ -510,14 +514,14 @@ impl EvalReport {
             planned_no_fallback.add(s.planned_without_fallback);
             *ends.entry(s.outcome.clone()).or_default() += 1;
             for (action, hit) in &s.subgoals {
-                by_subgoal.entry(*action).or_default().add(*hit);
+                by_subgoal.entry(action.clone()).or_default().add(*hit);
             }
             for b in &s.baselines {
                 let e = baselines.entry(b.solver.clone()).or_default();
                 e.0.add(b.solved);
                 e.1 += b.seconds;
                 for sub in &s.expert {
-                    e.2.entry(sub.action).or_default().add(b.solved);
+                    e.2.entry(sub.action.clone()).or_default().add(b.solved);
                 }
             }
             seconds += s.seconds;
@@ -688,7 +692,7 @@ impl EvalReport {
             out.push_str(
                 "\n| subgoal | attempted | success | per-action acc. |\n|---|---:|---:|---:|\n",
             );
-            for action in SubgoalAction::ALL {
+            for action in HouseholdAction::ALL {
                 let name = action.as_str();
                 let sub = self.by_subgoal.get(name);
                 let acc = self.per_action_accuracy.get(name);
@@ -751,7 +755,7 @@ impl EvalReport {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::subgoal::SubgoalAction::*;
+    use crate::household::HouseholdAction::*;
 
     /// A labelled sample: the best candidate right or not, the planner's plan reaching
     /// the dataset's goal or not, through the fallback or not.
@@ -781,7 +785,10 @@ mod tests {
             task_success_no_fallback: Some(success && !fallback),
             goal_correct: Some(success),
             outcome: "planned".into(),
-            subgoals: vec![(GotoLocation, true), (PickupObject, right)],
+            subgoals: vec![
+                (GotoLocation.to_string(), true),
+                (PickupObject.to_string(), right),
+            ],
             seconds: 0.5,
             baselines: vec![
                 BaselineRun {

@@ -1,0 +1,20 @@
+; Two crates scanned on the way to the dock; the direct road from the far shelf is
+; long, the way past the scanner short.
+(define (problem warehouse-p02)
+  (:domain warehouse)
+  (:objects shelf1 shelf2 - shelf dock1 - dock scan1 - station crate1 crate2 - crate)
+  (:init
+    (robot-at dock1) (gripper-free)
+    (at crate1 shelf1) (at crate2 shelf2)
+    (scanner scan1)
+    (road dock1 shelf1) (road shelf1 dock1) (road shelf1 shelf2) (road shelf2 shelf1)
+    (road shelf2 dock1) (road shelf1 scan1) (road scan1 shelf1) (road shelf2 scan1)
+    (road scan1 dock1)
+    (= (road-length dock1 shelf1) 3) (= (road-length shelf1 dock1) 3)
+    (= (road-length shelf1 shelf2) 2) (= (road-length shelf2 shelf1) 2)
+    (= (road-length shelf2 dock1) 12) (= (road-length shelf1 scan1) 2)
+    (= (road-length scan1 shelf1) 2) (= (road-length shelf2 scan1) 3)
+    (= (road-length scan1 dock1) 2)
+    (= (total-cost) 0))
+  (:goal (and (at crate1 dock1) (at crate2 dock1) (scanned crate1) (scanned crate2)))
+  (:metric minimize (total-cost)))
