@@ -350,7 +350,7 @@ impl<S: SymbolicSolver + ?Sized> Solves<'_, S> {
         timings.solve_s += t.elapsed().as_secs_f64();
         let mut sub_plan = SubPlan {
             subgoal: subgoal.cloned(),
-            outcome: solved.outcome.name(),
+            outcome: solved.outcome.kind(),
             steps: Vec::new(),
             cost: 0,
             stats: solved.stats,
@@ -367,7 +367,7 @@ impl<S: SymbolicSolver + ?Sized> Solves<'_, S> {
                 Ok(SolveEnd::Stopped(sub_plan))
             }
             other => {
-                let outcome = other.name();
+                let outcome = other.kind();
                 Ok(SolveEnd::Failed(
                     sub_plan,
                     AttemptFailure::NotSolved { at, outcome },

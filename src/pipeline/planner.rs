@@ -714,10 +714,20 @@ mod tests {
             r.attempts[0].failure,
             Some(AttemptFailure::NotSolved {
                 at: 0,
-                outcome: "unsolvable"
+                outcome: crate::search::OutcomeKind::Unsolvable
             })
         );
         assert_eq!(r.attempts.len(), 2);
+        // The report serialises as its JSON form, outcomes by name.
+        let json = serde_json::to_value(&r).unwrap();
+        assert_eq!(json, r.to_json());
+        assert_eq!(json["sub_plans"][0]["outcome"], "solved");
+        assert_eq!(json["subgoals"][0], "Get(apple)");
+        assert_eq!(json["read_goal"], "have(apple)");
+        assert_eq!(
+            serde_json::to_value(crate::search::OutcomeKind::ExpansionLimit).unwrap(),
+            "expansion-limit"
+        );
     }
 
     #[test]

@@ -6,7 +6,7 @@ use serde_json::{json, Value};
 
 use crate::goal::Goal;
 use crate::pddl::ast::PlanStep;
-use crate::search::Stats;
+use crate::search::{OutcomeKind, Stats};
 use crate::subgoal::{Proposal, Subgoal};
 
 /// How a request ended.
@@ -106,11 +106,12 @@ impl GoalSource {
 
 /// One solve: a subgoal (or the goal itself, for a fallback) and what the solver did.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct SubPlan {
     /// The subgoal; `None` for the goal of a fallback.
     pub subgoal: Option<Subgoal>,
-    /// The solver's outcome name (`solved`, `unsolvable`, `time-limit`...).
-    pub outcome: &'static str,
+    /// What the solver's search ended with (`solved`, `unsolvable`, `time-limit`...).
+    pub outcome: OutcomeKind,
     /// The ground actions (empty unless solved).
     pub steps: Vec<PlanStep>,
     /// The plan's cost (0 unless solved).
@@ -124,6 +125,7 @@ pub struct SubPlan {
 
 /// The objects of a pruned sub-problem against those of the full one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct PrunedSize {
     /// Objects the pruned problem kept.
     pub kept_objects: usize,
@@ -150,8 +152,8 @@ pub enum AttemptFailure {
     NotSolved {
         /// Index of the subgoal.
         at: usize,
-        /// The solver's outcome name.
-        outcome: &'static str,
+        /// What the solver's search ended with.
+        outcome: OutcomeKind,
     },
     /// The solver's plan for subgoal `at` failed validation.
     InvalidSubPlan {
@@ -205,6 +207,7 @@ impl AttemptFailure {
 
 /// One proposal chained as far as it went.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Attempt {
     /// The proposal's rank (0 = best).
     pub index: usize,
@@ -230,6 +233,7 @@ impl Attempt {
 
 /// Seconds spent in each stage of one request.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[non_exhaustive]
 pub struct Timings {
     /// Building the context.
     pub context_s: f64,
@@ -369,6 +373,13 @@ impl PlanReport {
                 "total_s": self.timings.total_s,
             },
         })
+    }
+}
+
+/// A report serialises as [`PlanReport::to_json`] writes it (the `--json` form).
+impl serde::Serialize for PlanReport {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.to_json().serialize(serializer)
     }
 }
 

@@ -100,18 +100,79 @@ impl Outcome {
         }
     }
 
+    /// What kind of outcome it is, without the plan.
+    pub fn kind(&self) -> OutcomeKind {
+        match self {
+            Outcome::Solved(_) => OutcomeKind::Solved,
+            Outcome::Unsolvable => OutcomeKind::Unsolvable,
+            Outcome::Incomplete => OutcomeKind::Incomplete,
+            Outcome::BudgetExhausted(Limit::Time) => OutcomeKind::TimeLimit,
+            Outcome::BudgetExhausted(Limit::Memory) => OutcomeKind::MemoryLimit,
+            Outcome::BudgetExhausted(Limit::Expansions) => OutcomeKind::ExpansionLimit,
+            Outcome::Cancelled => OutcomeKind::Cancelled,
+        }
+    }
+
     /// A short stable name: `solved`, `unsolvable`, `incomplete`, `time-limit`,
     /// `memory-limit`, `expansion-limit`, `cancelled`.
     pub fn name(&self) -> &'static str {
+        self.kind().name()
+    }
+}
+
+/// The kind of an [`Outcome`], without its plan: what reports keep of each solve.
+/// Serialised (and displayed) as its [`name`](Self::name).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
+pub enum OutcomeKind {
+    /// A plan was found.
+    Solved,
+    /// Proven to have no plan.
+    Unsolvable,
+    /// Ended without a plan and without a proof.
+    Incomplete,
+    /// The time budget ran out.
+    TimeLimit,
+    /// The memory budget ran out.
+    MemoryLimit,
+    /// The expansion budget ran out.
+    ExpansionLimit,
+    /// The caller cancelled.
+    Cancelled,
+}
+
+impl OutcomeKind {
+    /// `solved`, `unsolvable`, `incomplete`, `time-limit`, `memory-limit`,
+    /// `expansion-limit` or `cancelled`.
+    pub fn name(self) -> &'static str {
         match self {
-            Outcome::Solved(_) => "solved",
-            Outcome::Unsolvable => "unsolvable",
-            Outcome::Incomplete => "incomplete",
-            Outcome::BudgetExhausted(Limit::Time) => "time-limit",
-            Outcome::BudgetExhausted(Limit::Memory) => "memory-limit",
-            Outcome::BudgetExhausted(Limit::Expansions) => "expansion-limit",
-            Outcome::Cancelled => "cancelled",
+            OutcomeKind::Solved => "solved",
+            OutcomeKind::Unsolvable => "unsolvable",
+            OutcomeKind::Incomplete => "incomplete",
+            OutcomeKind::TimeLimit => "time-limit",
+            OutcomeKind::MemoryLimit => "memory-limit",
+            OutcomeKind::ExpansionLimit => "expansion-limit",
+            OutcomeKind::Cancelled => "cancelled",
         }
+    }
+
+    /// Whether a budget ran out or the caller cancelled (the solve was stopped, not
+    /// finished).
+    pub fn is_stopped(self) -> bool {
+        matches!(
+            self,
+            OutcomeKind::TimeLimit
+                | OutcomeKind::MemoryLimit
+                | OutcomeKind::ExpansionLimit
+                | OutcomeKind::Cancelled
+        )
+    }
+}
+
+impl std::fmt::Display for OutcomeKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

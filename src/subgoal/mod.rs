@@ -36,6 +36,13 @@ impl Subgoal {
     }
 }
 
+/// A subgoal serialises as its text (`PutObject(apple,fridge)`).
+impl serde::Serialize for Subgoal {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
+    }
+}
+
 impl fmt::Display for Subgoal {
     /// `PutObject(apple,fridge)`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
