@@ -60,6 +60,7 @@ fn scene() -> Scene {
             kind: None,
             position: Point3::new(10.0 * next() - 5.0, 2.0 * next(), 10.0 * next() - 5.0),
             parent: None,
+            state: Default::default(),
         });
     }
     for i in 0..160 {
@@ -70,6 +71,7 @@ fn scene() -> Scene {
             kind: None,
             position: Point3::new(10.0 * next() - 5.0, 2.0 * next(), 10.0 * next() - 5.0),
             parent: None,
+            state: Default::default(),
         });
     }
     Scene {
@@ -77,8 +79,10 @@ fn scene() -> Scene {
         agent: Agent {
             position: Point3::new(0.0, 0.9, 0.0),
             yaw: 90.0,
+            place: None,
         },
         nodes,
+        navigation: None,
     }
 }
 

@@ -90,6 +90,7 @@ fn scene_of(t: &Traj, openable: &[String]) -> Scene {
                 kind: Some(NodeKind::Receptacle),
                 position: Point3::new(xyz[0], xyz[1], xyz[2]),
                 parent: None,
+                state: Default::default(),
             });
         }
     }
@@ -105,6 +106,7 @@ fn scene_of(t: &Traj, openable: &[String]) -> Scene {
             kind: Some(NodeKind::Object),
             position: Point3::new(p.position.x, p.position.y, p.position.z),
             parent: None,
+            state: Default::default(),
         });
     }
     let a = &t.scene.init_action;
@@ -113,8 +115,10 @@ fn scene_of(t: &Traj, openable: &[String]) -> Scene {
         agent: Agent {
             position: Point3::new(a.x, a.y, a.z),
             yaw: a.rotation,
+            place: None,
         },
         nodes,
+        navigation: None,
     }
 }
 

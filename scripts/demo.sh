@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's main command: plans a household request end to end in the kitchen the
-# project ships (domains/household/scenes/), no network needed after set-up. The planner
-# reads the request's goal itself and checks its plan against it.
+# project ships (domains/household/scenes/kitchen.json, a scene JSON written by hand),
+# no network needed after set-up. The planner reads the request's goal itself and
+# checks its plan against it.
 #
 #   bash scripts/demo.sh ["REQUEST" [MODEL]]
 #
@@ -15,10 +16,7 @@ cd "$root"
 default_request="Put a washed apple on the table."
 request="${1:-$default_request}"
 model="${2:-models/gpt2-graph}"
-scene="domains/household/scenes/demo/pick_clean_then_place_in_recep-Apple-None-DiningTable-90/trial_demo_kitchen/traj_data.json"
-layouts="domains/household/scenes/layouts"
-out="target/demo"
-mkdir -p "$out"
+scene="domains/household/scenes/kitchen.json"
 
 if [ "$model" = "auto" ]; then
     model="rules"
@@ -43,13 +41,11 @@ else
     context=()
 fi
 roblm=./target/release/roblm
-echo "== the demo kitchen as a PDDL problem: $out/kitchen.pddl"
-"$roblm" alfred convert "$scene" --layouts "$layouts" --out "$out/kitchen.pddl"
-echo "== roblm plan: \"$request\" with $model"
+echo "== roblm plan in $scene: \"$request\" with $model"
 set +e
-"$roblm" plan --model "$model" --traj "$scene" --layouts "$layouts" --goal "$request" "${context[@]}"
+"$roblm" plan --model "$model" --scene "$scene" --goal "$request" "${context[@]}"
 code=$?
 set -e
-echo "== the same plan as robot actions (--json)"
-"$roblm" plan --model "$model" --traj "$scene" --layouts "$layouts" --goal "$request" "${context[@]}" --json || true
+echo "== the same plan in the scene's names (--json)"
+"$roblm" plan --model "$model" --scene "$scene" --goal "$request" "${context[@]}" --json || true
 exit "$code"

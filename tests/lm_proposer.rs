@@ -288,3 +288,64 @@ fn sampled_proposals_are_reproducible_for_a_seed() {
         "four seeds drew the same candidates: {seeds:?}"
     );
 }
+
+/// The shipped graph model plans in a kitchen written by hand (no dataset): three
+/// requests, each plan reaching the goal the model read, re-checked by the validator.
+#[test]
+fn the_shipped_graph_model_plans_in_a_hand_written_scene() {
+    use roblm::pipeline::{ContextMode, PlanRequest, Planner, SceneWorld, World};
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = root.join("models/gpt2-graph");
+    if !dir.join("model.safetensors").is_file() {
+        eprintln!("skipped: {} is absent", dir.display());
+        return;
+    }
+    let model = roblm::pipeline::ModelContext::load(&dir).unwrap().unwrap();
+    let world = SceneWorld::from_json_file(root.join("domains/household/scenes/kitchen.json"))
+        .unwrap()
+        .with_context(model.context_source.clone());
+    let proposer = Gpt2Proposer::load(
+        &dir,
+        ProposerOptions {
+            device: Some(tch::Device::Cpu),
+            decoding: Decoding::Beam {
+                beams: 8,
+                length_penalty: 1.0,
+            },
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let planner = Planner::new(proposer, roblm::NativeSolver::default());
+    for (request, asks) in [
+        ("Put a washed apple on the table.", "isClean(apple)"),
+        ("Heat the egg and put it on the counter.", "isHot(egg)"),
+        ("Put a clean mug on the counter.", "isClean(mug)"),
+    ] {
+        let report = planner
+            .plan(
+                &world,
+                &PlanRequest::new(request).context(ContextMode::Graph),
+            )
+            .unwrap();
+        assert!(
+            report.achieved(),
+            "{request}: {:?}",
+            report.failure_reason()
+        );
+        let goal = report.read_goal.clone().unwrap();
+        assert!(goal.to_string().contains(asks), "{request}: {goal}");
+        let condition = world.compile_goal(&goal).unwrap();
+        let problem = world.goal_problem(&world.initial_state(), &condition);
+        let plan = roblm::pddl::Plan {
+            steps: report.steps.clone(),
+        };
+        let verdict = roblm::validate::validate(world.domain(), &problem, &plan).unwrap();
+        assert!(verdict.is_valid(), "{request}: {verdict}");
+        let names = world.scene_steps(&report.steps);
+        assert!(
+            names.iter().any(|s| s["args"].to_string().contains("_1")),
+            "{names:?}"
+        );
+    }
+}

@@ -2,7 +2,8 @@
 //! put in the microwave) through the household PDDL world (goals read from requests
 //! compile over the problem's instances, chained plans validate against the problem's
 //! own goal, wrong proposals fall back, `roblm plan --problem` reports as documented),
-//! and the warehouse domain through a domain world in its own verbs.
+//! a robot's own scene JSON through the scene world (`roblm plan --scene`, bad scenes
+//! refused by field), and the warehouse domain through a domain world in its own verbs.
 
 mod common;
 
@@ -12,7 +13,9 @@ use std::process::Command;
 use roblm::household::HouseholdAction;
 use roblm::pddl::{parse_domain_file, parse_problem_file, Plan};
 use roblm::pipeline::rules::RuleProposer;
-use roblm::pipeline::{DomainWorld, GoalSource, PddlWorld, PlanPath, PlanRequest, Planner, World};
+use roblm::pipeline::{
+    DomainWorld, GoalSource, PddlWorld, PlanPath, PlanRequest, Planner, SceneWorld, World,
+};
 use roblm::search::SearchConfig;
 use roblm::solver::native::NativeSolver;
 use roblm::subgoal::{FixedProposer, Subgoal, SubgoalVocabulary};
@@ -325,4 +328,273 @@ fn a_warehouse_refuses_what_its_verbs_do_not_say() {
     )
     .unwrap_err();
     assert!(e.reason.contains("`GoTo` has no meaning"), "{e}");
+}
+
+/// Plans `request` in a scene world with the rule proposer; the plan is re-checked by
+/// the validator against the goal read, and its steps returned in the scene's names.
+fn plan_in_scene(world: &SceneWorld, request: &str) -> Vec<serde_json::Value> {
+    let planner = Planner::new(
+        RuleProposer::new(),
+        NativeSolver::new(SearchConfig::default()),
+    );
+    let report = planner.plan(world, &PlanRequest::new(request)).unwrap();
+    assert!(
+        report.achieved_without_fallback(),
+        "{request}: {:?}",
+        report.failure_reason()
+    );
+    let goal = world
+        .compile_goal(report.read_goal.as_ref().unwrap())
+        .unwrap();
+    let problem = world.goal_problem(&world.initial_state(), &goal);
+    let plan = Plan {
+        steps: report.steps.clone(),
+    };
+    let verdict = roblm::validate::validate(world.domain(), &problem, &plan).unwrap();
+    assert!(verdict.is_valid(), "{request}: {verdict}");
+    world.scene_steps(&report.steps)
+}
+
+fn args_of(steps: &[serde_json::Value]) -> Vec<String> {
+    steps
+        .iter()
+        .map(|s| {
+            let args: Vec<&str> = s["args"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|a| a.as_str().unwrap())
+                .collect();
+            format!("{} {}", s["action"].as_str().unwrap(), args.join(", "))
+        })
+        .collect()
+}
+
+#[test]
+fn a_scene_world_plans_in_a_hand_written_scene_with_a_navigation_graph() {
+    let world = SceneWorld::from_json_file(common::data("scene/living_room.json")).unwrap();
+    // The keys are in the drawer of the side table, reached from its place.
+    let keys = args_of(&plan_in_scene(&world, "Put the keys on the coffee table."));
+    assert_eq!(
+        keys,
+        [
+            "GotoLocation agent, hall, by the side table",
+            "PickupObjectInReceptacle1 agent, by the side table, keys, drawer",
+            "GotoLocation agent, by the side table, by the sofa",
+            "PutObjectInReceptacle1 agent, by the sofa, KeyChainType, keys, coffee table",
+        ]
+    );
+    // Two pillows: both of them, each carried once (costs are the graph's shortest paths).
+    let pillows = args_of(&plan_in_scene(&world, "Put both pillows on the armchair."));
+    assert_eq!(pillows.len(), 8, "{pillows:?}");
+    assert!(
+        pillows.iter().any(|s| s.contains("red pillow"))
+            && pillows.iter().any(|s| s.contains("blue pillow"))
+    );
+    // The lamp is switched on where it stands, with the book in hand.
+    let look = args_of(&plan_in_scene(
+        &world,
+        "Examine the book by the light of the floor lamp.",
+    ));
+    assert!(
+        look.iter().any(|s| s.starts_with("ToggleObject")),
+        "{look:?}"
+    );
+    assert!(look.iter().any(|s| s.contains("novel")), "{look:?}");
+}
+
+#[test]
+fn a_scene_world_plans_in_the_shipped_kitchen() {
+    let world =
+        SceneWorld::from_json_file(common::domain_file("household/scenes/kitchen.json")).unwrap();
+    let wash = args_of(&plan_in_scene(&world, "Put a washed apple on the table."));
+    assert!(
+        wash.iter()
+            .any(|s| s.starts_with("CleanObject agent, near sinkbasin_1, sinkbasin_1, apple_1")),
+        "{wash:?}"
+    );
+    let heat = args_of(&plan_in_scene(
+        &world,
+        "Heat the egg and put it on the counter.",
+    ));
+    assert!(
+        heat.iter()
+            .any(|s| s
+                .starts_with("PickupObjectInReceptacle1 agent, near fridge_1, egg_1, fridge_1")),
+        "{heat:?}"
+    );
+    // The mug is in the closed cabinet and dirty: washed on its way to the counter.
+    let mug = args_of(&plan_in_scene(&world, "Put a clean mug on the counter."));
+    assert!(
+        mug.iter()
+            .any(|s| s.starts_with("CleanObject agent, near sinkbasin_1, sinkbasin_1, mug_1")),
+        "{mug:?}"
+    );
+    // A request for what the scene lacks is refused, not planned.
+    let planner = Planner::new(
+        RuleProposer::new(),
+        NativeSolver::new(SearchConfig::default()),
+    );
+    let r = planner
+        .plan(
+            &world,
+            &PlanRequest::new("Put a mug in the coffee machine."),
+        )
+        .unwrap();
+    assert!(!r.achieved());
+    assert_eq!(
+        r.failure_reason().unwrap(),
+        "goal refused: no coffeemachine in this scene"
+    );
+}
+
+#[test]
+fn bad_scenes_are_refused_by_field() {
+    let text = std::fs::read_to_string(common::data("scene/living_room.json")).unwrap();
+    let base: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let domain = roblm::household::domain().unwrap();
+    type Mutation = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(&str, Mutation)> = vec![
+        (
+            "nodes[3].type: unknown type `Spaceship`",
+            Box::new(|v| v["nodes"][3]["type"] = "Spaceship".into()),
+        ),
+        (
+            "nodes[0].on: `Sofa` is not something that switches on and off",
+            Box::new(|v| v["nodes"][0]["on"] = true.into()),
+        ),
+        (
+            "nodes[10].sliced: `Book` is not something that can be sliced",
+            Box::new(|v| v["nodes"][10]["sliced"] = true.into()),
+        ),
+        (
+            "nodes[2].open: `ArmChair` is not something that opens",
+            Box::new(|v| v["nodes"][2]["open"] = true.into()),
+        ),
+        (
+            "nodes[3].parent: the parents form a cycle of 2 nodes",
+            Box::new(|v| v["nodes"][3]["parent"] = "drawer".into()),
+        ),
+        (
+            "nodes[7].parent: a Pillow cannot be in or on a Book (`novel`)",
+            Box::new(|v| v["nodes"][7]["parent"] = "novel".into()),
+        ),
+        (
+            "navigation.paths[1].to: `porch` is not the name of a place",
+            Box::new(|v| v["navigation"]["paths"][1]["to"] = "porch".into()),
+        ),
+        (
+            "navigation.places[2].reaches[0]: `tv` is not the name of a node",
+            Box::new(|v| v["navigation"]["places"][2]["reaches"][0] = "tv".into()),
+        ),
+        (
+            "navigation.paths[0].cost: must be a whole number",
+            Box::new(|v| v["navigation"]["paths"][0]["cost"] = 2.5.into()),
+        ),
+        (
+            "agent.place: `attic` is not the name of a place",
+            Box::new(|v| v["agent"]["place"] = "attic".into()),
+        ),
+        (
+            "navigation.places[3]: `by the side table` cannot be reached from",
+            Box::new(|v| {
+                let paths = v["navigation"]["paths"].as_array_mut().unwrap();
+                paths
+                    .retain(|p| p["to"] != "by the side table" && p["from"] != "by the side table");
+            }),
+        ),
+        (
+            "navigation.places[1]: `by the sofa` cannot reach the agent's place",
+            Box::new(|v| {
+                v["navigation"]["paths"][0]["one_way"] = true.into();
+                v["navigation"]["paths"][2]["one_way"] = true.into();
+                v["navigation"]["paths"][3]["one_way"] = true.into();
+            }),
+        ),
+    ];
+    for (says, mutate) in cases {
+        let mut v = base.clone();
+        mutate(&mut v);
+        let e = roblm::scene::Scene::from_json_str(&v.to_string(), "s.json")
+            .map_err(|e| e.to_string())
+            .and_then(|scene| {
+                SceneWorld::new(domain.clone(), scene, "s.json")
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            })
+            .unwrap_err();
+        assert!(e.starts_with(&format!("s.json: {says}")), "{says}\n{e}");
+    }
+    // Numbers JSON cannot hold are a parse error with line and column.
+    let huge = text.replacen("[0.0, 0.4, 0.5]", "[1e999, 0.4, 0.5]", 1);
+    let e = roblm::scene::Scene::from_json_str(&huge, "s.json")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("s.json: ") && e.contains("line"), "{e}");
+}
+
+#[test]
+fn roblm_plan_scene_names_the_steps_as_the_scene_does() {
+    let run = |scene: &std::path::Path, goal: &str, json: bool| {
+        let mut args = vec![
+            "plan",
+            "--model",
+            "rules",
+            "--scene",
+            scene.to_str().unwrap(),
+            "--goal",
+            goal,
+        ];
+        if json {
+            args.push("--json");
+        }
+        let out = Command::new(env!("CARGO_BIN_EXE_roblm"))
+            .args(&args)
+            .output()
+            .unwrap();
+        (
+            out.status.code().unwrap_or(-1),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let scene = common::data("scene/living_room.json");
+    let (code, out, err) = run(&scene, "Put the keys on the coffee table.", true);
+    assert_eq!(code, 0, "{out}{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["achieved"], true);
+    let last = v["actions"].as_array().unwrap().last().unwrap().clone();
+    assert_eq!(
+        last["args"],
+        serde_json::json!([
+            "agent",
+            "by the sofa",
+            "KeyChainType",
+            "keys",
+            "coffee table"
+        ])
+    );
+    let (code, out, _) = run(&scene, "Put the keys on the coffee table.", false);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("plan (validated against the goal read"),
+        "{out}"
+    );
+    // Not achievable: exit 1 with the reason; a bad scene: exit 2 naming the field.
+    let (code, _, err) = run(&scene, "Put the keys in the fridge.", false);
+    assert_eq!(code, 1);
+    assert!(err.contains("no fridge in this scene"), "{err}");
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.json");
+    let text = std::fs::read_to_string(&scene)
+        .unwrap()
+        .replacen("\"Sofa\"", "\"Spaceship\"", 1);
+    std::fs::write(&bad, text).unwrap();
+    let (code, out, err) = run(&bad, "Put the keys on the sofa.", false);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains("nodes[0].type: unknown type `Spaceship`"),
+        "{err}"
+    );
+    assert!(out.is_empty(), "{out}");
 }

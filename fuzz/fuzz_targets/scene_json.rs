@@ -1,6 +1,7 @@
 //! Scene JSON on arbitrary input: no panic and no hang in parsing, checking, building
-//! the scene graph (with and without knowledge and placement) and writing every
-//! context; a scene that parses reads back the same after writing.
+//! the scene graph (with and without knowledge and placement), writing every context
+//! and writing the scene as a household problem (which then compiles for validation);
+//! a scene that parses reads back the same after writing.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -19,6 +20,10 @@ fuzz_target!(|data: &[u8]| {
     };
     let again = Scene::from_json_str(&scene.to_json(), "written").expect("a written scene parses");
     assert_eq!(again, scene);
+    if let Ok(p) = roblm::household::scene::scene_problem(&scene, Knowledge::builtin(), "fuzz") {
+        let domain = roblm::household::domain().expect("the shipped domain parses");
+        roblm::validate::World::new(&domain, &p.problem).expect("a scene problem compiles");
+    }
     let mut describer = Describer::new();
     for (knowledge, placement) in [(true, false), (true, true), (false, false)] {
         let options = GraphOptions {

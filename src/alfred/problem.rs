@@ -17,8 +17,6 @@
 //! With `object_sliced` the placed O must also be sliced. An R that is a movable
 //! receptacle type (`Plate`) is reached through `inReceptacleObject`.
 
-use std::sync::OnceLock;
-
 use super::facts::{Fact, State};
 use super::world::{type_object_name, World, AGENT};
 use super::Error;
@@ -27,30 +25,11 @@ use crate::pddl::ast::{
     Problem, Span, Term, Type, TypedName,
 };
 
-/// The household domain's PDDL text (shipped in the crate).
-pub fn domain_text() -> &'static str {
-    include_str!("../../domains/household/domain.pddl")
-}
-
-/// Type objects the domain declares as constants.
-pub const DOMAIN_CONSTANTS: [&str; 5] = [
-    "SinkBasinType",
-    "MicrowaveType",
-    "FridgeType",
-    "KnifeType",
-    "ButterKnifeType",
-];
+pub use crate::household::domain::{domain_text, DOMAIN_CONSTANTS};
 
 /// The household domain, parsed once.
 pub fn domain() -> Result<Domain, Error> {
-    static DOMAIN: OnceLock<Result<Domain, String>> = OnceLock::new();
-    DOMAIN
-        .get_or_init(|| {
-            crate::pddl::parse_domain(domain_text(), "domains/household/domain.pddl")
-                .map_err(|e| e.to_string())
-        })
-        .clone()
-        .map_err(Error::Domain)
+    crate::household::domain().map_err(Error::Domain)
 }
 
 fn typed(name: &str, ty: &str) -> TypedName {

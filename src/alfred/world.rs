@@ -273,6 +273,7 @@ impl World {
         let agent = Agent {
             position: Point3::new(init.x, init.y, init.z),
             yaw: init.rotation,
+            place: None,
         };
         let mut world = World {
             file: file.to_path_buf(),
@@ -473,6 +474,7 @@ impl World {
             kind: Some(kind),
             position: Point3::new(i.position[0], i.position[1], i.position[2]),
             parent,
+            state: Default::default(),
         };
         let mut nodes: Vec<SceneNode> = self
             .receptacles
@@ -496,6 +498,7 @@ impl World {
             room: room_of(self.scene_num).to_string(),
             agent: self.agent.clone(),
             nodes,
+            navigation: None,
         }
     }
 }

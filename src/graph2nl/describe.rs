@@ -33,12 +33,13 @@
 //! use nalgebra::Point3;
 //! let scene = Scene {
 //!     room: "Kitchen".into(),
-//!     agent: Agent { position: Point3::new(0.0, 0.9, 0.0), yaw: 0.0 },
+//!     agent: Agent { position: Point3::new(0.0, 0.9, 0.0), yaw: 0.0, place: None },
+//!     navigation: None,
 //!     nodes: vec![
 //!         SceneNode { name: "fridge_1".into(), type_name: "Fridge".into(), kind: None,
-//!                     position: Point3::new(0.0, 0.9, 1.5), parent: None },
+//!                     position: Point3::new(0.0, 0.9, 1.5), parent: None, state: Default::default() },
 //!         SceneNode { name: "apple_1".into(), type_name: "Apple".into(), kind: None,
-//!                     position: Point3::new(0.0, 0.5, 1.5), parent: None },
+//!                     position: Point3::new(0.0, 0.5, 1.5), parent: None, state: Default::default() },
 //!     ],
 //! };
 //! let g = SceneGraph::build(&scene, Knowledge::builtin(), &GraphOptions::default());
@@ -360,6 +361,7 @@ mod tests {
             kind: None,
             position: Point3::new(p[0], p[1], p[2]),
             parent: None,
+            state: Default::default(),
         }
     }
 
@@ -368,9 +370,11 @@ mod tests {
     fn bathroom() -> Scene {
         Scene {
             room: "Bathroom".into(),
+            navigation: None,
             agent: Agent {
                 position: Point3::new(0.0, 1.5, 0.0),
                 yaw: 0.0,
+                place: None,
             },
             nodes: vec![
                 node("toilet_1", "Toilet", [0.83, 0.31, -1.21]),
@@ -480,9 +484,11 @@ mod tests {
         // type names along the path, then by instance names.
         let scene = Scene {
             room: "Kitchen".into(),
+            navigation: None,
             agent: Agent {
                 position: Point3::new(0.0, 0.0, 0.0),
                 yaw: 0.0,
+                place: None,
             },
             nodes: vec![
                 node("shelf_b", "Shelf", [0.0, 0.0, 1.0]),
@@ -521,9 +527,11 @@ mod tests {
     fn paths_through_holding_objects_need_depth_three() {
         let scene = Scene {
             room: "Kitchen".into(),
+            navigation: None,
             agent: Agent {
                 position: Point3::new(0.0, 1.0, 0.0),
                 yaw: 90.0,
+                place: None,
             },
             nodes: vec![
                 node("counter", "CounterTop", [2.5, 1.0, 0.0]),
@@ -554,9 +562,11 @@ mod tests {
         let word = |p: [f64; 3], yaw: f64| {
             let scene = Scene {
                 room: "R".into(),
+                navigation: None,
                 agent: Agent {
                     position: Point3::new(0.0, 0.0, 0.0),
                     yaw,
+                    place: None,
                 },
                 nodes: vec![SceneNode {
                     kind: Some(NodeKind::Receptacle),

@@ -7,10 +7,15 @@
 //!   receptacle; held under a switched-on lamp) as [`Goal`](crate::goal::Goal)s, and
 //!   [`goal_vocabulary`], what goals in a scene of given types may say;
 //! - [`action`]: ALFRED's eight high-level actions ([`HouseholdAction`]) and the
-//!   subgoal [`vocabulary`] they form.
+//!   subgoal [`vocabulary`] they form;
+//! - [`domain`]: the household domain's PDDL, parsed once;
+//! - [`scene`]: a scene (the documented scene JSON) written as a household problem.
 
 pub mod action;
+pub mod domain;
 pub mod goal;
+pub mod scene;
 
 pub use action::{vocabulary, HouseholdAction};
+pub use domain::domain;
 pub use goal::{goal_tokens, goal_vocabulary, HouseholdGoal, ObjectState};

@@ -260,12 +260,15 @@ mod tests {
             kind: None,
             position: Point3::new(x, 0.9, 1.0),
             parent: parent.map(str::to_owned),
+            state: Default::default(),
         };
         Scene {
             room: "Kitchen".into(),
+            navigation: None,
             agent: Agent {
                 position: Point3::new(0.0, 0.9, 0.0),
                 yaw: 0.0,
+                place: None,
             },
             nodes: vec![
                 node("counter", "CounterTop", 0.0, None),

@@ -12,7 +12,8 @@
 //!   validator. A goal given with the request ([`PlanRequest::require_goal`]) replaces
 //!   the goals read: that is how a dataset's answer is planned for, as an oracle.
 //! - [`World`] is what the planner plans in: a rebuilt ALFRED trajectory
-//!   ([`AlfredWorld`]), a household PDDL problem ([`PddlWorld`]), any PDDL domain whose
+//!   ([`AlfredWorld`]), a household PDDL problem ([`PddlWorld`]), a robot's own scene
+//!   JSON in the household domain ([`SceneWorld`]), any PDDL domain whose
 //!   subgoal verbs have meanings ([`DomainWorld`]), or any other world that can compile
 //!   goals and subgoals; [`context`] writes the proposer's context.
 //! - [`trace`] holds the result: the goal read and where the checked goal came from, the
@@ -44,6 +45,7 @@ mod planner;
 pub mod plot;
 mod request;
 pub mod rules;
+mod scene_world;
 #[cfg(test)]
 mod toy;
 pub mod trace;
@@ -55,6 +57,7 @@ pub use domain_world::DomainWorld;
 pub use pddl_world::{PddlGoal, PddlState, PddlWorld};
 pub use planner::{Planner, PlannerOptions, Selection};
 pub use request::{PlanBudget, PlanRequest};
+pub use scene_world::SceneWorld;
 pub use trace::{
     Attempt, AttemptFailure, GoalSource, PlanPath, PlanReport, PlanStatus, PrunedSize, SubPlan,
     Timings,

@@ -261,19 +261,26 @@ impl World for PddlWorld {
             .filter(|o| facts.iter().any(|(p, a)| p == "objecttype" && a[0] == *o))
             .collect();
         // The instance meant: held, else bound, else every candidate (unplaced first).
-        let subject = |ok: &dyn Fn(&str) -> bool| -> Vec<String> {
-            if let Some(h) = held.iter().find(|h| objects.contains(h) && ok(h)) {
-                return vec![h.clone()];
-            }
-            let mut c: Vec<String> = objects.iter().filter(|o| ok(o)).cloned().collect();
-            if let Some(b) = s.bindings.get(&t).filter(|b| c.contains(b)) {
-                return vec![b.clone()];
-            }
-            if c.iter().any(|x| !s.placed.contains(x)) {
-                c.retain(|x| !s.placed.contains(x));
-            }
-            c
-        };
+        // A new pickup does not take back the bound instance once the agent placed it,
+        // while another is still unplaced ("two pillows": the second pillow).
+        let pickup = action == HouseholdAction::PickupObject;
+        let subject =
+            |ok: &dyn Fn(&str) -> bool| -> Vec<String> {
+                if let Some(h) = held.iter().find(|h| objects.contains(h) && ok(h)) {
+                    return vec![h.clone()];
+                }
+                let mut c: Vec<String> = objects.iter().filter(|o| ok(o)).cloned().collect();
+                let unplaced_left = c.iter().any(|x| !s.placed.contains(x));
+                if let Some(b) = s.bindings.get(&t).filter(|b| {
+                    c.contains(b) && !(pickup && s.placed.contains(*b) && unplaced_left)
+                }) {
+                    return vec![b.clone()];
+                }
+                if c.iter().any(|x| !s.placed.contains(x)) {
+                    c.retain(|x| !s.placed.contains(x));
+                }
+                c
+            };
         let mut options: Vec<(Fact, Vec<String>)> = Vec::new();
         match action {
             HouseholdAction::GotoLocation => {

@@ -288,6 +288,7 @@ pub fn scene_from_problem(
             kind,
             position: decoded.position,
             parent: placed.get(name).map(|r| (*r).to_owned()),
+            state: Default::default(),
         });
     }
     // A parent must be a node of the scene (its name decoded too).
@@ -307,8 +308,10 @@ pub fn scene_from_problem(
         agent: Agent {
             position: pose.position(AGENT_HEIGHT),
             yaw: pose.yaw(),
+            place: None,
         },
         nodes,
+        navigation: None,
     })
 }
 

@@ -29,10 +29,12 @@
 //! let node = |name: &str, t: &str, x: f64| SceneNode {
 //!     name: name.into(), type_name: t.into(), kind: None, position: Point3::new(x, 0.5, 1.0),
 //!     parent: None,
+//!     state: Default::default(),
 //! };
 //! let scene = Scene {
 //!     room: "Bathroom".into(),
-//!     agent: Agent { position: Point3::new(0.0, 0.9, 0.0), yaw: 0.0 },
+//!     agent: Agent { position: Point3::new(0.0, 0.9, 0.0), yaw: 0.0, place: None },
+//!     navigation: None,
 //!     nodes: vec![node("sink_1", "Sink", 0.0), node("soapbar_1", "SoapBar", 0.2)],
 //! };
 //! let g = SceneGraph::build(&scene, Knowledge::builtin(), &GraphOptions::default());
@@ -350,9 +352,11 @@ mod tests {
     fn scene(nodes: &[(&str, &str, Option<NodeKind>)]) -> Scene {
         Scene {
             room: "Kitchen".into(),
+            navigation: None,
             agent: Agent {
                 position: Point3::new(0.0, 0.9, 0.0),
                 yaw: 0.0,
+                place: None,
             },
             nodes: nodes
                 .iter()
@@ -363,6 +367,7 @@ mod tests {
                     kind: *kind,
                     position: Point3::new(i as f64, 0.5, 1.0),
                     parent: None,
+                    state: Default::default(),
                 })
                 .collect(),
         }

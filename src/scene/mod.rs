@@ -3,6 +3,14 @@
 //!
 //! A [`Scene`] is the plain data (it is also the documented scene JSON); the scene
 //! graph is built from it. [`knowledge`] holds the AI2-THOR object types.
+//!
+//! Beside positions, a scene says what a perception stack knows: each node's parent
+//! (the receptacle it is in or on), its states ([`NodeState`]: open, on, dirty, sliced,
+//! hot, cold) and, optionally, a navigation graph ([`Navigation`]: the places the robot
+//! stands at, the nodes reached from each, and the paths between places with their
+//! costs). Without one, each receptacle is reached from a place of its own and costs
+//! follow from positions. [`Scene::check_household`] checks states against what each
+//! type affords.
 
 mod csv;
 pub mod from_pddl;
@@ -37,6 +45,76 @@ pub struct Agent {
     pub position: Point3<f64>,
     /// Heading in degrees.
     pub yaw: f64,
+    /// The navigation place it stands at (with a [`Navigation`] graph).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub place: Option<String>,
+}
+
+/// What a perception stack knows of a node's state; an absent field is unknown (read
+/// as the type's usual state: closed, off, not sliced, neither hot nor cold, and not
+/// known clean).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct NodeState {
+    /// Open (receptacles that open).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub open: Option<bool>,
+    /// Switched on (toggleable objects).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub on: Option<bool>,
+    /// Dirty (`false`: known clean).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dirty: Option<bool>,
+    /// Sliced (sliceable objects).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sliced: Option<bool>,
+    /// Hot (pickupable objects).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hot: Option<bool>,
+    /// Cold (pickupable objects).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cold: Option<bool>,
+}
+
+impl NodeState {
+    /// Whether nothing is known.
+    pub fn is_empty(&self) -> bool {
+        *self == NodeState::default()
+    }
+}
+
+/// A navigation graph: where the robot can stand, what it reaches from there, and
+/// what going from one place to another costs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Navigation {
+    /// The places.
+    pub places: Vec<Place>,
+    /// The paths between places (both ways unless `one_way`).
+    pub paths: Vec<NavPath>,
+}
+
+/// A place the robot stands at.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Place {
+    /// Its unique name (`by_the_sink`).
+    pub name: String,
+    /// The nodes reached from it (receptacles, and objects outside receptacles).
+    #[serde(default)]
+    pub reaches: Vec<String>,
+}
+
+/// A path between two places.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NavPath {
+    /// Where it starts.
+    pub from: String,
+    /// Where it ends.
+    pub to: String,
+    /// What going along it costs: a whole number (of 0.25 m grid steps, as the
+    /// household domain counts distances).
+    pub cost: f64,
+    /// Only from `from` to `to`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub one_way: bool,
 }
 
 /// One object or receptacle instance.
@@ -56,6 +134,9 @@ pub struct SceneNode {
     /// with [`GraphOptions::placement`] the scene graph links the object to it alone.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub parent: Option<String>,
+    /// What is known of its state.
+    #[serde(default, flatten)]
+    pub state: NodeState,
 }
 
 /// A scene: room, agent and instances.
@@ -67,6 +148,9 @@ pub struct Scene {
     pub agent: Agent,
     /// The instances.
     pub nodes: Vec<SceneNode>,
+    /// The navigation graph, when the robot has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub navigation: Option<Navigation>,
 }
 
 impl Scene {
@@ -183,6 +267,181 @@ impl Scene {
             }
             for j in chain {
                 state[j] = 2;
+            }
+        }
+        match &self.navigation {
+            Some(nav) => self.check_navigation(nav, &seen, &bad),
+            None if self.agent.place.is_some() => Err(bad(
+                "agent.place".into(),
+                "a place needs a navigation graph".into(),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// Places unique, what they reach and what paths join named, costs whole and
+    /// non-negative, the agent at a place from which every place can be reached.
+    fn check_navigation(
+        &self,
+        nav: &Navigation,
+        nodes: &std::collections::HashMap<&str, usize>,
+        bad: &dyn Fn(String, String) -> Error,
+    ) -> Result<(), Error> {
+        let mut places: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+        for (i, p) in nav.places.iter().enumerate() {
+            if p.name.trim().is_empty() {
+                return Err(bad(
+                    format!("navigation.places[{i}].name"),
+                    "empty name".into(),
+                ));
+            }
+            if let Some(first) = places.insert(p.name.as_str(), i) {
+                return Err(bad(
+                    format!("navigation.places[{i}].name"),
+                    format!(
+                        "`{}` is already the name of navigation.places[{first}]",
+                        p.name
+                    ),
+                ));
+            }
+            for (j, r) in p.reaches.iter().enumerate() {
+                if !nodes.contains_key(r.as_str()) {
+                    return Err(bad(
+                        format!("navigation.places[{i}].reaches[{j}]"),
+                        format!("`{r}` is not the name of a node"),
+                    ));
+                }
+            }
+        }
+        let mut next: Vec<Vec<usize>> = vec![Vec::new(); nav.places.len()];
+        for (i, path) in nav.paths.iter().enumerate() {
+            let end = |field: &str, name: &str| {
+                places.get(name).copied().ok_or_else(|| {
+                    bad(
+                        format!("navigation.paths[{i}].{field}"),
+                        format!("`{name}` is not the name of a place"),
+                    )
+                })
+            };
+            let (a, b) = (end("from", &path.from)?, end("to", &path.to)?);
+            if !path.cost.is_finite()
+                || path.cost < 0.0
+                || path.cost.fract() != 0.0
+                || path.cost > 1e9
+            {
+                return Err(bad(
+                    format!("navigation.paths[{i}].cost"),
+                    "must be a whole number of steps, 0 to 10^9".into(),
+                ));
+            }
+            next[a].push(b);
+            if !path.one_way {
+                next[b].push(a);
+            }
+        }
+        let Some(start) = &self.agent.place else {
+            return Err(bad(
+                "agent.place".into(),
+                "the agent's place is needed with a navigation graph".into(),
+            ));
+        };
+        let Some(&start) = places.get(start.as_str()) else {
+            return Err(bad(
+                "agent.place".into(),
+                format!("`{start}` is not the name of a place"),
+            ));
+        };
+        // Every place reached from the agent's and the agent's reached back from it, so
+        // every place reaches every other.
+        let reached = |next: &[Vec<usize>]| {
+            let mut seen = vec![false; next.len()];
+            let mut stack = vec![start];
+            seen[start] = true;
+            while let Some(p) = stack.pop() {
+                for &q in &next[p] {
+                    if !seen[q] {
+                        seen[q] = true;
+                        stack.push(q);
+                    }
+                }
+            }
+            seen
+        };
+        let mut back: Vec<Vec<usize>> = vec![Vec::new(); next.len()];
+        for (p, qs) in next.iter().enumerate() {
+            for &q in qs {
+                back[q].push(p);
+            }
+        }
+        for (seen, how) in [
+            (reached(&next), "be reached from"),
+            (reached(&back), "reach"),
+        ] {
+            if let Some(i) = seen.iter().position(|s| !s) {
+                return Err(bad(
+                    format!("navigation.places[{i}]"),
+                    format!(
+                        "`{}` cannot {how} the agent's place `{}`",
+                        nav.places[i].name, nav.places[start].name
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks the scene against the object knowledge, for planning in the household
+    /// domain: every type is known, and every state a node has is one its type can be in
+    /// (only what opens is open, only toggleable things on, only sliceable ones sliced,
+    /// only pickupable ones dirty, hot or cold). The error names the field
+    /// (`nodes[3].open`).
+    pub fn check_household(&self, knowledge: &Knowledge, file: &str) -> Result<(), Error> {
+        let bad = |field: String, message: String| Error::Field {
+            file: file.to_owned(),
+            field,
+            message,
+        };
+        for (i, n) in self.nodes.iter().enumerate() {
+            let Some(entry) = knowledge.get(&n.type_name) else {
+                return Err(bad(
+                    format!("nodes[{i}].type"),
+                    format!(
+                        "unknown type `{}` (not in the object knowledge)",
+                        n.type_name
+                    ),
+                ));
+            };
+            let pickupable = entry.has(knowledge::Property::Pickupable);
+            let s = &n.state;
+            for (field, value, allowed, what) in [
+                (
+                    "open",
+                    s.open,
+                    entry.has(knowledge::Property::Openable) && !pickupable,
+                    "opens",
+                ),
+                (
+                    "on",
+                    s.on,
+                    entry.has(knowledge::Property::Toggleable),
+                    "switches on and off",
+                ),
+                (
+                    "sliced",
+                    s.sliced,
+                    entry.has(knowledge::Property::Sliceable),
+                    "can be sliced",
+                ),
+                ("dirty", s.dirty, pickupable, "can be picked up and washed"),
+                ("hot", s.hot, pickupable, "can be picked up and heated"),
+                ("cold", s.cold, pickupable, "can be picked up and cooled"),
+            ] {
+                if value.is_some() && !allowed {
+                    return Err(bad(
+                        format!("nodes[{i}].{field}"),
+                        format!("`{}` is not something that {what}", n.type_name),
+                    ));
+                }
             }
         }
         Ok(())

@@ -9,7 +9,7 @@ use std::time::Duration;
 use roblm::alfred::{Library, Trajectory};
 use roblm::pipeline::{
     AlfredWorld, ContextMode, GoalSource, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner,
-    PlannerOptions, World,
+    PlannerOptions, SceneWorld, World,
 };
 use roblm::scene::from_pddl::{decode_location, scene_from_problem};
 use roblm::scene::{Knowledge, Scene};
@@ -34,7 +34,7 @@ pub struct PlanArgs {
     #[arg(
         long,
         value_name = "TRAJ_DATA_JSON",
-        required_unless_present = "problem"
+        required_unless_present_any = ["problem", "scene"]
     )]
     pub traj: Option<PathBuf>,
     /// Floor-plan layouts for `--traj`.
@@ -46,8 +46,10 @@ pub struct PlanArgs {
     /// A PDDL problem of the household domain.
     #[arg(long, value_name = "P", requires = "domain", conflicts_with = "traj")]
     pub problem: Option<PathBuf>,
-    /// A scene JSON for the context of `--problem`.
-    #[arg(long, value_name = "S.json", requires = "problem")]
+    /// A scene JSON (the documented form: nodes with parents and states, optionally a
+    /// navigation graph): alone, the scene and start state planned in with the household
+    /// domain; with `--problem`, the geometry of that problem's context.
+    #[arg(long, value_name = "S.json", conflicts_with = "traj")]
     pub scene: Option<PathBuf>,
     /// The request ("put a washed apple on the table"); default with `--traj`: its first annotation.
     #[arg(long, value_name = "TEXT")]
@@ -116,7 +118,37 @@ fn run_inner(args: &PlanArgs) -> Result<u8, Failure> {
     if args.traj.is_some() {
         return run_traj(args, mode);
     }
+    if args.problem.is_none() && args.scene.is_some() {
+        return run_scene(args, mode);
+    }
     run_problem(args, mode)
+}
+
+/// `--scene S.json` alone: the robot's own scene in the household domain; `--json`
+/// names every step's arguments as the scene does.
+fn run_scene(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
+    let bad = |m: String| (exit::BAD_INPUT, m);
+    let Some(path) = &args.scene else {
+        return Err(bad("give --scene S.json".into()));
+    };
+    let goal = args
+        .goal
+        .clone()
+        .ok_or_else(|| bad("--scene needs --goal TEXT".into()))?;
+    if args.task_goal {
+        return Err(bad("--task-goal: a scene has no task goal".into()));
+    }
+    let world = SceneWorld::from_json_file(path)
+        .map_err(|e| bad(e.to_string()))?
+        .with_context(context_source(&args.model)?);
+    let report = plan_in(&world, args, goal, mode, None)?;
+    finish(
+        args,
+        &report,
+        mode,
+        || world.scene_steps(&report.steps),
+        json!({ "scene": path.display().to_string() }),
+    )
 }
 
 /// `--traj T --layouts L`: the rebuilt ALFRED world; `--task-goal` gives the planner its
@@ -194,14 +226,7 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     let domain = roblm::pddl::parse_domain_file(d).map_err(|e| bad(e.to_string()))?;
     let problem = roblm::pddl::parse_problem_file(p).map_err(|e| bad(e.to_string()))?;
     let scene = match &args.scene {
-        Some(s) => {
-            let text = roblm::input::read_text(s, roblm::input::MAX_INPUT_BYTES)
-                .map_err(|e| bad(format!("{}: {e}", s.display())))?;
-            Some(
-                serde_json::from_str::<Scene>(&text)
-                    .map_err(|e| bad(format!("{}: {e}", s.display())))?,
-            )
-        }
+        Some(s) => Some(Scene::from_json_file(s).map_err(|e| bad(e.to_string()))?),
         None => scene_from_problem(&problem, Knowledge::builtin(), &p.display().to_string()).ok(),
     };
     let world = PddlWorld::new(domain, problem, scene)
