@@ -120,10 +120,15 @@ pub mod subgoal;
 pub mod task;
 pub mod validate;
 
+/// The README's library example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 pub use error::{Error, Result};
 pub use pipeline::{
     AlfredWorld, ContextMode, DomainWorld, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner,
-    PlannerOptions, World,
+    PlannerOptions, SceneWorld, World,
 };
 pub use solver::{FastDownward, NativeSolver, SymbolicSolver};
 pub use subgoal::{FixedProposer, SubgoalProposer, SubgoalVocabulary};

@@ -334,7 +334,7 @@ fn a_subgoal_already_true_is_not_a_candidate_and_bad_plans_are_refused() {
 
 /// Over `valid_seen`: how often the graph context of each trajectory's first picked-up
 /// type names, on its first line, the receptacle the expert plan goes to first, and how
-/// many lines the contexts have, without and with placement (the README's figures).
+/// many lines the contexts have, without and with placement (the figures of docs/graph2nl.md).
 #[test]
 fn placement_contexts_name_where_the_expert_goes_first() {
     let Some((data, layouts)) = paths() else {

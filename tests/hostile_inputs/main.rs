@@ -1,6 +1,6 @@
 //! Hostile inputs against the `roblm` command line, one module per kind of fault, each
 //! test named after the case it keeps fixed (`case_01_...` for the first kind: budgets
-//! in grounding; the README's exit-code table says what each code means).
+//! in grounding; docs/cli.md says what each exit code means).
 //!
 //! Every test runs the built binary in a sandbox (see `support`) and asserts the exit
 //! code, that stderr names the file and position or the field at fault, and that
