@@ -20,6 +20,19 @@ use roblm::search::SearchConfig;
 use roblm::solver::native::NativeSolver;
 use roblm::subgoal::{FixedProposer, Subgoal, SubgoalVocabulary};
 
+/// Runs `roblm` with `args`: exit code, stdout, stderr.
+fn roblm(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_roblm"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
 fn files() -> Option<(PathBuf, PathBuf)> {
     let dir = common::shared_dir()?.join("benchmarks/alfred");
     Some((
@@ -154,15 +167,7 @@ fn plan_cli_on_a_problem() {
             p.to_str().unwrap(),
         ];
         args.extend_from_slice(extra);
-        let out = Command::new(env!("CARGO_BIN_EXE_roblm"))
-            .args(&args)
-            .output()
-            .unwrap();
-        (
-            out.status.code().unwrap_or(-1),
-            String::from_utf8_lossy(&out.stdout).into_owned(),
-            String::from_utf8_lossy(&out.stderr).into_owned(),
-        )
+        roblm(&args)
     };
     let (code, out, err) = run(&["--goal", "put an egg in the microwave"]);
     assert_eq!(code, 0, "{out}{err}");
@@ -548,15 +553,7 @@ fn roblm_plan_scene_names_the_steps_as_the_scene_does() {
         if json {
             args.push("--json");
         }
-        let out = Command::new(env!("CARGO_BIN_EXE_roblm"))
-            .args(&args)
-            .output()
-            .unwrap();
-        (
-            out.status.code().unwrap_or(-1),
-            String::from_utf8_lossy(&out.stdout).into_owned(),
-            String::from_utf8_lossy(&out.stderr).into_owned(),
-        )
+        roblm(&args)
     };
     let scene = common::data("scene/living_room.json");
     let (code, out, err) = run(&scene, "Put the keys on the coffee table.", true);

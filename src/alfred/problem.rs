@@ -21,10 +21,10 @@ use super::facts::{Fact, State};
 use super::world::{type_object_name, World, AGENT};
 use super::Error;
 use crate::pddl::ast::{
-    Condition, Domain, FunctionTerm, InitElement, Metric, MetricDirection, Name, NumericExpr,
-    Problem, Span, Term, Type, TypedName,
+    Condition, Domain, InitElement, Name, Problem, Span, Term, Type, TypedName,
 };
 
+use crate::household::domain::{distances, problem as household_problem, total_cost};
 pub use crate::household::domain::{domain_text, DOMAIN_CONSTANTS};
 
 /// The household domain, parsed once.
@@ -94,11 +94,6 @@ pub fn problem(world: &World, state: &State, goal: Condition, name: &str) -> Pro
     }
 
     let mut init: Vec<InitElement> = Vec::new();
-    let total_cost = || FunctionTerm {
-        function: Name::new("totalCost"),
-        args: Vec::new(),
-        span: Span::default(),
-    };
     init.push(InitElement::FunctionValue(total_cost(), 0.0));
     for f in world.static_facts().iter().chain(state.iter()) {
         init.push(InitElement::Atom(f.to_atom()));
@@ -106,33 +101,8 @@ pub fn problem(world: &World, state: &State, goal: Condition, name: &str) -> Pro
     let names: Vec<String> = (0..world.locations.len())
         .map(|l| world.location_name(l))
         .collect();
-    for (a, row) in world.distances.iter().enumerate() {
-        for (b, d) in row.iter().enumerate() {
-            init.push(InitElement::FunctionValue(
-                FunctionTerm {
-                    function: Name::new("distance"),
-                    args: vec![
-                        Term::Const(Name::new(names[a].as_str())),
-                        Term::Const(Name::new(names[b].as_str())),
-                    ],
-                    span: Span::default(),
-                },
-                *d as f64,
-            ));
-        }
-    }
-    Problem {
-        name: Name::new(name),
-        domain: Name::new("put_task"),
-        requirements: Vec::new(),
-        objects,
-        init,
-        goal,
-        metric: Some(Metric {
-            direction: MetricDirection::Minimize,
-            expr: NumericExpr::Function(total_cost()),
-        }),
-    }
+    init.extend(distances(&names, |a, b| world.distances[a][b] as f64));
+    household_problem(name, objects, init, goal)
 }
 
 /// A problem name from the floor plan and the trial folder (`alfred_FloorPlan1_trial_T2019...`).

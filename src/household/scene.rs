@@ -15,11 +15,8 @@
 
 use std::collections::{BTreeMap, BTreeSet, BinaryHeap};
 
-use super::domain::DOMAIN_CONSTANTS;
-use crate::pddl::ast::{
-    Atom, Condition, FunctionTerm, InitElement, Metric, MetricDirection, Name, NumericExpr,
-    Problem, Span, Term, Type, TypedName,
-};
+use super::domain::{self, DOMAIN_CONSTANTS};
+use crate::pddl::ast::{Atom, Condition, InitElement, Name, Problem, Span, Term, Type, TypedName};
 use crate::scene::knowledge::{Knowledge, Property};
 use crate::scene::{Error, Scene};
 
@@ -152,7 +149,7 @@ pub fn scene_problem(
     // Locations and distances.
     let mut location_names: Vec<String> = Vec::new();
     let mut location_of: Vec<Option<usize>> = vec![None; scene.nodes.len()];
-    let distances: Vec<Vec<u64>>;
+    let steps: Vec<Vec<u64>>;
     let start: usize;
     match &scene.navigation {
         Some(nav) => {
@@ -186,7 +183,7 @@ pub fn scene_problem(
                     next[b].push((a, cost));
                 }
             }
-            distances = (0..nav.places.len())
+            steps = (0..nav.places.len())
                 .map(|a| shortest_paths(&next, a))
                 .collect();
             start = scene
@@ -210,7 +207,7 @@ pub fn scene_problem(
             start = location_names.len();
             location_names.push(names.add("loc_start", "start"));
             points.push([scene.agent.position.x, scene.agent.position.z]);
-            distances = points
+            steps = points
                 .iter()
                 .map(|a| {
                     points
@@ -275,7 +272,7 @@ pub fn scene_problem(
 
     // The initial state.
     let mut init = vec![
-        InitElement::FunctionValue(total_cost(), 0.0),
+        InitElement::FunctionValue(domain::total_cost(), 0.0),
         fact("atLocation", &[AGENT, &location_names[start]]),
     ];
     for (i, n) in scene.nodes.iter().enumerate() {
@@ -337,33 +334,10 @@ pub fn scene_problem(
             }
         }
     }
-    for (a, row) in distances.iter().enumerate() {
-        for (b, d) in row.iter().enumerate() {
-            init.push(InitElement::FunctionValue(
-                FunctionTerm {
-                    function: Name::new("distance"),
-                    args: vec![
-                        Term::Const(Name::new(location_names[a].as_str())),
-                        Term::Const(Name::new(location_names[b].as_str())),
-                    ],
-                    span: Span::default(),
-                },
-                *d as f64,
-            ));
-        }
-    }
-    let problem = Problem {
-        name: Name::new("scene"),
-        domain: Name::new("put_task"),
-        requirements: Vec::new(),
-        objects,
-        init,
-        goal: Condition::And(Vec::new()),
-        metric: Some(Metric {
-            direction: MetricDirection::Minimize,
-            expr: NumericExpr::Function(total_cost()),
-        }),
-    };
+    init.extend(domain::distances(&location_names, |a, b| {
+        steps[a][b] as f64
+    }));
+    let problem = domain::problem("scene", objects, init, Condition::And(Vec::new()));
     Ok(SceneProblem {
         problem,
         names: names.names,
@@ -440,12 +414,4 @@ fn fact(predicate: &str, args: &[&str]) -> InitElement {
         args: args.iter().map(|a| Term::Const(Name::new(*a))).collect(),
         span: Span::default(),
     })
-}
-
-fn total_cost() -> FunctionTerm {
-    FunctionTerm {
-        function: Name::new("totalCost"),
-        args: Vec::new(),
-        span: Span::default(),
-    }
 }
