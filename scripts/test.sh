@@ -14,6 +14,7 @@ cargo fmt --all -- --check
 cargo clippy --all-targets -- -D warnings
 # The library as a robot's crate takes it: no command line, no plotting.
 cargo clippy --lib --no-default-features -- -D warnings
+cargo clippy --lib --no-default-features --features fast-downward -- -D warnings
 cargo test --no-fail-fast
 # A world of one's own (the warehouse domain, its verbs and proposer): the example runs.
 cargo run --quiet --example custom_world

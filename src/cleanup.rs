@@ -22,6 +22,7 @@
 
 use std::collections::HashMap;
 use std::path::PathBuf;
+#[cfg(feature = "fast-downward")]
 use std::process::{Child, Command};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, MutexGuard, OnceLock};
@@ -29,6 +30,7 @@ use std::sync::{Mutex, MutexGuard, OnceLock};
 #[derive(Debug)]
 enum Entry {
     Path(PathBuf),
+    #[cfg(feature = "fast-downward")]
     Group(i32),
 }
 
@@ -83,8 +85,10 @@ pub fn temp_path(path: PathBuf) -> Result<Registration, Interrupted> {
 }
 
 /// Spawns `command` in a process group of its own and registers the group, as one step
+/// (feature `fast-downward`: killing the group takes `libc`)
 /// that [`interrupt`] cannot fall between: an interruption either comes first (nothing
 /// is started) or finds the group registered.
+#[cfg(feature = "fast-downward")]
 pub fn spawn_group(command: &mut Command) -> Result<(Child, Registration), SpawnError> {
     #[cfg(unix)]
     {
@@ -103,6 +107,7 @@ pub fn spawn_group(command: &mut Command) -> Result<(Child, Registration), Spawn
 }
 
 /// Why [`spawn_group`] started nothing.
+#[cfg(feature = "fast-downward")]
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SpawnError {
@@ -125,11 +130,13 @@ pub fn interrupt() {
     let mut r = registry();
     INTERRUPTED.store(true, Ordering::SeqCst);
     let entries: Vec<Entry> = r.entries.drain().map(|(_, e)| e).collect();
+    #[cfg(feature = "fast-downward")]
     for e in &entries {
         if let Entry::Group(pgid) = e {
             kill_group(*pgid);
         }
     }
+    #[cfg_attr(not(feature = "fast-downward"), allow(irrefutable_let_patterns))]
     for e in &entries {
         if let Entry::Path(path) = e {
             let removed = if path.is_dir() {
@@ -147,6 +154,7 @@ pub fn interrupt() {
 }
 
 /// Sends `SIGKILL` to a process group.
+#[cfg(feature = "fast-downward")]
 pub(crate) fn kill_group(pgid: i32) {
     #[cfg(unix)]
     if pgid > 0 {

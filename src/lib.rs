@@ -130,5 +130,7 @@ pub use pipeline::{
     AlfredWorld, ContextMode, DomainWorld, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner,
     PlannerOptions, SceneWorld, World,
 };
-pub use solver::{FastDownward, NativeSolver, SymbolicSolver};
+#[cfg(feature = "fast-downward")]
+pub use solver::FastDownward;
+pub use solver::{NativeSolver, SymbolicSolver};
 pub use subgoal::{FixedProposer, SubgoalProposer, SubgoalVocabulary};

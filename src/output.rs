@@ -105,11 +105,89 @@ pub struct Output {
 
 enum Inner {
     Temp {
-        file: tempfile::NamedTempFile,
+        file: TempFile,
         path: PathBuf,
         _registration: Registration,
     },
     Through(File),
+}
+
+/// A temporary file of its own, removed when dropped unless renamed into place.
+struct TempFile {
+    file: File,
+    path: PathBuf,
+    renamed: bool,
+}
+
+impl TempFile {
+    /// A new file `PREFIX` + six characters + `.tmp` in `folder`, created exclusively
+    /// (`mode` on unix: the permissions asked for, less the umask).
+    fn create(folder: &Path, prefix: &std::ffi::OsStr, mode: u32) -> io::Result<TempFile> {
+        use std::sync::atomic::{AtomicU64, Ordering};
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        const LETTERS: &[u8] = b"abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos() as u64)
+            .unwrap_or(0);
+        let mut seed = nanos ^ (u64::from(std::process::id()) << 32);
+        for _ in 0..1000 {
+            // SplitMix64 over the time, the pid and a counter: distinct names in one
+            // process, unlikely collisions across processes (retried when they happen).
+            seed =
+                seed.wrapping_add(0x9E37_79B9_7F4A_7C15 ^ COUNTER.fetch_add(1, Ordering::Relaxed));
+            let mut z = seed;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^= z >> 31;
+            let mut name = prefix.to_os_string();
+            let tail: String = (0..6)
+                .map(|i| LETTERS[((z >> (i * 8)) % LETTERS.len() as u64) as usize] as char)
+                .collect();
+            name.push(tail);
+            name.push(".tmp");
+            let path = folder.join(name);
+            let mut options = OpenOptions::new();
+            options.write(true).create_new(true);
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::OpenOptionsExt;
+                options.mode(mode);
+            }
+            #[cfg(not(unix))]
+            let _ = mode;
+            match options.open(&path) {
+                Ok(file) => {
+                    return Ok(TempFile {
+                        file,
+                        path,
+                        renamed: false,
+                    })
+                }
+                Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
+                Err(e) => return Err(e),
+            }
+        }
+        Err(io_error(
+            io::ErrorKind::AlreadyExists,
+            format!("no free temporary name in {}", folder.display()),
+        ))
+    }
+
+    /// Renames the file over `to`.
+    fn rename(mut self, to: &Path) -> io::Result<()> {
+        std::fs::rename(&self.path, to)?;
+        self.renamed = true;
+        Ok(())
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        if !self.renamed {
+            let _ = std::fs::remove_file(&self.path);
+        }
+    }
 }
 
 impl Output {
@@ -131,26 +209,17 @@ impl Output {
                 let mut prefix = std::ffi::OsString::from(".");
                 prefix.push(name);
                 prefix.push(".");
-                let mut builder = tempfile::Builder::new();
-                builder.prefix(&prefix).suffix(".tmp");
-                #[cfg(unix)]
-                {
-                    use std::os::unix::fs::PermissionsExt;
-                    // A new file gets the usual 0666 less the umask, a replaced one its
-                    // old permissions (not the temporary file's private 0600).
-                    builder.permissions(std::fs::Permissions::from_mode(mode.unwrap_or(0o666)));
-                }
-                #[cfg(not(unix))]
-                let _ = mode;
-                let file = builder.tempfile_in(&folder)?;
-                let registration = cleanup::temp_path(file.path().to_path_buf())
+                // A new file gets the usual 0666 less the umask, a replaced one its old
+                // permissions (restored exactly below).
+                let file = TempFile::create(&folder, &prefix, mode.unwrap_or(0o666))?;
+                let registration = cleanup::temp_path(file.path.clone())
                     .map_err(|e| io_error(io::ErrorKind::Interrupted, e.to_string()))?;
                 if let Some(mode) = mode {
-                    // `permissions` is masked by the umask; restore the old mode exactly.
+                    // The creation mode is masked by the umask; restore the old mode exactly.
                     #[cfg(unix)]
                     {
                         use std::os::unix::fs::PermissionsExt;
-                        file.as_file()
+                        file.file
                             .set_permissions(std::fs::Permissions::from_mode(mode))?;
                     }
                     #[cfg(not(unix))]
@@ -171,7 +240,7 @@ impl Output {
     /// backend).
     pub fn write_path(&self) -> Option<&Path> {
         match &self.inner {
-            Inner::Temp { file, .. } => Some(file.path()),
+            Inner::Temp { file, .. } => Some(&file.path),
             Inner::Through(_) => None,
         }
     }
@@ -185,12 +254,11 @@ impl Output {
                 path,
                 _registration,
             } => {
-                file.as_file().sync_all().or_else(|e| {
+                if let Err(e) = file.file.sync_all() {
                     // Some file systems cannot sync; the rename is what matters.
-                    log::debug!("syncing {}: {e}", file.path().display());
-                    Ok::<(), io::Error>(())
-                })?;
-                file.persist(&path).map(|_| ()).map_err(|e| e.error)
+                    log::debug!("syncing {}: {e}", file.path.display());
+                }
+                file.rename(&path)
             }
         }
     }
@@ -199,13 +267,13 @@ impl Output {
 impl Write for Output {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match &mut self.inner {
-            Inner::Temp { file, .. } => file.write(buf),
+            Inner::Temp { file, .. } => file.file.write(buf),
             Inner::Through(f) => f.write(buf),
         }
     }
     fn flush(&mut self) -> io::Result<()> {
         match &mut self.inner {
-            Inner::Temp { file, .. } => file.flush(),
+            Inner::Temp { file, .. } => file.file.flush(),
             Inner::Through(f) => f.flush(),
         }
     }

@@ -530,6 +530,19 @@ fn bad_scenes_are_refused_by_field() {
             .unwrap_err();
         assert!(e.starts_with(&format!("s.json: {says}")), "{says}\n{e}");
     }
+    // A scene too big to write every distance of is refused before anything is built.
+    let mut v = base.clone();
+    v.as_object_mut().unwrap().remove("navigation");
+    v["agent"].as_object_mut().unwrap().remove("place");
+    let nodes = v["nodes"].as_array_mut().unwrap();
+    for i in 0..2000 {
+        nodes.push(serde_json::json!({"name": format!("box {i}"), "type": "Box", "position": [0, 0, i % 7]}));
+    }
+    let scene = roblm::scene::Scene::from_json_str(&v.to_string(), "s.json").unwrap();
+    let e = SceneWorld::new(domain.clone(), scene, "s.json")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("s.json: nodes: 2007 locations"), "{e}");
     // Numbers JSON cannot hold are a parse error with line and column.
     let huge = text.replacen("[0.0, 0.4, 0.5]", "[1e999, 0.4, 0.5]", 1);
     let e = roblm::scene::Scene::from_json_str(&huge, "s.json")

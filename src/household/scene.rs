@@ -23,6 +23,10 @@ use crate::scene::{Error, Scene};
 /// The PDDL name of the robot.
 pub const AGENT: &str = "agent1";
 
+/// The most locations a scene problem has: its distances are one fact per ordered pair,
+/// so 2,000 locations are already 4 million facts.
+pub const MAX_LOCATIONS: usize = 2000;
+
 /// Metres per grid step of the household domain's distances.
 const GRID_STEP: f64 = 0.25;
 
@@ -153,6 +157,12 @@ pub fn scene_problem(
     let start: usize;
     match &scene.navigation {
         Some(nav) => {
+            if nav.places.len() > MAX_LOCATIONS {
+                return Err(bad(
+                    "navigation.places".into(),
+                    format!("{} places; at most {MAX_LOCATIONS}", nav.places.len()),
+                ));
+            }
             for p in &nav.places {
                 location_names.push(names.add(&format!("place_{}", p.name), &p.name));
             }
@@ -194,10 +204,20 @@ pub fn scene_problem(
                 .ok_or_else(|| bad("agent.place".into(), "the agent needs a place".into()))?;
         }
         None => {
+            let own = |i: usize| classes[i] == Class::Receptacle || parent(i).is_none();
+            let wanted = (0..scene.nodes.len()).filter(|&i| own(i)).count() + 1;
+            if wanted > MAX_LOCATIONS {
+                return Err(bad(
+                    "nodes".into(),
+                    format!(
+                        "{wanted} locations (one per receptacle and per object outside \
+                         receptacles); at most {MAX_LOCATIONS}: give a navigation graph"
+                    ),
+                ));
+            }
             let mut points: Vec<[f64; 2]> = Vec::new();
             for (i, n) in scene.nodes.iter().enumerate() {
-                let own = classes[i] == Class::Receptacle || parent(i).is_none();
-                if own {
+                if own(i) {
                     location_of[i] = Some(location_names.len());
                     location_names
                         .push(names.add(&format!("loc_{}", n.name), &format!("near {}", n.name)));

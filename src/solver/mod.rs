@@ -1,11 +1,14 @@
 //! The [`SymbolicSolver`] trait and its implementations: the native search and the
-//! Fast Downward adapter; [`relevance`] cuts the problems given to solvers that ground
-//! them themselves down to what matters to their goal.
+//! Fast Downward adapter (feature `fast-downward`, on by default); [`relevance`] cuts
+//! the problems given to solvers that ground them themselves down to what matters to
+//! their goal.
 
+#[cfg(feature = "fast-downward")]
 pub mod fast_downward;
 pub mod native;
 pub mod relevance;
 
+#[cfg(feature = "fast-downward")]
 pub use fast_downward::FastDownward;
 pub use native::NativeSolver;
 
@@ -28,6 +31,7 @@ pub enum Error {
     #[error("external planner failed: {0}")]
     External(String),
     /// The Fast Downward adapter: the planner is missing, reported an error or crashed.
+    #[cfg(feature = "fast-downward")]
     #[error(transparent)]
     FastDownward(fast_downward::FdError),
 }
