@@ -15,7 +15,7 @@ use std::time::Instant;
 use roblm::alfred::dataset::trajectory_files;
 use roblm::alfred::{Library, Trajectory};
 use roblm::lm::{Decoding, Gpt2Proposer, ProposerOptions};
-use roblm::pipeline::{AlfredWorld, ContextMode, World};
+use roblm::pipeline::{AlfredWorld, ContextMode, ContextSource, World};
 use roblm::subgoal::{ProposalRequest, SubgoalProposer};
 
 fn requests(shared: &Path, trajectories: usize) -> Vec<ProposalRequest> {
@@ -35,8 +35,9 @@ fn requests(shared: &Path, trajectories: usize) -> Vec<ProposalRequest> {
         let Ok(world) = AlfredWorld::new(world) else {
             continue;
         };
+        let world = world.with_context(ContextSource::default().with_mode(ContextMode::Graph));
         for (sentence, _) in trajectory.requests() {
-            if let Ok(context) = world.context(&sentence, ContextMode::Graph) {
+            if let Ok(context) = world.context(&sentence) {
                 out.push(ProposalRequest {
                     goal: sentence,
                     context: context.text,

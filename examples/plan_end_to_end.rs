@@ -15,7 +15,7 @@ use std::process::ExitCode;
 
 use roblm::alfred::Library;
 use roblm::pipeline::rules::RuleProposer;
-use roblm::pipeline::{AlfredWorld, ContextMode, PlanRequest, Planner};
+use roblm::pipeline::{AlfredWorld, ContextMode, ContextSource, PlanRequest, Planner};
 use roblm::search::SearchConfig;
 use roblm::solver::NativeSolver;
 use roblm::SubgoalProposer;
@@ -71,20 +71,20 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    let (proposer, context) = proposer(root);
     let world = match AlfredWorld::new(world) {
-        Ok(w) => w,
+        Ok(w) => w.with_context(ContextSource::default().with_mode(context)),
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
         }
     };
-    let (proposer, context) = proposer(root);
     println!("proposer: {}, context: {context}", proposer.name());
     let planner = Planner::from_boxes(
         proposer,
         Box::new(NativeSolver::new(SearchConfig::default())),
     );
-    let report = match planner.plan(&world, &PlanRequest::new(&request).context(context)) {
+    let report = match planner.plan(&world, &PlanRequest::new(&request)) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");

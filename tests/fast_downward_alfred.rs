@@ -129,9 +129,11 @@ fn subgoal_problems_reach_fast_downward_pruned() {
     let world = Library::new(&root.join("domains/household/scenes/layouts"))
         .world(&traj)
         .unwrap();
-    let world = AlfredWorld::new(world).unwrap();
+    let world = AlfredWorld::new(world)
+        .unwrap()
+        .with_context(roblm::pipeline::ContextSource::default().with_mode(ContextMode::Graph));
     let planner = Planner::new(RuleProposer::new(), fd);
-    let request = PlanRequest::new("Put a washed apple on the table.").context(ContextMode::Graph);
+    let request = PlanRequest::new("Put a washed apple on the table.");
     let report = planner.plan(&world, &request).unwrap();
     assert!(
         report.achieved_without_fallback(),

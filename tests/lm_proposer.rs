@@ -230,13 +230,8 @@ fn the_shipped_model_reads_requests_in_plain_words() {
             .unwrap();
         let world = AlfredWorld::new(world)
             .unwrap()
-            .with_context(source.clone());
-        let report = planner
-            .plan(
-                &world,
-                &PlanRequest::new(sentence).context(ContextMode::Graph),
-            )
-            .unwrap();
+            .with_context(source.clone().with_mode(ContextMode::Graph));
+        let report = planner.plan(&world, &PlanRequest::new(sentence)).unwrap();
         assert!(
             report.achieved(),
             "{sentence}: {:?}",
@@ -293,7 +288,7 @@ fn sampled_proposals_are_reproducible_for_a_seed() {
 /// requests, each plan reaching the goal the model read, re-checked by the validator.
 #[test]
 fn the_shipped_graph_model_plans_in_a_hand_written_scene() {
-    use roblm::pipeline::{ContextMode, PlanRequest, Planner, SceneWorld, World};
+    use roblm::pipeline::{PlanRequest, Planner, SceneWorld, World};
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let dir = root.join("models/gpt2-graph");
     if !dir.join("model.safetensors").is_file() {
@@ -303,7 +298,7 @@ fn the_shipped_graph_model_plans_in_a_hand_written_scene() {
     let model = roblm::pipeline::ModelContext::load(&dir).unwrap().unwrap();
     let world = SceneWorld::from_json_file(root.join("domains/household/scenes/kitchen.json"))
         .unwrap()
-        .with_context(model.context_source.clone());
+        .with_context(model.source());
     let proposer = Gpt2Proposer::load(
         &dir,
         ProposerOptions {
@@ -322,12 +317,7 @@ fn the_shipped_graph_model_plans_in_a_hand_written_scene() {
         ("Heat the egg and put it on the counter.", "isHot(egg)"),
         ("Put a clean mug on the counter.", "isClean(mug)"),
     ] {
-        let report = planner
-            .plan(
-                &world,
-                &PlanRequest::new(request).context(ContextMode::Graph),
-            )
-            .unwrap();
+        let report = planner.plan(&world, &PlanRequest::new(request)).unwrap();
         assert!(
             report.achieved(),
             "{request}: {:?}",

@@ -66,9 +66,10 @@ fn valid_seen_worlds(
 
 #[test]
 fn the_demo_kitchen_request_is_planned_and_validated() {
-    let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS));
+    let w = world(&root().join(DEMO), &root().join(DEMO_LAYOUTS))
+        .with_context(roblm::pipeline::ContextSource::default().with_mode(ContextMode::Graph));
     let planner = Planner::new(RuleProposer::new(), native());
-    let request = PlanRequest::new("Put a washed apple on the table.").context(ContextMode::Graph);
+    let request = PlanRequest::new("Put a washed apple on the table.");
     let r = planner.plan(&w, &request).unwrap();
     assert!(r.achieved_without_fallback(), "{:?}", r.failure_reason());
     assert_eq!(r.goal_source, GoalSource::Read);
@@ -302,10 +303,7 @@ fn the_typed_grammar_accepts_every_expert_plan() {
         let Ok(samples) = trajectory.samples(&file) else {
             continue; // a data error in the expert plan (counted by `alfred check`)
         };
-        let types = world
-            .context(&samples[0].goal, ContextMode::None)
-            .unwrap()
-            .scene_types;
+        let types = world.context(&samples[0].goal).unwrap().scene_types;
         let text = roblm::subgoal::format_plan(&samples[0].subgoals);
         if PlanGrammar::new(roblm::household::vocabulary(), &types).check(&text)
             != PrefixState::Complete
@@ -340,7 +338,7 @@ fn task_goals_are_stated_by_the_scene_s_vocabulary() {
     };
     let (mut checked, mut unstated) = (0, Vec::new());
     for (file, trajectory, world) in worlds {
-        let context = world.context("", ContextMode::None).unwrap();
+        let context = world.context("").unwrap();
         let task = trajectory.dataset_task().unwrap();
         let goal = roblm::alfred::goal::dataset_goal(&task).unwrap();
         let grammar = GoalGrammar::new(context.goal_vocabulary.unwrap());

@@ -13,9 +13,7 @@ use roblm::household::{vocabulary, HouseholdAction};
 use roblm::pddl::ast::{Condition, PlanStep};
 use roblm::pddl::{parse_problem, Plan};
 use roblm::pipeline::rules::RuleProposer;
-use roblm::pipeline::{
-    ContextMode, GoalSource, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner, World,
-};
+use roblm::pipeline::{GoalSource, PddlWorld, PlanBudget, PlanReport, PlanRequest, Planner, World};
 use roblm::search::SearchConfig;
 use roblm::solver::native::NativeSolver;
 use roblm::subgoal::{parse_plan, FixedProposer, Subgoal};
@@ -374,7 +372,7 @@ proptest! {
         let w = world(&s);
         let planner = Planner::new(RuleProposer::new(), native());
         let r = planner
-            .plan(&w, &PlanRequest::new(goal).context(ContextMode::None).budget(budget()))
+            .plan(&w, &PlanRequest::new(goal).budget(budget()))
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
         check(&w, &r)?;
     }

@@ -36,7 +36,7 @@ use crate::task::Task;
 use crate::validate;
 
 use super::context::ContextSource;
-use super::world::{ContextMode, GroundingContext, Refusal, World};
+use super::world::{GroundingContext, Refusal, World};
 
 /// A rebuilt ALFRED trajectory as a planner world.
 #[derive(Debug, Clone)]
@@ -153,17 +153,14 @@ impl World for AlfredWorld {
         self.initial.clone()
     }
 
-    fn context(&self, goal: &str, mode: ContextMode) -> Result<GroundingContext, Refusal> {
+    fn context(&self, goal: &str) -> Result<GroundingContext, Refusal> {
+        let mode = self.context.mode;
         self.context
             .context(&self.scene, goal, mode, self.target.as_deref())
     }
 
-    fn refined_context(
-        &self,
-        goal: &str,
-        instruction: &str,
-        mode: ContextMode,
-    ) -> Result<GroundingContext, Refusal> {
+    fn refined_context(&self, goal: &str, instruction: &str) -> Result<GroundingContext, Refusal> {
+        let mode = self.context.mode;
         self.context
             .refined_context(&self.scene, goal, instruction, mode, self.target.as_deref())
     }

@@ -36,6 +36,11 @@ use super::Error;
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
 pub struct ContextSource {
+    /// Which context a world writes for its proposer (the one the proposer was trained
+    /// to read: a model folder records it, see [`ModelContext::source`]). Not part of
+    /// the recorded source: `roblm.json` keeps it as `context`.
+    #[serde(skip)]
+    pub mode: ContextMode,
     /// Condensed symbols (`fnk sink`) instead of words (`closer below left sink`).
     pub condensed: bool,
     /// The most edges on a graph-context path.
@@ -53,6 +58,7 @@ pub struct ContextSource {
 impl Default for ContextSource {
     fn default() -> Self {
         ContextSource {
+            mode: ContextMode::None,
             condensed: false,
             depth: 2,
             knowledge: true,
@@ -63,6 +69,12 @@ impl Default for ContextSource {
 }
 
 impl ContextSource {
+    /// The same source writing the `mode` context.
+    pub fn with_mode(mut self, mode: ContextMode) -> Self {
+        self.mode = mode;
+        self
+    }
+
     /// The context of `mode` for `goal` in `scene`; `target` overrides the type found in
     /// the goal sentence. A refusal when the graph context has no target in the scene.
     pub fn context(
@@ -230,6 +242,12 @@ pub struct ModelContext {
 }
 
 impl ModelContext {
+    /// The source a world writes this model's contexts with: its recorded style and
+    /// its context mode.
+    pub fn source(&self) -> ContextSource {
+        self.context_source.clone().with_mode(self.context)
+    }
+
     /// Reads `dir/roblm.json`; `Ok(None)` when the folder has none.
     pub fn load(dir: &Path) -> Result<Option<Self>, Error> {
         let path = dir.join(MODEL_CONTEXT_FILE);

@@ -10,9 +10,9 @@
 //! reached by any crate at any dock, and the chain state is the PDDL state alone. The
 //! problem is grounded once, on first use, and native searches take goal views of it.
 //!
-//! Proposers read no scene text here (only [`ContextMode::None`]): the context lists the
-//! domain's types that have objects and the objects' names, which a constrained
-//! proposer may keep its arguments to.
+//! Proposers read no scene text here: the context lists the domain's types that have
+//! objects and the objects' names, which a constrained proposer may keep its arguments
+//! to.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
@@ -25,7 +25,7 @@ use crate::task::Task;
 use crate::validate;
 
 use super::grounded::GroundedProblem;
-use super::world::{ContextMode, GroundingContext, Refusal, World};
+use super::world::{GroundingContext, Refusal, World};
 
 /// A PDDL problem planned in with a vocabulary whose verbs all have meanings.
 #[derive(Debug, Clone)]
@@ -106,12 +106,7 @@ impl World for DomainWorld {
         self.core.exec.initial_state().clone()
     }
 
-    fn context(&self, _goal: &str, mode: ContextMode) -> Result<GroundingContext, Refusal> {
-        if mode != ContextMode::None {
-            return Err(Refusal::new(format!(
-                "the {mode} context needs a scene; a domain world has none"
-            )));
-        }
+    fn context(&self, _goal: &str) -> Result<GroundingContext, Refusal> {
         Ok(GroundingContext {
             scene_types: self.names.clone(),
             ..Default::default()

@@ -26,11 +26,17 @@
 //! - [`plot`] draws report accuracies as grouped bars (SVG).
 //! - [`rules`] is a keyword-based proposer that needs no language model.
 //!
+//! Which context the proposer reads is the world's and the proposer's business, not
+//! the request's: a scene world writes what its [`ContextSource`] says (for a model
+//! folder, [`ModelContext::source`]: the mode and style it was trained with).
+//!
 //! ```
-//! use roblm::pipeline::{PlanRequest, PlannerOptions, ContextMode};
-//! let request = PlanRequest::new("put a washed apple on the table").context(ContextMode::Graph);
+//! use roblm::pipeline::{ContextMode, ContextSource, PlanRequest, PlannerOptions};
+//! let request = PlanRequest::new("put a washed apple on the table");
 //! assert_eq!(request.sentence, "put a washed apple on the table");
 //! assert_eq!(PlannerOptions::default().candidates, 8);
+//! let graph = ContextSource::default().with_mode(ContextMode::Graph); // for `with_context`
+//! assert_eq!(graph.mode, ContextMode::Graph);
 //! ```
 
 mod alfred_world;

@@ -201,21 +201,18 @@ impl World for PddlWorld {
         }
     }
 
-    fn refined_context(
-        &self,
-        goal: &str,
-        instruction: &str,
-        mode: ContextMode,
-    ) -> Result<GroundingContext, Refusal> {
+    fn refined_context(&self, goal: &str, instruction: &str) -> Result<GroundingContext, Refusal> {
+        let mode = self.context.mode;
         match &self.scene {
             Some(scene) => self
                 .context
                 .refined_context(scene, goal, instruction, mode, None),
-            None => self.context(goal, mode),
+            None => self.context(goal),
         }
     }
 
-    fn context(&self, goal: &str, mode: ContextMode) -> Result<GroundingContext, Refusal> {
+    fn context(&self, goal: &str) -> Result<GroundingContext, Refusal> {
+        let mode = self.context.mode;
         match &self.scene {
             Some(scene) => self.context.context(scene, goal, mode, None),
             None if mode == ContextMode::None => Ok(GroundingContext {

@@ -230,16 +230,13 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
         // The context; without it, a request with a given goal can still be planned for.
         let t = Instant::now();
         let context = match &request.instruction {
-            Some(i) => world.refined_context(&request.sentence, i, request.context),
-            None => world.context(&request.sentence, request.context),
+            Some(i) => world.refined_context(&request.sentence, i),
+            None => world.context(&request.sentence),
         };
         let context = match context {
             Ok(c) => Some(c),
             Err(refusal) if given => {
-                warn!(
-                    "no {} context: {refusal}; proposing without one",
-                    request.context
-                );
+                warn!("no context: {refusal}; proposing without one");
                 report.context_refusal = Some(refusal.reason);
                 None
             }
@@ -952,13 +949,10 @@ mod tests {
 
     #[test]
     fn a_refused_context_without_a_given_goal_is_the_answer() {
-        let world = ToyWorld::new(&["apple"]);
+        let world = ToyWorld::new(&["apple"]).with_mode(ContextMode::Graph);
         let p = planner(&[(Some("have(apple)"), &["apple"])], &["apple"]);
         let r = p
-            .plan(
-                &world,
-                &PlanRequest::new("sit on the sofa").context(ContextMode::Graph),
-            )
+            .plan(&world, &PlanRequest::new("sit on the sofa"))
             .unwrap();
         assert_eq!(
             r.status,
@@ -969,11 +963,9 @@ mod tests {
 
     #[test]
     fn a_refused_context_with_a_given_goal_still_plans() {
-        let world = ToyWorld::new(&["apple"]);
+        let world = ToyWorld::new(&["apple"]).with_mode(ContextMode::Graph);
         let p = planner(&[(None, &["apple"])], &["apple"]);
-        let request = PlanRequest::new("fetch the sofa")
-            .context(ContextMode::Graph)
-            .require_goal(holding(&["apple"]));
+        let request = PlanRequest::new("fetch the sofa").require_goal(holding(&["apple"]));
         let r = p.plan(&world, &request).unwrap();
         assert!(r.achieved_without_fallback());
         assert_eq!(r.context, "");

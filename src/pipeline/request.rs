@@ -1,9 +1,9 @@
-//! What the planner is asked: a request sentence, the context the proposer reads, a
-//! budget, and optionally a goal the plan must reach.
+//! What the planner is asked: a request sentence, a budget, and optionally the user's
+//! first step instruction and a goal the plan must reach. Which context the proposer
+//! reads is the world's business (its `ContextSource`), not the request's.
 
 use std::time::Duration;
 
-use super::world::ContextMode;
 use crate::pddl::ast::Condition;
 use crate::search::CancelToken;
 
@@ -47,7 +47,7 @@ impl PlanBudget {
     }
 }
 
-/// One request: the sentence a robot is told, the context mode and the budget.
+/// One request: the sentence a robot is told and the budget.
 ///
 /// The planner reads the goal from the sentence itself (through its proposer). A goal
 /// given with [`require_goal`](Self::require_goal) replaces what was read: every
@@ -58,8 +58,6 @@ impl PlanBudget {
 pub struct PlanRequest {
     /// The request sentence ("put a washed apple on the table").
     pub sentence: String,
-    /// Which context the proposer reads.
-    pub context: ContextMode,
     /// Limits.
     pub budget: PlanBudget,
     /// A goal over the world's instances the plan must reach, given with the request.
@@ -70,17 +68,12 @@ pub struct PlanRequest {
 }
 
 impl PlanRequest {
-    /// A request with no context and no limits.
+    /// A request with no limits.
     pub fn new(sentence: impl Into<String>) -> Self {
         PlanRequest {
             sentence: sentence.into(),
             ..Default::default()
         }
-    }
-    /// With a context mode.
-    pub fn context(mut self, mode: ContextMode) -> Self {
-        self.context = mode;
-        self
     }
     /// With a budget.
     pub fn budget(mut self, budget: PlanBudget) -> Self {

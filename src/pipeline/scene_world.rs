@@ -22,7 +22,7 @@ use crate::task::Task;
 
 use super::context::ContextSource;
 use super::pddl_world::{PddlGoal, PddlState, PddlWorld};
-use super::world::{ContextMode, GroundingContext, Refusal, World};
+use super::world::{GroundingContext, Refusal, World};
 
 /// A scene planned in with the household domain.
 #[derive(Debug, Clone)]
@@ -120,17 +120,12 @@ impl World for SceneWorld {
         self.world.initial_state()
     }
 
-    fn context(&self, goal: &str, mode: ContextMode) -> Result<GroundingContext, Refusal> {
-        self.world.context(goal, mode)
+    fn context(&self, goal: &str) -> Result<GroundingContext, Refusal> {
+        self.world.context(goal)
     }
 
-    fn refined_context(
-        &self,
-        goal: &str,
-        instruction: &str,
-        mode: ContextMode,
-    ) -> Result<GroundingContext, Refusal> {
-        self.world.refined_context(goal, instruction, mode)
+    fn refined_context(&self, goal: &str, instruction: &str) -> Result<GroundingContext, Refusal> {
+        self.world.refined_context(goal, instruction)
     }
 
     fn compile(

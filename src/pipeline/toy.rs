@@ -85,6 +85,9 @@ pub(crate) struct ToyWorld {
     pub items: Vec<String>,
     /// Detours counted for a subgoal on each item (see [`World::detour`]).
     pub detours: Vec<(String, usize)>,
+    /// The context it writes: `None` writes none, any other names the request's last
+    /// word (refused when it is no item).
+    pub mode: ContextMode,
 }
 
 impl ToyWorld {
@@ -96,7 +99,14 @@ impl ToyWorld {
             },
             items: items.iter().map(|s| s.to_string()).collect(),
             detours: Vec::new(),
+            mode: ContextMode::None,
         }
+    }
+
+    /// Writing the `mode` context.
+    pub fn with_mode(mut self, mode: ContextMode) -> Self {
+        self.mode = mode;
+        self
     }
 
     /// With `n` detours counted for every subgoal on `item`.
@@ -143,8 +153,8 @@ impl World for ToyWorld {
         BTreeSet::new()
     }
 
-    fn context(&self, goal: &str, mode: ContextMode) -> Result<GroundingContext, Refusal> {
-        if mode == ContextMode::None {
+    fn context(&self, goal: &str) -> Result<GroundingContext, Refusal> {
+        if self.mode == ContextMode::None {
             return Ok(GroundingContext::default());
         }
         let target = goal

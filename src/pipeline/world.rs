@@ -132,21 +132,19 @@ pub trait World {
     fn initial_state(&self) -> Self::State;
 
     /// The proposer's context for `goal` in this scene; a refusal when the goal names
-    /// nothing the scene holds and the mode needs a target.
-    fn context(&self, goal: &str, mode: ContextMode) -> Result<GroundingContext, Refusal>;
+    /// nothing the scene holds and the context needs a target. Which context a world
+    /// writes is its own business and its proposer's: the scene worlds write the one
+    /// their [`ContextSource`](super::ContextSource) says (the mode the model was
+    /// trained with, [`ModelContext::source`](super::ModelContext::source)).
+    fn context(&self, goal: &str) -> Result<GroundingContext, Refusal>;
 
     /// The context for `goal` refined by the user's first step `instruction` ("walk to
     /// the microwave"). The default ignores the instruction; scene worlds keep the graph
     /// context to the paths through the place it names
     /// ([`ContextSource::refined_context`](super::ContextSource::refined_context)).
-    fn refined_context(
-        &self,
-        goal: &str,
-        instruction: &str,
-        mode: ContextMode,
-    ) -> Result<GroundingContext, Refusal> {
+    fn refined_context(&self, goal: &str, instruction: &str) -> Result<GroundingContext, Refusal> {
         let _ = instruction;
-        self.context(goal, mode)
+        self.context(goal)
     }
 
     /// Compiles `subgoal` from `state` into the world's goal and the problem that

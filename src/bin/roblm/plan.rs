@@ -140,8 +140,8 @@ fn run_scene(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     }
     let world = SceneWorld::from_json_file(path)
         .map_err(|e| bad(e.to_string()))?
-        .with_context(context_source(&args.model)?);
-    let report = plan_in(&world, args, goal, mode, None)?;
+        .with_context(context_source(&args.model)?.with_mode(mode));
+    let report = plan_in(&world, args, goal, None)?;
     finish(
         args,
         &report,
@@ -175,7 +175,7 @@ fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
         .map_err(|e| bad(e.to_string()))?;
     let world = AlfredWorld::new(world)
         .map_err(|e| bad(e.to_string()))?
-        .with_context(context_source(&args.model)?);
+        .with_context(context_source(&args.model)?.with_mode(mode));
     let required = if args.task_goal {
         match world.dataset_goal() {
             Some(Ok((_, c))) => Some(c),
@@ -190,7 +190,7 @@ fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     } else {
         None
     };
-    let report = plan_in(&world, args, goal, mode, required)?;
+    let report = plan_in(&world, args, goal, required)?;
     let extra = json!({
         "floor_plan": world.episode().world().floor_plan,
         "locations": world.locations_json(&report.steps),
@@ -231,9 +231,9 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     };
     let world = PddlWorld::new(domain, problem, scene)
         .map_err(|e| bad(e.to_string()))?
-        .with_context(context_source(&args.model)?);
+        .with_context(context_source(&args.model)?.with_mode(mode));
     let required = args.task_goal.then(|| world.problem_goal().clone());
-    let report = plan_in(&world, args, goal, mode, required)?;
+    let report = plan_in(&world, args, goal, required)?;
     let actions = || {
         report
             .steps
@@ -266,7 +266,6 @@ fn plan_in<W: World>(
     world: &W,
     args: &PlanArgs,
     sentence: String,
-    mode: ContextMode,
     required: Option<roblm::pddl::ast::Condition>,
 ) -> Result<PlanReport, Failure> {
     set_lm_threads(args.threads);
@@ -290,7 +289,7 @@ fn plan_in<W: World>(
     if let Some(t) = args.time_limit {
         budget = budget.with_total(t);
     }
-    let mut request = PlanRequest::new(sentence).context(mode).budget(budget);
+    let mut request = PlanRequest::new(sentence).budget(budget);
     request.instruction = args.instruction.clone();
     if let Some(goal) = required {
         request = request.require_goal(goal);

@@ -220,6 +220,7 @@ mod imp {
             ))
         })?;
         let source = ContextSource {
+            mode,
             condensed: args.condensed,
             depth: args.depth,
             knowledge: !args.no_knowledge,

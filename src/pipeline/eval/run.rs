@@ -376,7 +376,7 @@ where
     let world = match AlfredWorld::new(world) {
         Ok(w) => w
             .with_target(target)
-            .with_context(options.context_source.clone()),
+            .with_context(options.context_source.clone().with_mode(options.context)),
         Err(e) => return Ok(Err((n, e.to_string()))),
     };
     let initial = world.initial_state();
@@ -409,9 +409,7 @@ where
         budget.total = options.sample_time;
         budget.per_solve = options.solve_time;
         budget.cancel = options.cancel.clone();
-        let mut request = PlanRequest::new(sentence.clone())
-            .context(options.context)
-            .budget(budget);
+        let mut request = PlanRequest::new(sentence.clone()).budget(budget);
         if options.first_instruction {
             request.instruction = instruction;
         }
