@@ -47,6 +47,11 @@ impl SceneProblem {
             .get(&pddl.to_ascii_lowercase())
             .map(String::as_str)
     }
+
+    /// The problem and the map from lower-case PDDL names to the scene's names.
+    pub fn into_parts(self) -> (Problem, BTreeMap<String, String>) {
+        (self.problem, self.names)
+    }
 }
 
 /// How a node enters the household domain.

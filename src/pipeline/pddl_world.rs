@@ -117,6 +117,11 @@ impl PddlWorld {
         self
     }
 
+    /// The problem it plans in.
+    pub fn problem(&self) -> &Problem {
+        &self.core.problem
+    }
+
     /// The problem's own `:goal`, for a request that requires it
     /// ([`PlanRequest::require_goal`](super::PlanRequest::require_goal)).
     pub fn problem_goal(&self) -> &Condition {

@@ -6,13 +6,14 @@
 //! read from the scene itself; plans come back in the scene's own names
 //! ([`SceneWorld::scene_steps`]).
 
+use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
 use serde_json::{json, Value};
 
 use crate::goal::Goal;
-use crate::household::scene::{scene_problem, SceneProblem};
+use crate::household::scene::scene_problem;
 use crate::pddl::ast::{Condition, PlanStep};
 use crate::pddl::{Domain, Problem};
 use crate::scene::knowledge::Knowledge;
@@ -28,7 +29,8 @@ use super::world::{GroundingContext, Refusal, World};
 #[derive(Debug, Clone)]
 pub struct SceneWorld {
     world: PddlWorld,
-    problem: SceneProblem,
+    /// Lower-case PDDL name -> the scene's name.
+    names: BTreeMap<String, String>,
 }
 
 impl SceneWorld {
@@ -36,15 +38,13 @@ impl SceneWorld {
     /// with the built-in object knowledge; `file` names the scene in errors, which name
     /// the field (`nodes[3].open`).
     pub fn new(domain: Domain, scene: Scene, file: &str) -> Result<Self, Error> {
-        let problem = scene_problem(&scene, Knowledge::builtin(), file)?;
-        let world = PddlWorld::new(domain, problem.problem.clone(), Some(scene)).map_err(|r| {
-            Error::Field {
-                file: file.to_owned(),
-                field: "nodes".into(),
-                message: format!("the scene's problem does not compile: {r}"),
-            }
+        let (problem, names) = scene_problem(&scene, Knowledge::builtin(), file)?.into_parts();
+        let world = PddlWorld::new(domain, problem, Some(scene)).map_err(|r| Error::Field {
+            file: file.to_owned(),
+            field: "nodes".into(),
+            message: format!("the scene's problem does not compile: {r}"),
         })?;
-        Ok(SceneWorld { world, problem })
+        Ok(SceneWorld { world, names })
     }
 
     /// The world of a scene JSON file in the household domain the crate ships.
@@ -68,13 +68,15 @@ impl SceneWorld {
 
     /// The household problem the scene was written as (goal empty).
     pub fn problem(&self) -> &Problem {
-        &self.problem.problem
+        self.world.problem()
     }
 
     /// The scene's name of a PDDL object of the problem (see
-    /// [`SceneProblem::scene_name`]).
+    /// [`SceneProblem::scene_name`](crate::household::scene::SceneProblem::scene_name)).
     pub fn scene_name(&self, pddl: &str) -> Option<&str> {
-        self.problem.scene_name(pddl)
+        self.names
+            .get(&pddl.to_ascii_lowercase())
+            .map(String::as_str)
     }
 
     /// The steps of a plan in the scene's names: each `{"action", "args", "pddl"}`,
