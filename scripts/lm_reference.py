@@ -9,7 +9,7 @@
 
   lm_reference.py logits MODEL_DIR IDS_JSON
       Loads MODEL_DIR with GPT2LMHeadModel.from_pretrained and prints the logits of the ids
-      (a JSON list of lists) as JSON: what `tests/lm_reference.rs` compares against live.
+      (a JSON list of lists) as JSON: what `tests/lm/reference.rs` compares against live.
 """
 import json
 import os

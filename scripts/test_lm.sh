@@ -10,8 +10,9 @@ bash scripts/setup_transformers.sh
 # shellcheck source=/dev/null
 . scripts/env.sh
 cargo clippy --all-targets --features lm -- -D warnings
-# The targets the feature changes: the library's unit tests, the lm integration tests and
-# the lm doc examples (the rest already ran without the feature in scripts/test.sh).
-cargo test --features lm --no-fail-fast --lib \
-    --test lm_cli --test lm_proposer --test lm_reference --test lm_train --test hostile_inputs
+# The targets the feature changes: the library's unit tests, the lm suite, the command
+# line's lm and hostile-input modules, and the lm doc examples (the rest already ran
+# without the feature in scripts/test.sh).
+cargo test --features lm --no-fail-fast --lib --test lm
+cargo test --features lm --no-fail-fast --test cli -- lm:: hostile::
 cargo test --features lm --no-fail-fast --doc -- lm::

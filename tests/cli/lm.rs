@@ -1,0 +1,482 @@
+//! The `roblm lm` and `roblm train` commands.
+
+#[cfg(feature = "lm")]
+use crate::common;
+
+use std::process::Command;
+
+fn roblm() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_roblm"))
+}
+
+#[cfg(not(feature = "lm"))]
+#[test]
+fn without_the_feature_lm_commands_exit_3() {
+    for args in [
+        vec!["lm", "logits", "--model", "m", "--text", "t"],
+        vec!["train", "--split", "s", "--out", "o"],
+    ] {
+        let out = roblm().args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(3), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("built without the lm feature"));
+    }
+}
+
+#[cfg(feature = "lm")]
+#[test]
+fn logits_prints_hugging_face_numbers() {
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(common::data("lm/reference.json")).unwrap())
+            .unwrap();
+    let case = &reference["cases"][0];
+    let out = roblm()
+        .args(["lm", "logits", "--model"])
+        .arg(common::data("lm/tiny-gpt2"))
+        .args(["--text", case["text"].as_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let got: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(got["ids"], case["ids"]);
+    let last = case["logits"]
+        .as_array()
+        .unwrap()
+        .last()
+        .unwrap()
+        .as_array()
+        .unwrap();
+    let ours = got["last_logits"].as_array().unwrap();
+    assert_eq!(ours.len(), last.len());
+    for (a, b) in ours.iter().zip(last) {
+        assert!((a.as_f64().unwrap() - b.as_f64().unwrap()).abs() < 1e-4);
+    }
+}
+
+#[cfg(feature = "lm")]
+#[test]
+fn generate_decodes_and_constrains() {
+    let model = common::data("lm/tiny-gpt2");
+    let run = |extra: &[&str]| {
+        let out = roblm()
+            .args(["lm", "generate", "--model"])
+            .arg(&model)
+            .args([
+                "--prompt",
+                "put a chilled mug in the coffee machine",
+                "--max-new-tokens",
+                "12",
+            ])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    assert_eq!(run(&[]).lines().count(), 1);
+    let sampled = run(&[
+        "--top-k",
+        "5",
+        "--top-p",
+        "0.9",
+        "--seed",
+        "4",
+        "--num-return-sequences",
+        "3",
+    ]);
+    assert_eq!(sampled.lines().count(), 3);
+    assert_eq!(
+        sampled,
+        run(&[
+            "--top-k",
+            "5",
+            "--top-p",
+            "0.9",
+            "--seed",
+            "4",
+            "--num-return-sequences",
+            "3"
+        ])
+    );
+    assert_eq!(
+        run(&["--beams", "3", "--num-return-sequences", "2"])
+            .lines()
+            .count(),
+        2
+    );
+    // Constrained: whatever the random model writes is a plan prefix over the types.
+    let text = run(&["--constrain", "mug,coffeemachine,fridge"]);
+    let grammar = roblm::subgoal::PlanGrammar::new(
+        roblm::household::vocabulary(),
+        ["mug", "coffeemachine", "fridge"],
+    );
+    assert_ne!(
+        grammar.check(text.trim()),
+        roblm::subgoal::PrefixState::Invalid,
+        "{text}"
+    );
+    let bad = roblm()
+        .args(["lm", "generate", "--model", "/nonexistent", "--prompt", "x"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+}
+
+#[cfg(feature = "lm")]
+#[test]
+fn train_writes_a_model_that_generates() {
+    let out_dir = std::env::temp_dir().join(format!("roblm-cli-train-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out_dir);
+    let out = roblm()
+        .args(["train", "--split"])
+        .arg(common::data("lm/alfred_mini"))
+        .arg("--out")
+        .arg(&out_dir)
+        .args([
+            "--preset",
+            "tiny",
+            "--vocab-size",
+            "300",
+            "--epochs",
+            "2",
+            "--batch-size",
+            "8",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["epochs_completed"], 2);
+    let out = roblm()
+        .args(["lm", "generate", "--model"])
+        .arg(&out_dir)
+        .args([
+            "--prompt",
+            "turn on the lamp",
+            "--constrain",
+            "any",
+            "--max-new-tokens",
+            "20",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let card: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("roblm.json")).unwrap())
+            .unwrap();
+    assert_eq!(card["context"], "none");
+    assert_eq!(card["max_prompt_tokens"], 128 - 96);
+    // Contexts rebuild the worlds: they need the layouts.
+    let bad = roblm()
+        .args(["train", "--split"])
+        .arg(common::data("lm/alfred_mini"))
+        .arg("--out")
+        .arg(&out_dir)
+        .args(["--context", "graph"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--layouts"));
+    let bad = roblm()
+        .args(["train", "--split"])
+        .arg(common::data("lm/alfred_mini"))
+        .arg("--out")
+        .arg(&out_dir)
+        .args(["--context", "scenes"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let bad = roblm()
+        .args(["train", "--split", "/nonexistent", "--out"])
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    std::fs::remove_dir_all(&out_dir).unwrap();
+}
+
+/// `--context graph`: the contexts are the planner's (`ContextSource::context` on the
+/// rebuilt world), recorded in `roblm.json` with the conversion counts, and `Gpt2Proposer`
+/// reads the prompt limit back.
+#[cfg(feature = "lm")]
+#[test]
+fn train_with_the_graph_context_records_how_prompts_are_written() {
+    use roblm::alfred::dataset::trajectory_files;
+    use roblm::alfred::{Library, Trajectory};
+    use roblm::pipeline::{ContextMode, ContextSource, ModelContext};
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let layouts = shared.join("alfred/layouts");
+    // A few valid_seen trajectories beside the whole train split (their floor-plan maps
+    // come from train, as for the real split).
+    let root = std::env::temp_dir().join(format!("roblm-cli-graph-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let split = root.join("valid_seen");
+    let shared_valid = shared.join("alfred/json_2.1.0/valid_seen");
+    for file in trajectory_files(&shared_valid, None)
+        .unwrap()
+        .iter()
+        .step_by(60)
+    {
+        let trial = file.parent().unwrap();
+        let dir = split
+            .join(trial.parent().unwrap().file_name().unwrap())
+            .join(trial.file_name().unwrap());
+        std::fs::create_dir_all(&dir).unwrap();
+        std::os::unix::fs::symlink(file, dir.join("traj_data.json")).unwrap();
+    }
+    std::os::unix::fs::symlink(shared.join("alfred/json_2.1.0/train"), root.join("train")).unwrap();
+    let out_dir = root.join("model");
+    let out = roblm()
+        .args(["train", "--split"])
+        .arg(&split)
+        .arg("--layouts")
+        .arg(&layouts)
+        .arg("--out")
+        .arg(&out_dir)
+        .args([
+            "--context",
+            "graph",
+            "--condensed",
+            "--missing-target",
+            "skip",
+            "--preset",
+            "tiny",
+            "--vocab-size",
+            "400",
+            "--epochs",
+            "1",
+            "--batch-size",
+            "4",
+            "--max-prompt-tokens",
+            "60",
+            "--goals",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("prompts cut to 60 tokens"), "{stderr}");
+    let card_text = std::fs::read_to_string(out_dir.join("roblm.json")).unwrap();
+    let card: serde_json::Value = serde_json::from_str(&card_text).unwrap();
+    assert_eq!(card["missing_target"], "skip");
+    assert_eq!(card["max_prompt_tokens"], 60);
+    assert_eq!(card["goals"], true);
+    let conversion = &card["conversion"]["train"];
+    let files = trajectory_files(&split, None).unwrap();
+    assert_eq!(conversion["trajectories"], files.len());
+    // Every goal is a sample, or counted as skipped, or its trajectory counted as failed.
+    let sentences = |f: &std::path::Path| Trajectory::load(f).unwrap().goal_sentences();
+    let goals: usize = files.iter().map(|f| sentences(f).len()).sum();
+    let samples = conversion["samples"].as_u64().unwrap() as usize;
+    let skipped = conversion["skipped"].as_u64().unwrap() as usize;
+    assert!(samples > 0, "{card_text}");
+    assert!(samples + skipped <= goals, "{card_text}");
+    if conversion["failed"] == 0 {
+        assert_eq!(samples + skipped, goals, "{card_text}");
+    }
+    // The recorded context is what `plan` and the evaluation read back.
+    let recorded = ModelContext::load(&out_dir).unwrap().unwrap();
+    let source = ContextSource {
+        condensed: true,
+        ..Default::default()
+    };
+    assert_eq!(recorded.context, ContextMode::Graph);
+    assert_eq!(recorded.context_source, source);
+    // The same text the planner writes for the first trajectory's first goal.
+    let mut library = Library::new(&layouts);
+    let world = library.world(&files[0]).unwrap();
+    let first = sentences(&files[0])[0].clone();
+    let context = source.context(&world.scene(), &first, ContextMode::Graph, None);
+    if let Ok(c) = &context {
+        assert!(!c.text.is_empty());
+        let tok = roblm::lm::PlanTokenizer::load(out_dir.join("tokenizer.json")).unwrap();
+        let (ids, _) = roblm::lm::sample::encode_prompt(&tok, &first, &c.text, Some(60)).unwrap();
+        assert!(ids.len() <= 60);
+        assert!(ids.contains(&tok.sep_id()));
+    }
+    let proposer = roblm::lm::Gpt2Proposer::load(
+        &out_dir,
+        roblm::lm::ProposerOptions {
+            device: Some(tch::Device::Cpu),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let request = roblm::subgoal::ProposalRequest {
+        goal: first.clone(),
+        context: "fnk sink ".repeat(200),
+        max_candidates: 1,
+        ..Default::default()
+    };
+    // A context far longer than the model's positions is cut as in training, not an error.
+    proposer.propose_lm(&request).unwrap();
+    // The model writes goals: under the scene's vocabulary each proposal has one.
+    if let Ok(c) = context {
+        let request = roblm::subgoal::ProposalRequest {
+            goal: first,
+            context: c.text,
+            scene_types: c.scene_types,
+            goal_vocabulary: c.goal_vocabulary,
+            vocabulary: Some(roblm::household::vocabulary()),
+            max_candidates: 2,
+        };
+        for p in proposer.propose_lm(&request).unwrap() {
+            assert!(p.goal.is_some(), "{}", p.text);
+        }
+    }
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+/// With the shipped graph model, `roblm plan`'s defaults plan a `valid_seen` sample as
+/// `roblm eval`'s do: the same goal read, the same subgoals.
+#[cfg(feature = "lm")]
+#[test]
+fn plan_and_eval_agree_with_the_shipped_model() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/gpt2-graph");
+    let layouts = shared.join("alfred/layouts");
+    let dir = std::env::temp_dir().join(format!("roblm-agree-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let samples = dir.join("samples.jsonl");
+    let out = roblm()
+        .args([
+            "eval",
+            "--baselines",
+            "none",
+            "--limit",
+            "2",
+            "-q",
+            "--model",
+        ])
+        .arg(&model)
+        .arg("--split")
+        .arg(shared.join("alfred/json_2.1.0/valid_seen"))
+        .arg("--layouts")
+        .arg(&layouts)
+        .arg("--samples")
+        .arg(&samples)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&samples).unwrap();
+    let line: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    let out = roblm()
+        .args(["plan", "--json", "--model"])
+        .arg(&model)
+        .arg("--traj")
+        .arg(line["file"].as_str().unwrap())
+        .arg("--layouts")
+        .arg(&layouts)
+        .arg("--goal")
+        .arg(line["goal"].as_str().unwrap())
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["read_goal"], line["read_goal"], "{line}");
+    assert_eq!(v["achieved"], line["planned"], "{line}");
+    if line["path"]
+        .as_str()
+        .is_some_and(|p| p.starts_with("proposal"))
+    {
+        let selected = roblm::subgoal::parse_plan(
+            line["selected"].as_str().unwrap(),
+            &roblm::household::vocabulary(),
+        )
+        .unwrap();
+        let selected: Vec<String> = selected.iter().map(|s| s.to_string()).collect();
+        let subgoals: Vec<&str> = v["subgoals"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(|s| s.as_str())
+            .collect();
+        assert_eq!(subgoals, selected, "{line}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `scripts/paper.sh --quick` runs every experiment of the paper on one trajectory per
+/// split and writes the tables and figures.
+#[cfg(feature = "lm")]
+#[test]
+fn the_paper_script_runs_every_experiment_quickly() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("roblm-paper-quick-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = std::process::Command::new("bash")
+        .arg(root.join("scripts/paper.sh"))
+        .arg("--quick")
+        .arg("--runs")
+        .arg(dir.join("runs"))
+        .arg("--out")
+        .arg(dir.join("docs"))
+        .env("ROBLM", env!("CARGO_BIN_EXE_roblm"))
+        .env("ROBLM_SHARED", &shared)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let md = std::fs::read_to_string(dir.join("docs/results.md")).unwrap();
+    for part in [
+        "## valid_seen",
+        "## train-held-out",
+        "### Figure 5",
+        "### Table 2",
+        "### Table 3",
+        "### Table 4",
+        "### Figure 6",
+        "fast-downward, whole task (oracle goal)",
+        "sample top-k=10,top-p=0.92 temperature=1 samples=8 seed=0",
+    ] {
+        assert!(md.contains(part), "missing {part}:\n{md}");
+    }
+    for split in ["valid_seen", "train-held-out"] {
+        for figure in ["fig5", "table3", "fig6"] {
+            let svg = dir.join(format!("docs/{figure}-{split}.svg"));
+            let text = std::fs::read_to_string(&svg).unwrap();
+            assert!(text.starts_with("<svg"), "{}", svg.display());
+        }
+        // The first-instruction run says so in its report.
+        let fig6: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(
+                dir.join(format!("runs/{split}/fig6-2-first-instruction.json")),
+            )
+            .unwrap(),
+        )
+        .unwrap();
+        assert_eq!(fig6["first_instruction"], true);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
