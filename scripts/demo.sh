@@ -37,7 +37,7 @@ else
     bash scripts/setup_libtorch.sh
     # shellcheck source=/dev/null
     . scripts/env.sh
-    cargo build --release --features lm --bin roblm
+    cargo build --release --features lm --bins
     context=()
 fi
 roblm=./target/release/roblm

@@ -15,7 +15,8 @@
 # A report already in the run folder is kept (rerun with --fresh to redo everything), so
 # an interrupted run resumes. --quick runs every experiment on one trajectory per split
 # with the shipped models (a few minutes; part of the tests) into target/paper-quick.
-# ROBLM names the binary (default: target/release/roblm, built with `lm` if missing).
+# ROBLM names the binary (default: target/release/roblm, built with `lm`, with its
+# roblm-lm, if either is missing).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -59,8 +60,8 @@ if [ -z "${ROBLM:-}" ]; then
     # shellcheck source=/dev/null
     . scripts/env.sh
     ROBLM=target/release/roblm
-    if [ ! -x "$ROBLM" ]; then
-        cargo build --release --features lm --bin roblm
+    if [ ! -x "$ROBLM" ] || [ ! -x target/release/roblm-lm ]; then
+        cargo build --release --features lm --bins
     fi
 fi
 if [ -z "${FAST_DOWNWARD:-}" ] && [ -x .venv/bin/python ]; then

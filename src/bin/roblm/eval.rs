@@ -16,8 +16,8 @@ use roblm::SymbolicSolver;
 
 use crate::exit;
 use crate::setup::{
-    context_mode, context_source, load_proposer, make_solver, set_lm_threads, Decode, Failure,
-    Sampling, SelectionChoice, SolverChoice,
+    context_mode, context_source, load_proposer, make_solver, Decode, Failure, Sampling,
+    SelectionChoice, SolverChoice,
 };
 
 /// Evaluate the planner on an ALFRED split.
@@ -264,7 +264,7 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         )));
     }
     let mode = context_mode(args.context.as_deref(), model)?;
-    set_lm_threads(args.threads);
+    crate::models::set_lm_threads(args.threads);
     let decode = Decode {
         beams: args.beams,
         rank_by_goal: args.rank_by_goal,

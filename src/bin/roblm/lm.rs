@@ -2,17 +2,15 @@
 
 use std::path::PathBuf;
 
-use crate::exit;
-
 /// Language-model tools.
 #[derive(Debug, clap::Args)]
 pub struct LmArgs {
     #[command(subcommand)]
-    command: LmCommand,
+    pub command: LmCommand,
 }
 
 #[derive(Debug, clap::Subcommand)]
-enum LmCommand {
+pub enum LmCommand {
     /// Print the token ids of TEXT and the logits after its last token as JSON
     /// `{"ids": [...], "last_logits": [...]}`.
     Logits(LogitsArgs),
@@ -23,206 +21,57 @@ enum LmCommand {
 }
 
 #[derive(Debug, clap::Args)]
-struct LogitsArgs {
+pub struct LogitsArgs {
     /// Model folder: config.json, model.safetensors, tokenizer.json.
     #[arg(long, value_name = "DIR")]
-    model: PathBuf,
+    pub model: PathBuf,
     /// The text.
     #[arg(long, value_name = "TEXT")]
-    text: String,
+    pub text: String,
 }
 
 #[derive(Debug, clap::Args)]
-struct GenerateArgs {
+pub struct GenerateArgs {
     /// Model folder: config.json, model.safetensors, tokenizer.json.
     #[arg(long, value_name = "DIR")]
-    model: PathBuf,
+    pub model: PathBuf,
     /// The prompt.
     #[arg(long, value_name = "TEXT")]
-    prompt: String,
+    pub prompt: String,
     /// At most this many new tokens.
     #[arg(long, default_value_t = 64, value_name = "N")]
-    max_new_tokens: usize,
+    pub max_new_tokens: usize,
     /// Sample from the K most likely tokens (at least 1).
     #[arg(long, value_name = "K", value_parser = crate::args::positive)]
-    top_k: Option<usize>,
+    pub top_k: Option<usize>,
     /// Sample from the smallest set of tokens with probability P, in (0, 1].
     #[arg(long, value_name = "P", value_parser = crate::args::probability)]
-    top_p: Option<f64>,
+    pub top_p: Option<f64>,
     /// Sampling temperature (a positive number).
     #[arg(long, default_value = "1", value_name = "T", value_parser = crate::args::positive_number)]
-    temperature: f64,
+    pub temperature: f64,
     /// Seed of the sampler.
     #[arg(long, default_value_t = 0, value_name = "S")]
-    seed: u64,
+    pub seed: u64,
     /// Beam search with B beams.
     #[arg(long, value_name = "B", conflicts_with_all = ["top_k", "top_p"], value_parser = crate::args::positive)]
-    beams: Option<usize>,
+    pub beams: Option<usize>,
     /// Continuations to print (samples, or the best beams).
     #[arg(long, default_value = "1", value_name = "N", value_parser = crate::args::positive)]
-    num_return_sequences: usize,
+    pub num_return_sequences: usize,
     /// Constrain the output to a valid plan over these comma-separated types (`any`: any
     /// lower-case word).
     #[arg(long, value_name = "TYPES")]
-    constrain: Option<String>,
+    pub constrain: Option<String>,
     /// Print JSON lines {"text", "ids", "log_prob", "finished"} instead of text.
     #[arg(long)]
-    json: bool,
+    pub json: bool,
     /// Use the prompt exactly as given.
     #[arg(long)]
-    raw: bool,
+    pub raw: bool,
 }
 
 /// Runs `lm`.
 pub fn run(args: LmArgs) -> u8 {
-    imp::run(args)
-}
-
-#[cfg(not(feature = "lm"))]
-mod imp {
-    use super::*;
-
-    pub fn run(_args: LmArgs) -> u8 {
-        eprintln!("error: roblm was built without the lm feature (rebuild with `--features lm`)");
-        exit::UNSUPPORTED
-    }
-}
-
-#[cfg(feature = "lm")]
-mod imp {
-    use super::*;
-    use roblm::lm::generate::{Decoding, GenerateOptions, Generator};
-    use roblm::lm::proposer::ModelRecord;
-    use roblm::lm::sample::encode_prompt;
-    use roblm::lm::{Gpt2, PlanTokenizer};
-    use roblm::subgoal::{PlanGrammar, ProposalGrammar};
-
-    fn load(dir: &std::path::Path) -> Result<(Gpt2, PlanTokenizer), roblm::lm::Error> {
-        let model = Gpt2::load(dir, roblm::lm::default_device())?;
-        let tokenizer = PlanTokenizer::load(dir.join("tokenizer.json"))?;
-        Ok((model, tokenizer))
-    }
-
-    pub fn run(args: LmArgs) -> u8 {
-        let result = match args.command {
-            LmCommand::Logits(a) => logits(a),
-            LmCommand::Generate(a) => generate(a),
-        };
-        match result {
-            Ok(()) => exit::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {e}");
-                exit::BAD_INPUT
-            }
-        }
-    }
-
-    fn logits(args: LogitsArgs) -> Result<(), roblm::lm::Error> {
-        let (model, tokenizer) = load(&args.model)?;
-        let ids = tokenizer.encode(&args.text)?;
-        if ids.is_empty() {
-            return Err(roblm::lm::Error::Invalid("the text has no tokens".into()));
-        }
-        let input: Vec<i64> = ids.iter().map(|&t| t as i64).collect();
-        let _guard = tch::no_grad_guard();
-        let input = tch::Tensor::from_slice(&input)
-            .f_view([1, ids.len() as i64])?
-            .f_to_device(model.device())?;
-        let logits = model.forward(&input, false)?;
-        let last = logits
-            .f_select(1, -1)?
-            .f_squeeze_dim(0)?
-            .f_to_device(tch::Device::Cpu)?;
-        let last = Vec::<f32>::try_from(last)?;
-        let out = serde_json::json!({ "ids": ids, "last_logits": last });
-        println!("{out}");
-        Ok(())
-    }
-
-    fn generate(args: GenerateArgs) -> Result<(), roblm::lm::Error> {
-        let (model, tokenizer) = load(&args.model)?;
-        let format = tokenizer.knows_sample_format();
-        let prompt = if format && !args.raw && !args.prompt.contains("<BOS>") {
-            let (goal, context) = args
-                .prompt
-                .split_once("<SEP>")
-                .unwrap_or((&args.prompt, ""));
-            // Cut as in training and in the proposer.
-            let limit = ModelRecord::load(&args.model)?
-                .max_prompt_tokens
-                .unwrap_or_else(|| {
-                    (model.config().n_positions as usize)
-                        .saturating_sub(args.max_new_tokens)
-                        .max(2)
-                });
-            let (ids, cut) = encode_prompt(&tokenizer, goal, context, Some(limit))?;
-            if cut {
-                log::warn!(
-                    "the prompt was cut to {limit} tokens, as many as this model takes \
-                     (the end of its context goes first; --raw takes it as it is)"
-                );
-            }
-            ids
-        } else {
-            tokenizer.encode(&args.prompt)?
-        };
-        let eos = if format {
-            Some(tokenizer.eos_id())
-        } else {
-            model.config().eos_token_id.map(|e| e as u32)
-        };
-        let decoding = if let Some(beams) = args.beams {
-            Decoding::Beam {
-                beams,
-                length_penalty: 1.0,
-            }
-        } else if args.top_k.is_some() || args.top_p.is_some() || args.temperature != 1.0 {
-            Decoding::Sample {
-                temperature: args.temperature,
-                top_k: args.top_k,
-                top_p: args.top_p,
-                seed: args.seed,
-            }
-        } else {
-            Decoding::Greedy
-        };
-        let goals = ModelRecord::load(&args.model)?.goals;
-        let grammar = args.constrain.as_deref().map(|types| {
-            let plan = if types == "any" {
-                PlanGrammar::any_types(roblm::household::vocabulary())
-            } else {
-                let types = types.split(',').map(str::trim).filter(|t| !t.is_empty());
-                PlanGrammar::new(roblm::household::vocabulary(), types)
-            };
-            // A model that writes goals writes one first; any goal text is allowed.
-            if goals {
-                ProposalGrammar::goal_then_plan(roblm::goal::GoalGrammar::any(), plan)
-            } else {
-                ProposalGrammar::plan(plan)
-            }
-        });
-        let texts = grammar
-            .is_some()
-            .then(|| tokenizer.token_texts(model.config().vocab_size as usize));
-        let options = GenerateOptions {
-            max_new_tokens: args.max_new_tokens,
-            decoding,
-            num_return_sequences: args.num_return_sequences,
-            eos,
-            grammar,
-        };
-        let generated = Generator::new(&model, texts).generate(&[prompt], &options)?;
-        for g in generated.into_iter().flatten() {
-            let text = tokenizer.decode(&g.ids, format)?;
-            if args.json {
-                let out = serde_json::json!({
-                    "text": text, "ids": g.ids, "log_prob": g.log_prob, "finished": g.finished
-                });
-                println!("{out}");
-            } else {
-                println!("{}", text.trim());
-            }
-        }
-        Ok(())
-    }
+    crate::models::run_lm(args)
 }

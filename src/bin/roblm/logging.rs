@@ -37,8 +37,9 @@ pub fn install(default: LevelFilter) {
     }
 }
 
-/// Sets the level for a command whose default differs (unless `RUST_LOG` names one).
-#[cfg_attr(not(feature = "lm"), allow(dead_code))]
+/// Sets the level for a command whose default differs (unless `RUST_LOG` names one);
+/// only `roblm-lm`'s `train` has one.
+#[allow(dead_code)]
 pub fn command_default(level: LevelFilter) {
     if requested().is_none() {
         log::set_max_level(level);

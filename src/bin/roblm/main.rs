@@ -1,13 +1,18 @@
-//! The `roblm` command line.
+//! `roblm`: the command line, without libtorch. Every command runs here except those
+//! that need a language model (`lm`, `train`, `plan`/`eval` with a model folder): in an
+//! `lm` build they are handed to `roblm-lm` beside this binary, so the symbolic commands
+//! never load libtorch (see `models`).
 
 mod alfred;
 mod args;
 mod check;
+mod cli;
 mod eval;
 mod exit;
 mod graph2nl;
 mod lm;
 mod logging;
+mod models;
 mod paper;
 mod plan;
 mod setup;
@@ -15,69 +20,6 @@ mod signals;
 mod solve;
 mod train;
 
-use clap::{Parser, Subcommand};
-
-/// Grounded robot task planning: PDDL tools, Graph2NL, GPT-2 subgoals and chained plans.
-#[derive(Debug, Parser)]
-#[command(name = "roblm", version, after_help = exit::HELP)]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
-}
-
-#[derive(Debug, Subcommand)]
-enum Command {
-    /// Parse and check a domain [and problem]; prints one summary line.
-    Check(check::CheckArgs),
-    /// Validate a plan: prints `valid, cost N`, or the reason it is invalid.
-    Validate(check::ValidateArgs),
-    /// Solve a PDDL task with the native search or Fast Downward.
-    Solve(solve::SolveArgs),
-    /// ALFRED dataset tools (convert, check).
-    Alfred(alfred::AlfredArgs),
-    /// Describe a scene as Graph2NL text.
-    Graph2nl(graph2nl::Graph2nlArgs),
-    /// Language-model tools (logits, generate).
-    Lm(lm::LmArgs),
-    /// Train a GPT-2 subgoal model on ALFRED.
-    Train(train::TrainArgs),
-    /// Evaluate the planner on an ALFRED split.
-    Eval(eval::EvalArgs),
-    /// Plan a household request end to end.
-    Plan(plan::PlanArgs),
-    /// The paper's tables and figures from evaluation reports.
-    Paper(paper::PaperArgs),
-}
-
 fn main() -> std::process::ExitCode {
-    let cli = match Cli::try_parse() {
-        Ok(cli) => cli,
-        Err(e) => {
-            let code = if e.use_stderr() {
-                exit::BAD_INPUT
-            } else {
-                exit::SUCCESS
-            };
-            let _ = e.print();
-            return std::process::ExitCode::from(code);
-        }
-    };
-    // Warnings (a skipped trajectory, a rejected fallback) reach stderr by default.
-    logging::install(log::LevelFilter::Warn);
-    // Before any other thread starts: an interrupt kills Fast Downward and removes
-    // temporary files (see `signals`).
-    signals::install();
-    let code = match cli.command {
-        Command::Check(a) => check::run_check(a),
-        Command::Validate(a) => check::run_validate(a),
-        Command::Solve(a) => solve::run(a),
-        Command::Alfred(a) => alfred::run(a),
-        Command::Graph2nl(a) => graph2nl::run(a),
-        Command::Lm(a) => lm::run(a),
-        Command::Train(a) => train::run(a),
-        Command::Eval(a) => eval::run(a),
-        Command::Plan(a) => plan::run(a),
-        Command::Paper(a) => paper::run(a),
-    };
-    std::process::ExitCode::from(code)
+    cli::main()
 }

@@ -17,8 +17,8 @@ use serde_json::json;
 
 use crate::exit;
 use crate::setup::{
-    context_mode, context_source, load_proposer, make_solver, set_lm_threads, Decode, Failure,
-    SelectionChoice, SolverChoice,
+    context_mode, context_source, load_proposer, make_solver, Decode, Failure, SelectionChoice,
+    SolverChoice,
 };
 
 /// Plan a household request end to end.
@@ -268,7 +268,7 @@ fn plan_in<W: World>(
     sentence: String,
     required: Option<roblm::pddl::ast::Condition>,
 ) -> Result<PlanReport, Failure> {
-    set_lm_threads(args.threads);
+    crate::models::set_lm_threads(args.threads);
     let proposer = load_proposer(
         &args.model,
         Decode {

@@ -46,17 +46,10 @@ impl From<SelectionChoice> for Selection {
 /// An error with its exit code.
 pub type Failure = (u8, String);
 
-/// Sets libtorch's CPU threads for the language model (nothing without feature `lm`).
-pub fn set_lm_threads(threads: i32) {
-    #[cfg(feature = "lm")]
-    tch::set_num_threads(threads.max(1));
-    #[cfg(not(feature = "lm"))]
-    let _ = threads;
-}
-
 /// How a GPT-2 proposer decodes and ranks (the CLI's `--beams` and `--rank-by-goal`).
+/// Only `roblm-lm` loads models, so `roblm` itself reads none of it but `describe`.
 #[derive(Debug, Clone, Copy)]
-#[cfg_attr(not(feature = "lm"), allow(dead_code))]
+#[allow(dead_code)]
 pub struct Decode {
     /// Beams (1: greedy).
     pub beams: usize,
@@ -70,7 +63,6 @@ pub struct Decode {
 
 /// Sampled decoding: the truncation, temperature, how many sequences and the seed.
 #[derive(Debug, Clone, Copy)]
-#[cfg_attr(not(feature = "lm"), allow(dead_code))]
 pub struct Sampling {
     /// `top-k` and/or `top-p`.
     pub spec: crate::args::SampleSpec,
@@ -109,44 +101,7 @@ pub fn load_proposer(model: &str, decode: Decode) -> Result<Box<dyn SubgoalPropo
             format!("--model {model}: no such folder (or use `rules`)"),
         ));
     }
-    load_model(dir, decode)
-}
-
-#[cfg(feature = "lm")]
-fn load_model(dir: &Path, decode: Decode) -> Result<Box<dyn SubgoalProposer>, Failure> {
-    use roblm::lm::{Decoding, Gpt2Proposer, ProposerOptions};
-    let mut options = ProposerOptions {
-        rank_by_goal: decode.rank_by_goal,
-        threads: Some(decode.threads),
-        ..ProposerOptions::default()
-    };
-    if let Some(s) = decode.sampling {
-        options.decoding = Decoding::Sample {
-            temperature: s.temperature,
-            top_k: s.spec.top_k,
-            top_p: s.spec.top_p,
-            seed: s.seed,
-        };
-        options.num_samples = Some(s.num_samples);
-    } else if decode.beams <= 1 {
-        options.decoding = Decoding::Greedy;
-    } else if let Decoding::Beam { beams: b, .. } = &mut options.decoding {
-        *b = decode.beams;
-    }
-    let proposer = Gpt2Proposer::load(dir, options)
-        .map_err(|e| (exit::BAD_INPUT, format!("--model {}: {e}", dir.display())))?;
-    Ok(Box::new(proposer))
-}
-
-#[cfg(not(feature = "lm"))]
-fn load_model(dir: &Path, _decode: Decode) -> Result<Box<dyn SubgoalProposer>, Failure> {
-    Err((
-        exit::UNSUPPORTED,
-        format!(
-            "--model {}: language models need roblm built with `--features lm` (or use `--model rules`)",
-            dir.display()
-        ),
-    ))
+    crate::models::load_model(dir, decode)
 }
 
 /// The context a model folder was trained with (its `roblm.json`, else `training.json`'s

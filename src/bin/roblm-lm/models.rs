@@ -1,0 +1,59 @@
+//! The language model's side of the command line: model folders loaded as proposers,
+//! libtorch's threads, and the `lm` and `train` commands. `roblm`'s own `models`
+//! hands these commands here.
+
+use std::path::Path;
+
+use roblm::SubgoalProposer;
+
+use crate::cli::Command;
+use crate::exit;
+use crate::lm::LmArgs;
+use crate::setup::{Decode, Failure};
+use crate::train::TrainArgs;
+
+/// This binary runs every command itself.
+pub fn hand_over(_command: &Command) -> Option<u8> {
+    None
+}
+
+/// Sets libtorch's CPU threads for the language model.
+pub fn set_lm_threads(threads: i32) {
+    tch::set_num_threads(threads.max(1));
+}
+
+/// A model folder's GPT-2 as a proposer, decoding as `decode` says.
+pub fn load_model(dir: &Path, decode: Decode) -> Result<Box<dyn SubgoalProposer>, Failure> {
+    use roblm::lm::{Decoding, Gpt2Proposer, ProposerOptions};
+    let mut options = ProposerOptions {
+        rank_by_goal: decode.rank_by_goal,
+        threads: Some(decode.threads),
+        ..ProposerOptions::default()
+    };
+    if let Some(s) = decode.sampling {
+        options.decoding = Decoding::Sample {
+            temperature: s.temperature,
+            top_k: s.spec.top_k,
+            top_p: s.spec.top_p,
+            seed: s.seed,
+        };
+        options.num_samples = Some(s.num_samples);
+    } else if decode.beams <= 1 {
+        options.decoding = Decoding::Greedy;
+    } else if let Decoding::Beam { beams: b, .. } = &mut options.decoding {
+        *b = decode.beams;
+    }
+    let proposer = Gpt2Proposer::load(dir, options)
+        .map_err(|e| (exit::BAD_INPUT, format!("--model {}: {e}", dir.display())))?;
+    Ok(Box::new(proposer))
+}
+
+/// `roblm lm`.
+pub fn run_lm(args: LmArgs) -> u8 {
+    crate::lm_tools::run(args)
+}
+
+/// `roblm train`.
+pub fn run_train(args: TrainArgs) -> u8 {
+    crate::training::run(args)
+}
