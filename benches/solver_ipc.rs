@@ -1,9 +1,10 @@
-//! The native solver against Fast Downward on the IPC tasks of `../shared/benchmarks/ipc`.
+//! The native solver against Fast Downward on the IPC tasks of `../shared/benchmarks/ipc`
+//! (or another set of `../shared/benchmarks`, `--set ipc-more`).
 //!
 //! For every task: the native solver (parse, ground, and by default lazy greedy search
-//! alternating h^FF and h^add, both on unit costs, each with its preferred operators, boost
-//! 1000: LAMA's dual-queue scheme with h^add where LAMA has its landmark count; see
-//! [`NATIVE_SEARCH`]) and Fast Downward `--alias lama-first` (translate and search, a
+//! alternating h^FF, h^add and the landmark count, all on unit costs, with the preferred
+//! operators of h^FF and h^add, boost 1000: LAMA's scheme with h^add beside its two
+//! heuristics; see [`NATIVE_SEARCH`]) and Fast Downward `--alias lama-first` (translate and search, a
 //! fresh process per task), each under the same time limit; with `--optimal`, also both
 //! with `astar(lmcut())` to compare plan costs. Every native plan is re-checked by the
 //! validator. Prints one table row per domain and a summary.
@@ -13,7 +14,8 @@
 //! cargo bench --bench solver_ipc -- --time-limit 20 --optimal
 //! ```
 //!
-//! Options: `--time-limit SECS` (default 20), `--native-search SPEC` (an FD-style search
+//! Options: `--set NAME` (`ipc`, the default, or `ipc-more`), `--per-domain N` (the first
+//! N tasks of each domain), `--time-limit SECS` (default 20), `--native-search SPEC` (an FD-style search
 //! string for the native side, default [`NATIVE_SEARCH`]; `lama-like` is
 //! `SearchConfig::lama_like()`), `--filter TEXT` (domains containing it),
 //! `--no-fd` (native only), `--optimal`, `--optimal-time-limit SECS` (default: the time
@@ -28,9 +30,10 @@ use roblm::search::{Budget, SearchConfig};
 use roblm::solver::{FastDownward, NativeSolver, SymbolicSolver};
 use roblm::validate::Validator;
 
-/// The native side's default search.
+/// The native side's default search: `SearchConfig::ff_add_landmarks()`, `roblm solve`'s.
 const NATIVE_SEARCH: &str =
-    "lazy_greedy([ff(transform=adapt_costs(one)), add(transform=adapt_costs(one))], \
+    "lazy_greedy([ff(transform=adapt_costs(one)), add(transform=adapt_costs(one)), \
+     lmcount(transform=adapt_costs(one))], \
      preferred=[ff(transform=adapt_costs(one)), add(transform=adapt_costs(one))], boost=1000)";
 
 struct Run {
@@ -171,7 +174,10 @@ fn main() {
     let shared = std::env::var_os("ROBLM_SHARED")
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"));
-    let ipc = shared.join("benchmarks/ipc");
+    let set = opt("--set").unwrap_or_else(|| "ipc".to_string());
+    let ipc = shared.join("benchmarks").join(&set);
+    let per_domain: Option<usize> = opt("--per-domain").and_then(|s| s.parse().ok());
+    let mut taken: BTreeMap<String, usize> = BTreeMap::new();
     let Ok(tsv) = std::fs::read_to_string(ipc.join("tasks.tsv")) else {
         eprintln!("skipped: {} is absent", ipc.display());
         return;
@@ -212,6 +218,11 @@ fn main() {
         {
             continue;
         }
+        let count = taken.entry(cols[0].to_string()).or_default();
+        if per_domain.is_some_and(|n| *count >= n) {
+            continue;
+        }
+        *count += 1;
         let (d, p) = (ipc.join(cols[1]), ipc.join(cols[2]));
         let skipped = || Run {
             solved: false,
@@ -290,7 +301,7 @@ fn main() {
         by_domain.entry(&r.domain).or_default().push(r);
     }
     println!(
-        "\nIPC tasks, time limit {} s; native = `{native_spec}` (in process); \
+        "\nIPC tasks of benchmarks/{set}, time limit {} s; native = `{native_spec}` (in process); \
          FD = Fast Downward --alias lama-first (translate + search, one process per task)\n",
         limit.as_secs_f64()
     );

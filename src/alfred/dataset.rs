@@ -490,8 +490,8 @@ impl Trajectory {
     }
 
     /// The annotations' goal sentences with their first step instruction (trimmed;
-    /// `None` when the annotation has none), in the order of [`goal_sentences`]
-    /// (Self::goal_sentences).
+    /// `None` when the annotation has none), in the order of
+    /// [`goal_sentences`](Self::goal_sentences).
     pub fn requests(&self) -> Vec<(String, Option<String>)> {
         self.turk_annotations
             .anns

@@ -8,7 +8,7 @@
 //!   [`goal_vocabulary`], what goals in a scene of given types may say;
 //! - [`action`]: ALFRED's eight high-level actions ([`HouseholdAction`]) and the
 //!   subgoal [`vocabulary`] they form;
-//! - [`domain`]: the household domain's PDDL, parsed once;
+//! - [`domain`](mod@domain): the household domain's PDDL, parsed once;
 //! - [`scene`]: a scene (the documented scene JSON) written as a household problem.
 
 pub mod action;

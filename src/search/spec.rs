@@ -3,9 +3,11 @@
 //! Accepted: `astar(h)`, `eager_greedy([h, ...], preferred=[h, ...], boost=N)`,
 //! `lazy_greedy(...)` (same options), `eager_wastar([h], w=N)`, `lazy_wastar([h], w=N,
 //! preferred=[h])`, with heuristics `blind()`, `goalcount()`, `hmax()`, `add()`, `ff()`,
-//! `lmcut()`, each taking `cost_type=normal|one|plusone` (or FD's
-//! `transform=adapt_costs(one)`). Engines also take `cost_type`, `reopen_closed` and
-//! `boost`. `lama-first` names [`SearchConfig::lama_like`].
+//! `lmcut()`, `lmcount()` (or FD's `landmark_sum(lm_factory=...)`; the factory is read
+//! and ignored: landmarks come from [`landmarks`](super::heuristics::landmarks)), each
+//! taking `cost_type=normal|one|plusone` (or FD's `transform=adapt_costs(one)`).
+//! Engines also take `cost_type`, `reopen_closed` and `boost`. `lama-first` names
+//! [`SearchConfig::lama_first`].
 //!
 //! ```
 //! use roblm::search::SearchConfig;
@@ -169,17 +171,31 @@ fn heuristic(v: &Value) -> Result<HeuristicSpec, ConfigError> {
         "add" | "hadd" => HeuristicKind::HAdd,
         "ff" => HeuristicKind::Ff,
         "lmcut" => HeuristicKind::LmCut,
+        "lmcount" | "landmark_sum" => HeuristicKind::LmCount,
         _ => return Err(err(pos, format!("unknown heuristic `{name}`"))),
     };
     let mut spec = HeuristicSpec::new(kind);
     for (k, v) in args {
+        let landmarks = kind == HeuristicKind::LmCount;
         match k.as_deref() {
             Some("cost_type") | Some("transform") => spec.cost_type = cost_type(v)?,
+            // FD's landmark factories and `pref` name how its landmarks are found and
+            // whether they prefer operators; here landmarks always come from the
+            // relaxation (see `heuristics::landmarks`) and `preferred=[...]` decides.
+            None | Some("lm_factory") if landmarks && landmark_factory(v) => {}
+            Some("pref") if landmarks => {
+                boolean(v)?;
+            }
             Some(other) => return Err(err(v.pos(), format!("unknown option `{other}` of {name}"))),
             None => return Err(err(v.pos(), format!("{name} takes only named options"))),
         }
     }
     Ok(spec)
+}
+
+/// An FD landmark factory (`lm_rhw()`, `lm_zg()`, `lm_reasonable_orders_hps(...)`...).
+fn landmark_factory(v: &Value) -> bool {
+    matches!(v, Value::Call(n, _, _) | Value::Ident(n, _) if n.starts_with("lm_"))
 }
 
 fn heuristics(v: &Value) -> Result<Vec<HeuristicSpec>, ConfigError> {
@@ -209,7 +225,7 @@ impl SearchConfig {
     pub fn parse(text: &str) -> Result<SearchConfig, ConfigError> {
         let t = text.trim();
         if t.eq_ignore_ascii_case("lama-first") || t.eq_ignore_ascii_case("lama_first") {
-            return Ok(SearchConfig::lama_like());
+            return Ok(SearchConfig::lama_first());
         }
         let mut p = Parser {
             s: t.as_bytes(),
@@ -298,5 +314,39 @@ impl SearchConfig {
             config.h_weight = 1;
         }
         Ok(config)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn landmark_strings_parse_as_the_named_configurations() {
+        let one = "transform=adapt_costs(one)";
+        let text = format!(
+            "lazy_greedy([ff({one}), add({one}), lmcount({one})], preferred=[ff({one}), add({one})], boost=1000)"
+        );
+        assert_eq!(
+            SearchConfig::parse(&text).unwrap(),
+            SearchConfig::ff_add_landmarks()
+        );
+        assert_eq!(
+            SearchConfig::parse("lama-first").unwrap(),
+            SearchConfig::lama_first()
+        );
+        // Fast Downward's own spelling of the landmark count.
+        let fd = SearchConfig::parse(
+            "lazy_greedy([landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()), \
+             transform=adapt_costs(one), pref=false)])",
+        )
+        .unwrap();
+        assert_eq!(
+            fd.evaluators,
+            [HeuristicSpec::new(HeuristicKind::LmCount).cost_type(CostType::One)]
+        );
+        // A factory is only read for the landmark count.
+        assert!(SearchConfig::parse("lazy_greedy([ff(lm_rhw())])").is_err());
+        assert!(SearchConfig::parse("lazy_greedy([lmcount(pref=maybe)])").is_err());
     }
 }

@@ -224,7 +224,16 @@ fn budgets_stop_the_search() {
     );
     let token = roblm::search::CancelToken::new();
     token.cancel();
-    let r = solve(&task, &config, &Budget::unlimited().with_cancel(token)).expect("runs");
+    let r = solve(
+        &task,
+        &config,
+        &Budget::unlimited().with_cancel(token.clone()),
+    )
+    .expect("runs");
+    assert_eq!(r.outcome, Outcome::Cancelled);
+    // Landmark generation, before the first expansion, reads the budget too.
+    let lama = SearchConfig::parse("lama-first").expect("parses");
+    let r = solve(&task, &lama, &Budget::unlimited().with_cancel(token)).expect("runs");
     assert_eq!(r.outcome, Outcome::Cancelled);
     let r = solve(&task, &config, &Budget::unlimited().with_memory_bytes(1)).expect("runs");
     assert_eq!(

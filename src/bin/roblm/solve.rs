@@ -36,8 +36,9 @@ pub struct SolveArgs {
     #[arg(long, value_enum, default_value = "native")]
     pub solver: SolverChoice,
     /// The search, as an FD-style string, e.g. `lazy_greedy([ff()], preferred=[ff()])`,
-    /// `astar(lmcut())`, `lazy_wastar([ff()], w=5)`. Default: lazy greedy search with
-    /// h^FF and preferred operators. With `--solver fast-downward` the spec goes to Fast
+    /// `astar(lmcut())`, `lazy_wastar([ff()], w=5)`, `lama-first`. Default: lazy greedy
+    /// search alternating h^FF, h^add and the landmark count, with the preferred
+    /// operators of h^FF and h^add. With `--solver fast-downward` the spec goes to Fast
     /// Downward as is: an alias (default `lama-first`) or a search string.
     #[arg(long)]
     pub search: Option<String>,
@@ -159,7 +160,7 @@ fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
         SolverChoice::Native => {
             let config = match &args.search {
                 Some(s) => SearchConfig::parse(s).map_err(|e| bad(format!("--search: {e}")))?,
-                None => SearchConfig::default(),
+                None => SearchConfig::ff_add_landmarks(),
             };
             Box::new(NativeSolver::new(config))
         }

@@ -263,7 +263,7 @@ pub struct GroupReport {
     #[serde(default)]
     pub goal_accuracy: f64,
     /// Zip-style accuracies of the best proposal (the paper's reference comparison:
-    /// only the steps both plans have; see [`compare_plans_zip`]).
+    /// only the steps both plans have; see [`compare_plans_zip`](super::metrics::compare_plans_zip)).
     #[serde(default)]
     pub zip: ZipAccuracy,
 }

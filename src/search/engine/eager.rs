@@ -31,7 +31,7 @@ pub fn search(
 
     let init = task.initial_state().words().to_vec();
     let (root, _) = cx.insert(&init, NONE, NONE, 0);
-    if !cx.evaluate(&init, &mut hs, false) {
+    if !cx.evaluate((root, None), &init, &mut hs, false) {
         return Ok(cx.finish(Outcome::Unsolvable));
     }
     let mut best = hs.clone();
@@ -60,7 +60,9 @@ pub fn search(
         cx.stats.expanded += 1;
         if cx.uses_preferred() {
             // Preferred operators of the expanded state (one more evaluation).
-            cx.evaluate(&cur, &mut hs, true);
+            let parent = cx.nodes[id as usize].parent;
+            let parent = (parent != NONE).then_some(super::StateId(parent));
+            cx.evaluate((super::StateId(id), parent), &cur, &mut hs, true);
         }
         let g = cx.nodes[id as usize].g;
         ops.clear();
@@ -73,7 +75,7 @@ pub fn search(
             let s = sid.0 as usize;
             if new {
                 let pref_backup = std::mem::take(&mut cx.preferred);
-                let alive = cx.evaluate(&succ, &mut hs, false);
+                let alive = cx.evaluate((sid, Some(super::StateId(id))), &succ, &mut hs, false);
                 cx.preferred = pref_backup;
                 // One expansion can evaluate many successors.
                 if let Some(o) = cx.interrupted() {

@@ -22,7 +22,7 @@ pub fn search(
 
     let mut cur = task.initial_state().words().to_vec();
     let (mut cur_id, _) = cx.insert(&cur, NONE, NONE, 0);
-    if !cx.evaluate(&cur, &mut hs, want_pref) {
+    if !cx.evaluate((cur_id, None), &cur, &mut hs, want_pref) {
         return Ok(cx.finish(Outcome::Unsolvable));
     }
     let mut best = hs.clone();
@@ -81,7 +81,7 @@ pub fn search(
                 node.parent = parent;
                 node.op = op.0;
             }
-            if !cx.evaluate(&succ, &mut hs, want_pref) {
+            if !cx.evaluate((sid, Some(StateId(parent))), &succ, &mut hs, want_pref) {
                 cx.nodes[sid.0 as usize].status = Status::DeadEnd;
                 continue;
             }

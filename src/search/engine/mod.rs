@@ -147,14 +147,19 @@ impl<'t> Context<'t> {
             .iter()
             .map(|s| index(s, &mut specs))
             .collect();
+        let start = Instant::now();
+        let stop = || {
+            budget.cancel.as_ref().is_some_and(|c| c.is_cancelled())
+                || budget.time.is_some_and(|t| start.elapsed() >= t)
+        };
         let mut heuristics = Vec::with_capacity(specs.len());
         for s in &specs {
-            heuristics.push(s.build(task)?);
+            heuristics.push(s.build_within(task, &stop)?);
         }
         Ok(Context {
             task,
             budget,
-            start: Instant::now(),
+            start,
             registry: StateRegistry::new(task.state_words()),
             nodes: Vec::new(),
             heuristics,
@@ -176,13 +181,19 @@ impl<'t> Context<'t> {
 
     /// Evaluates a state with every evaluator, into `hs`; false for a dead end. With
     /// `want_preferred`, also fills [`Self::preferred`] (deduplicated, marked).
+    /// `path` is the state's id and the parent it was reached from (see
+    /// [`Heuristic::set_path`]).
     pub(crate) fn evaluate(
         &mut self,
+        path: (StateId, Option<StateId>),
         words: &[u64],
         hs: &mut Vec<u64>,
         want_preferred: bool,
     ) -> bool {
         self.stats.evaluated += 1;
+        for h in &mut self.heuristics {
+            h.set_path(path.0 .0, path.1.map(|p| p.0));
+        }
         for &o in &self.preferred {
             self.pref_mark[o.index()] = false;
         }

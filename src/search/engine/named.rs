@@ -76,4 +76,30 @@ impl SearchConfig {
         let ff = HeuristicSpec::new(HeuristicKind::Ff).cost_type(CostType::One);
         Self::lazy_greedy(ff).with_preferred(ff)
     }
+
+    /// LAMA's first iteration as Fast Downward's `lama-first` alias runs it: lazy greedy
+    /// search alternating h^FF and the landmark count (both under unit costs, each in
+    /// its own queue), h^FF's preferred operators in boosted queues, unit-cost g.
+    pub fn lama_first() -> Self {
+        let ff = HeuristicSpec::new(HeuristicKind::Ff).cost_type(CostType::One);
+        let lm = HeuristicSpec::new(HeuristicKind::LmCount).cost_type(CostType::One);
+        let mut config = Self::lazy_greedy(ff).with_preferred(ff);
+        config.evaluators.push(lm);
+        config.cost_type = CostType::One;
+        config
+    }
+
+    /// Lazy greedy search alternating h^FF, h^add and the landmark count (unit costs,
+    /// one queue each), with the preferred operators of h^FF and h^add boosted: LAMA's
+    /// scheme with h^add beside its two heuristics. The default of `roblm solve`: on
+    /// the IPC sets it solves what either `lama_first` or h^FF with h^add alone solves
+    /// in nearly every task (docs/solver.md).
+    pub fn ff_add_landmarks() -> Self {
+        let ff = HeuristicSpec::new(HeuristicKind::Ff).cost_type(CostType::One);
+        let add = HeuristicSpec::new(HeuristicKind::HAdd).cost_type(CostType::One);
+        let lm = HeuristicSpec::new(HeuristicKind::LmCount).cost_type(CostType::One);
+        let mut config = Self::lazy_greedy(ff).with_preferred(ff).with_preferred(add);
+        config.evaluators.extend([add, lm]);
+        config
+    }
 }

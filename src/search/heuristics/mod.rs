@@ -8,16 +8,20 @@
 //! | h^add | [`hadd`] | no | yes | yes (of its relaxed plan) |
 //! | h^FF | [`ff`] | no | yes | yes (helpful actions) |
 //! | LM-cut | [`lmcut`] | yes | yes | no |
+//! | landmark count | [`lmcount`] | no | yes | yes (achievers of next landmarks) |
 //!
 //! "Safe" means an infinite value (a dead end) is only reported for states from which
 //! the goal is truly unreachable, so searches stay complete. The relaxed exploration
-//! shared by h^max, h^add and h^FF lives once in [`relaxed`].
+//! shared by h^max, h^add and h^FF lives once in [`relaxed`]; the landmarks the
+//! landmark count counts are found in [`landmarks`].
 
 pub mod blind;
 pub mod ff;
 pub mod goal_count;
 pub mod hadd;
 pub mod hmax;
+pub mod landmarks;
+pub mod lmcount;
 pub mod lmcut;
 pub mod relaxed;
 
@@ -61,6 +65,11 @@ pub trait Heuristic: Send {
     fn has_preferred(&self) -> bool {
         false
     }
+
+    /// Called by the search right before [`evaluate`](Self::evaluate): the state's id
+    /// and the id of the parent it was reached from (`None` for the initial state).
+    /// Only path-dependent heuristics (the landmark count) use it.
+    fn set_path(&mut self, _state: u32, _parent: Option<u32>) {}
 }
 
 /// The heuristics, by name: what the typed options and the FD-style strings choose from.
@@ -79,6 +88,8 @@ pub enum HeuristicKind {
     Ff,
     /// [`lmcut::LmCut`].
     LmCut,
+    /// [`lmcount::LmCount`].
+    LmCount,
 }
 
 /// A heuristic with its cost type.
@@ -118,6 +129,16 @@ impl HeuristicSpec {
         &self,
         task: &'t Task,
     ) -> Result<Box<dyn Heuristic + 't>, crate::search::Error> {
+        self.build_within(task, &|| false)
+    }
+
+    /// Builds the heuristic for `task`; a heuristic whose set-up can take long (the
+    /// landmark count's landmarks) asks `stop` whether the budget is spent.
+    pub fn build_within<'t>(
+        &self,
+        task: &'t Task,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<Box<dyn Heuristic + 't>, crate::search::Error> {
         Ok(match self.kind {
             HeuristicKind::Blind => Box::new(blind::Blind::new(task, self.cost_type)),
             HeuristicKind::GoalCount => Box::new(goal_count::GoalCount::new(task)),
@@ -125,6 +146,9 @@ impl HeuristicSpec {
             HeuristicKind::HAdd => Box::new(hadd::HAdd::new(task, self.cost_type)),
             HeuristicKind::Ff => Box::new(ff::Ff::new(task, self.cost_type)),
             HeuristicKind::LmCut => Box::new(lmcut::LmCut::new(task, self.cost_type)?),
+            HeuristicKind::LmCount => {
+                Box::new(lmcount::LmCount::new_within(task, self.cost_type, stop))
+            }
         })
     }
 }

@@ -1,0 +1,298 @@
+//! Fact landmarks of a task and their orderings, from its delete relaxation.
+//!
+//! A landmark is a proposition (a literal, as in [`relaxed`](super::relaxed)) that is
+//! true at some point of every plan. Every plan is also a plan of the delete relaxation,
+//! so the landmarks of the relaxation are landmarks of the task. They are found by
+//! label propagation over the relaxed planning graph from the initial state (Zhu and
+//! Givan 2003; Keyder, Richter and Helmert 2010): the label of a proposition is the set
+//! of propositions every relaxed path to it passes through,
+//!
+//! `label(p) = {p}` for `p` true initially, else
+//! `label(p) = {p} ∪ ⋂ over the achievers a of p of ⋃ over q in pre(a) of label(q)`,
+//!
+//! computed as a greatest fixpoint (labels only shrink). The landmarks are the union of
+//! the goal propositions' labels; a goal without label is unreachable even relaxed, so
+//! the task has no plan.
+//!
+//! Orderings are *necessary*: `l -> l'` when `l` is a precondition of every achiever of
+//! `l'` that the relaxation can apply, so `l` holds in the state right before `l'` is
+//! first achieved (a sub-relation of the greedy-necessary orderings of LAMA). They tell
+//! the landmark-count heuristic which reached landmarks are needed again.
+
+use super::relaxed::{Relaxed, AXIOM};
+use super::CostType;
+use crate::task::{FactId, State, Task};
+
+/// The landmarks of a task from its initial state, with orderings and achievers.
+#[derive(Debug, Clone, Default)]
+pub struct LandmarkGraph {
+    /// The propositions (`2f`: fact `f` holds, `2f + 1`: it does not), one per landmark.
+    pub props: Vec<u32>,
+    /// True for landmarks that are goal propositions.
+    pub is_goal: Vec<bool>,
+    /// True for landmarks that hold in the initial state.
+    pub initially_true: Vec<bool>,
+    /// For each landmark, the landmarks necessarily ordered before it.
+    pub before: Vec<Vec<u32>>,
+    /// For each landmark, the ground operators that can achieve it (each once).
+    pub achievers: Vec<Vec<u32>>,
+    /// For each landmark, the cheapest cost (under the cost type) of an achiever; 0 for
+    /// one achieved by an axiom only.
+    pub min_cost: Vec<u64>,
+}
+
+/// Landmark generation stopped before its fixpoint (time limit or cancellation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Interrupted;
+
+/// Whether proposition `p` holds in the packed state.
+#[inline]
+pub fn holds(state: &[u64], p: u32) -> bool {
+    let fact = FactId(p / 2);
+    State::contains_in(state, fact) == (p % 2 == 0)
+}
+
+impl LandmarkGraph {
+    /// The landmarks of `task` (costs of achievers under `cost_type`); `None` when the
+    /// goal is unreachable even in the delete relaxation.
+    pub fn new(task: &Task, cost_type: CostType) -> Option<Self> {
+        Self::new_within(task, cost_type, &|| false).unwrap_or_default()
+    }
+
+    /// As [`new`](Self::new), asking `stop` every 1024 steps of the fixpoint whether to
+    /// give up (a search's time limit or cancellation); `Err` when it did.
+    pub fn new_within(
+        task: &Task,
+        cost_type: CostType,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<Option<Self>, Interrupted> {
+        let relaxed = Relaxed::new(task, cost_type);
+        let nprops = task.num_facts() * 2;
+        let init = task.initial_state();
+        let init = init.words();
+        // label[p]: None is "not reached yet" (the full set); Some is sorted.
+        let mut label: Vec<Option<Vec<u32>>> = vec![None; nprops];
+        for f in 0..task.num_facts() {
+            let p = if State::contains_in(init, FactId(f as u32)) {
+                2 * f
+            } else if relaxed.neg_used[f] {
+                2 * f + 1
+            } else {
+                continue;
+            };
+            label[p] = Some(vec![p as u32]);
+        }
+        // Worklist of relaxed operators whose preconditions' labels changed.
+        let nops = relaxed.ops.len();
+        let mut queued = vec![true; nops];
+        let mut work: std::collections::VecDeque<u32> = (0..nops as u32).collect();
+        let mut union: Vec<u32> = Vec::new();
+        let mut steps = 0u32;
+        while let Some(oi) = work.pop_front() {
+            steps = steps.wrapping_add(1);
+            if steps % 1024 == 0 && stop() {
+                return Err(Interrupted);
+            }
+            queued[oi as usize] = false;
+            union.clear();
+            let mut applicable = true;
+            for &q in relaxed.pre_of_op(oi) {
+                match &label[q as usize] {
+                    Some(l) => union.extend_from_slice(l),
+                    None => {
+                        applicable = false;
+                        break;
+                    }
+                }
+            }
+            if !applicable {
+                continue;
+            }
+            union.sort_unstable();
+            union.dedup();
+            for &p in relaxed.eff_of_op(oi) {
+                let changed = match &mut label[p as usize] {
+                    slot @ None => {
+                        let mut l = union.clone();
+                        if let Err(at) = l.binary_search(&p) {
+                            l.insert(at, p);
+                        }
+                        *slot = Some(l);
+                        true
+                    }
+                    Some(l) => {
+                        let before = l.len();
+                        l.retain(|x| *x == p || union.binary_search(x).is_ok());
+                        l.len() != before
+                    }
+                };
+                if changed {
+                    let (s, e) = (
+                        relaxed.pre_of_start[p as usize],
+                        relaxed.pre_of_start[p as usize + 1],
+                    );
+                    for k in s..e {
+                        let o = relaxed.pre_of[k as usize];
+                        if !queued[o as usize] {
+                            queued[o as usize] = true;
+                            work.push_back(o);
+                        }
+                    }
+                }
+            }
+        }
+        let mut landmarks: Vec<u32> = Vec::new();
+        for &g in &relaxed.goal {
+            match &label[g as usize] {
+                Some(l) => landmarks.extend_from_slice(l),
+                None => return Ok(None),
+            }
+        }
+        landmarks.sort_unstable();
+        landmarks.dedup();
+        let mut index = vec![u32::MAX; nprops];
+        for (i, &p) in landmarks.iter().enumerate() {
+            index[p as usize] = i as u32;
+        }
+        let n = landmarks.len();
+        let mut graph = LandmarkGraph {
+            props: landmarks.clone(),
+            is_goal: landmarks.iter().map(|p| relaxed.goal.contains(p)).collect(),
+            initially_true: landmarks.iter().map(|&p| holds(init, p)).collect(),
+            before: vec![Vec::new(); n],
+            achievers: vec![Vec::new(); n],
+            min_cost: vec![u64::MAX; n],
+        };
+        // Achievers, their cheapest cost and the preconditions all of them share.
+        let mut common: Vec<Option<Vec<u32>>> = vec![None; n];
+        for oi in 0..nops as u32 {
+            let pre = relaxed.pre_of_op(oi);
+            if pre.iter().any(|&q| label[q as usize].is_none()) {
+                continue; // never applicable, even relaxed
+            }
+            let op = &relaxed.ops[oi as usize];
+            for &p in relaxed.eff_of_op(oi) {
+                let li = index[p as usize];
+                if li == u32::MAX {
+                    continue;
+                }
+                let li = li as usize;
+                graph.min_cost[li] = graph.min_cost[li].min(op.cost);
+                if op.op != AXIOM && !graph.achievers[li].contains(&op.op) {
+                    graph.achievers[li].push(op.op);
+                }
+                let mine: Vec<u32> = pre
+                    .iter()
+                    .map(|&q| index[q as usize])
+                    .filter(|&q| q != u32::MAX && q as usize != li)
+                    .collect();
+                common[li] = Some(match common[li].take() {
+                    None => mine,
+                    Some(c) => c.into_iter().filter(|q| mine.contains(q)).collect(),
+                });
+            }
+        }
+        for (li, shared) in common.into_iter().enumerate() {
+            if graph.min_cost[li] == u64::MAX {
+                graph.min_cost[li] = 0; // true initially, never achieved again
+            }
+            if !graph.initially_true[li] {
+                graph.before[li] = shared.unwrap_or_default();
+            }
+        }
+        Ok(Some(graph))
+    }
+
+    /// Number of landmarks.
+    pub fn len(&self) -> usize {
+        self.props.len()
+    }
+
+    /// True when there are none (a task whose goal holds initially and has no goal).
+    pub fn is_empty(&self) -> bool {
+        self.props.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pddl::{parse_domain, parse_problem};
+
+    const DOMAIN: &str = "(define (domain keys)
+      (:requirements :strips)
+      (:predicates (at ?p) (key) (open) (treasure))
+      (:action move :parameters (?a ?b) :precondition (at ?a) :effect (and (at ?b) (not (at ?a))))
+      (:action take-key :parameters () :precondition (at room2) :effect (key))
+      (:action unlock :parameters () :precondition (and (at room3) (key)) :effect (open))
+      (:action take :parameters () :precondition (and (open) (at room1)) :effect (treasure)))";
+
+    fn task(problem: &str) -> Task {
+        let d = parse_domain(DOMAIN, "keys.pddl").unwrap();
+        let p = parse_problem(problem, "p.pddl").unwrap();
+        Task::ground(&d, &p).unwrap()
+    }
+
+    fn names(task: &Task, g: &LandmarkGraph, list: &[u32]) -> Vec<String> {
+        let mut v: Vec<String> = list
+            .iter()
+            .map(|&l| task.fact_name(FactId(g.props[l as usize] / 2)))
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn keys_doors_and_the_goal_are_landmarks_in_order() {
+        let t = task(
+            "(define (problem p) (:domain keys) (:objects room1 room2 room3)
+             (:init (at room1)) (:goal (treasure)))",
+        );
+        let g = LandmarkGraph::new(&t, CostType::One).unwrap();
+        let all: Vec<u32> = (0..g.len() as u32).collect();
+        assert_eq!(
+            names(&t, &g, &all),
+            [
+                "(at room1)",
+                "(at room2)",
+                "(at room3)",
+                "(key)",
+                "(open)",
+                "(treasure)"
+            ]
+        );
+        let of = |name: &str| {
+            (0..g.len())
+                .find(|&l| t.fact_name(FactId(g.props[l] / 2)) == name)
+                .unwrap()
+        };
+        assert_eq!(
+            names(&t, &g, &g.before[of("(open)")]),
+            ["(at room3)", "(key)"]
+        );
+        assert_eq!(
+            names(&t, &g, &g.before[of("(treasure)")]),
+            ["(at room1)", "(open)"]
+        );
+        assert_eq!(names(&t, &g, &g.before[of("(key)")]), ["(at room2)"]);
+        assert!(g.is_goal[of("(treasure)")] && g.initially_true[of("(at room1)")]);
+        assert_eq!(g.achievers[of("(open)")].len(), 1);
+    }
+
+    #[test]
+    fn a_goal_unreachable_even_relaxed_has_no_landmarks() {
+        let d = parse_domain(
+            "(define (domain d) (:requirements :strips) (:predicates (p) (q))
+              (:action a :parameters () :precondition (p) :effect (q)))",
+            "d.pddl",
+        )
+        .unwrap();
+        let p = parse_problem(
+            "(define (problem p) (:domain d) (:init) (:goal (q)))",
+            "p.pddl",
+        )
+        .unwrap();
+        let t = Task::ground(&d, &p).unwrap();
+        assert!(LandmarkGraph::new(&t, CostType::One).is_none());
+    }
+}
