@@ -152,3 +152,75 @@ impl HeuristicSpec {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pddl::{parse_domain, parse_problem};
+
+    /// A one-way chain n0 -> n1 -> n2 -> n3 and an errand at n1: go to n3 and have got
+    /// the parcel. The optimum is 4 (move, get, move, move).
+    fn chain() -> Task {
+        let d = parse_domain(
+            "(define (domain chain) (:requirements :strips)
+              (:predicates (at ?x) (link ?x ?y) (got))
+              (:action move :parameters (?a ?b) :precondition (and (at ?a) (link ?a ?b))
+                 :effect (and (at ?b) (not (at ?a))))
+              (:action get :parameters () :precondition (at n1) :effect (got)))",
+            "chain.pddl",
+        )
+        .unwrap();
+        let p = parse_problem(
+            "(define (problem p) (:domain chain) (:objects n0 n1 n2 n3)
+              (:init (at n0) (link n0 n1) (link n1 n2) (link n2 n3))
+              (:goal (and (at n3) (got))))",
+            "p.pddl",
+        )
+        .unwrap();
+        Task::ground(&d, &p).unwrap()
+    }
+
+    #[test]
+    fn every_heuristic_gives_its_known_value_on_the_chain() {
+        let task = chain();
+        // Grounding keeps only the reachable operators: three moves and the errand.
+        assert_eq!(task.operators().len(), 4);
+        let s0 = task.initial_state().words().to_vec();
+        for (kind, want) in [
+            (HeuristicKind::Blind, 1),
+            (HeuristicKind::GoalCount, 2),
+            (HeuristicKind::HMax, 3),    // the longer of the two goals
+            (HeuristicKind::HAdd, 5),    // 3 to n3 plus 2 for the parcel
+            (HeuristicKind::Ff, 4),      // the relaxed plan: three moves and get
+            (HeuristicKind::LmCut, 4),   // the optimum here
+            (HeuristicKind::LmCount, 4), // (at n1), (at n2), (at n3), (got)
+        ] {
+            let spec = HeuristicSpec::new(kind).cost_type(CostType::One);
+            let mut h = spec.build(&task).unwrap();
+            h.set_path(0, None);
+            assert_eq!(h.evaluate(&s0, None), Some(want), "{}", h.name());
+        }
+    }
+
+    #[test]
+    fn helpful_actions_start_the_relaxed_plan() {
+        let task = chain();
+        let s0 = task.initial_state().words().to_vec();
+        for kind in [
+            HeuristicKind::Ff,
+            HeuristicKind::HAdd,
+            HeuristicKind::LmCount,
+        ] {
+            let mut h = HeuristicSpec::new(kind).build(&task).unwrap();
+            assert!(h.has_preferred());
+            let mut preferred = Vec::new();
+            h.set_path(0, None);
+            h.evaluate(&s0, Some(&mut preferred));
+            let names: Vec<String> = preferred
+                .iter()
+                .map(|&o| task.plan_step(o).to_string())
+                .collect();
+            assert_eq!(names, ["(move n0 n1)"], "{}", h.name());
+        }
+    }
+}
