@@ -5,8 +5,9 @@
 //!
 //! - greedy generation of 48 tokens after a 64-token prompt, key/value cache on both
 //!   sides, tokens/s, for the 124M `gpt2` config and the shipped `alfred-small` config;
-//! - training tokens/s of the shipped config, with 1 and 2 libtorch threads, and where a
-//!   step's time goes.
+//! - training tokens/s of the shipped config, with 1 and 2 libtorch threads, against a
+//!   plain PyTorch loop over the same model, samples, batch and optimiser
+//!   (`scripts/lm_bench_train_hf.py`, 20 s each side), and where a step's time goes.
 //!
 //! Set `ROBLM_BENCH_REPEATS` (default 5) to change the repetitions; medians are reported.
 
@@ -85,6 +86,39 @@ fn hugging_face(config: &Gpt2Config, repeats: usize) -> Option<f64> {
     value["tokens_per_second"].as_f64()
 }
 
+/// Training tokens/s of a plain PyTorch loop over the same model, samples, batch and
+/// optimiser (`scripts/lm_bench_train_hf.py`), `None` when `.venv` lacks transformers.
+fn pytorch_training(config: &Gpt2Config, prompt: usize, threads: i32) -> Option<f64> {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = Command::new(format!("{root}/.venv/bin/python"))
+        .arg(format!("{root}/scripts/lm_bench_train_hf.py"))
+        .args(
+            [
+                config.n_layer,
+                config.n_head,
+                config.n_embd,
+                config.vocab_size,
+                config.n_positions,
+                prompt as i64,
+                32,
+                threads as i64,
+                20,
+            ]
+            .map(|v| v.to_string()),
+        )
+        .output()
+        .ok()?;
+    if !out.status.success() {
+        eprintln!(
+            "PyTorch training side failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        return None;
+    }
+    let value: serde_json::Value = serde_json::from_slice(&out.stdout).ok()?;
+    value["tokens_per_second"].as_f64()
+}
+
 /// Training throughput on synthetic samples of `prompt` prompt tokens and 30-50 plan tokens.
 fn training_tokens_per_second(config: &Gpt2Config, prompt: usize) -> TrainReport {
     tch::manual_seed(0);
@@ -149,8 +183,8 @@ fn main() {
     }
     let config = Gpt2Config::alfred_small(2048);
     println!();
-    println!("| training alfred-small, batch 32 | libtorch threads | tokens/s | steps | forward s | backward s | optimizer s | batching s |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("| training alfred-small, batch 32 | libtorch threads | tokens/s | plain PyTorch tokens/s | ratio | steps | forward s | backward s | optimizer s | batching s |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     let default_threads = tch::get_num_threads();
     // None-context samples (~14 prompt tokens) and graph-context ones (~128).
     for (name, prompt) in [
@@ -160,9 +194,17 @@ fn main() {
         for threads in [1, 2] {
             tch::set_num_threads(threads);
             let r = training_tokens_per_second(&config, prompt);
+            let torch = pytorch_training(&config, prompt, threads);
+            let (torch_text, ratio) = match torch {
+                Some(t) => (
+                    format!("{t:.0}"),
+                    format!("{:.2}x", r.tokens_per_second / t),
+                ),
+                None => ("n/a".into(), "n/a".into()),
+            };
             let p = &r.phases;
             println!(
-                "| {name} | {threads} | {:.0} | {} | {:.1} | {:.1} | {:.1} | {:.2} |",
+                "| {name} | {threads} | {:.0} | {torch_text} | {ratio} | {} | {:.1} | {:.1} | {:.1} | {:.2} |",
                 r.tokens_per_second, r.steps, p.forward, p.backward, p.optimizer, p.batching
             );
         }

@@ -22,6 +22,53 @@ fn without_the_feature_lm_commands_exit_3() {
     }
 }
 
+/// In an `lm` build `roblm` hands model commands to `roblm-lm` beside it; without it they
+/// exit 3 naming the binary, and the symbolic commands still run.
+#[cfg(feature = "lm")]
+#[test]
+fn model_commands_need_roblm_lm_beside_roblm() {
+    let dir = tempfile::tempdir().unwrap();
+    let alone = dir.path().join("roblm");
+    std::fs::copy(env!("CARGO_BIN_EXE_roblm"), &alone).unwrap();
+    let out = Command::new(&alone)
+        .args(["lm", "logits", "--model"])
+        .arg(common::data("lm/tiny-gpt2"))
+        .args(["--text", "put"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("roblm-lm") && err.contains("--features lm --bins"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+    let blocks = common::domain_file("blocksworld/domain.pddl");
+    let out = Command::new(&alone)
+        .arg("check")
+        .arg(&blocks)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // `--model rules` needs no model: `plan` runs in `roblm` itself.
+    let out = Command::new(&alone)
+        .args(["plan", "--model", "rules", "--scene"])
+        .arg(common::data("scene/living_room.json"))
+        .args(["--goal", "put a pillow on the sofa", "--json"])
+        .output()
+        .unwrap();
+    assert_ne!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 #[cfg(feature = "lm")]
 #[test]
 fn logits_prints_hugging_face_numbers() {
