@@ -9,6 +9,8 @@ mod args;
 mod check;
 #[path = "../roblm/cli.rs"]
 mod cli;
+#[path = "../roblm/decode.rs"]
+mod decode;
 #[path = "../roblm/eval.rs"]
 mod eval;
 #[path = "../roblm/exit.rs"]

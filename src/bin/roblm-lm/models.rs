@@ -6,14 +6,14 @@ use std::path::Path;
 
 use roblm::SubgoalProposer;
 
-use crate::cli::Command;
+use crate::decode::Decode;
 use crate::exit;
+use crate::exit::Failure;
 use crate::lm::LmArgs;
-use crate::setup::{Decode, Failure};
 use crate::train::TrainArgs;
 
 /// This binary runs every command itself.
-pub fn hand_over(_command: &Command) -> Option<u8> {
+pub fn hand_over(_needs_model: bool) -> Option<u8> {
     None
 }
 

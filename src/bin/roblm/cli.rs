@@ -52,7 +52,7 @@ pub fn main() -> std::process::ExitCode {
             return std::process::ExitCode::from(code);
         }
     };
-    if let Some(code) = crate::models::hand_over(&cli.command) {
+    if let Some(code) = crate::models::hand_over(cli.command.needs_model()) {
         return std::process::ExitCode::from(code);
     }
     // Warnings (a skipped trajectory, a rejected fallback) reach stderr by default.
@@ -66,8 +66,8 @@ pub fn main() -> std::process::ExitCode {
         Command::Solve(a) => solve::run(a),
         Command::Alfred(a) => alfred::run(a),
         Command::Graph2nl(a) => graph2nl::run(a),
-        Command::Lm(a) => lm::run(a),
-        Command::Train(a) => train::run(a),
+        Command::Lm(a) => crate::models::run_lm(a),
+        Command::Train(a) => crate::models::run_train(a),
         Command::Eval(a) => eval::run(a),
         Command::Plan(a) => plan::run(a),
         Command::Paper(a) => paper::run(a),
@@ -77,8 +77,7 @@ pub fn main() -> std::process::ExitCode {
 
 impl Command {
     /// Whether the command runs a language model: `lm`, `train`, and `plan` or `eval`
-    /// with a model folder (not `--model rules`). Read by `roblm`'s hand-over only.
-    #[allow(dead_code)]
+    /// with a model folder (not `--model rules`).
     pub fn needs_model(&self) -> bool {
         match self {
             Command::Lm(_) | Command::Train(_) => true,

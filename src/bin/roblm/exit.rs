@@ -44,3 +44,6 @@ Exit codes:
   10  solve: proven unsolvable
   11  solve: search ended without plan or proof
   12  solve: budget exhausted";
+
+/// An error with its exit code.
+pub type Failure = (u8, String);

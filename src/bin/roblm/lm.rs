@@ -70,8 +70,3 @@ pub struct GenerateArgs {
     #[arg(long)]
     pub raw: bool,
 }
-
-/// Runs `lm`.
-pub fn run(args: LmArgs) -> u8 {
-    crate::models::run_lm(args)
-}

@@ -7,6 +7,7 @@ mod alfred;
 mod args;
 mod check;
 mod cli;
+mod decode;
 mod eval;
 mod exit;
 mod graph2nl;

@@ -10,10 +10,10 @@ use std::path::Path;
 
 use roblm::SubgoalProposer;
 
-use crate::cli::Command;
+use crate::decode::Decode;
 use crate::exit;
+use crate::exit::Failure;
 use crate::lm::LmArgs;
-use crate::setup::{Decode, Failure};
 use crate::train::TrainArgs;
 
 /// What a model command says in a build without the feature.
@@ -22,10 +22,10 @@ const WITHOUT_LM: &str = "roblm was built without the lm feature (rebuild with `
 /// The binary that runs model commands, beside this one.
 const LM_BINARY: &str = "roblm-lm";
 
-/// Hands a command that needs a model to `roblm-lm` (in an `lm` build); `None` when this
-/// binary runs it. Returns only when the hand-over failed, with the exit code.
-pub fn hand_over(command: &Command) -> Option<u8> {
-    if !cfg!(feature = "lm") || !command.needs_model() {
+/// Hands a command that needs a model (`needs_model`) to `roblm-lm` (in an `lm` build);
+/// `None` when this binary runs it. Returns only when the hand-over failed, with the exit code.
+pub fn hand_over(needs_model: bool) -> Option<u8> {
+    if !cfg!(feature = "lm") || !needs_model {
         return None;
     }
     let lm = match std::env::current_exe() {

@@ -43,50 +43,8 @@ impl From<SelectionChoice> for Selection {
     }
 }
 
-/// An error with its exit code.
-pub type Failure = (u8, String);
-
-/// How a GPT-2 proposer decodes and ranks (the CLI's `--beams` and `--rank-by-goal`).
-/// Only `roblm-lm` loads models, so `roblm` itself reads none of it but `describe`.
-#[derive(Debug, Clone, Copy)]
-#[allow(dead_code)]
-pub struct Decode {
-    /// Beams (1: greedy).
-    pub beams: usize,
-    /// Rank candidates by their goal first.
-    pub rank_by_goal: bool,
-    /// Sample instead of beam search (`--sample`), with its settings.
-    pub sampling: Option<Sampling>,
-    /// libtorch CPU threads of whichever thread decodes (`--threads`).
-    pub threads: i32,
-}
-
-/// Sampled decoding: the truncation, temperature, how many sequences and the seed.
-#[derive(Debug, Clone, Copy)]
-pub struct Sampling {
-    /// `top-k` and/or `top-p`.
-    pub spec: crate::args::SampleSpec,
-    /// Temperature (> 0).
-    pub temperature: f64,
-    /// Sequences drawn per request.
-    pub num_samples: usize,
-    /// Seed of the sampler (every request draws from the same seed: reproducible).
-    pub seed: u64,
-}
-
-impl Decode {
-    /// How it decodes, for reports: `greedy`, `beams=8`, or the sampling settings.
-    pub fn describe(&self) -> String {
-        match &self.sampling {
-            Some(s) => format!(
-                "sample {} temperature={} samples={} seed={}",
-                s.spec, s.temperature, s.num_samples, s.seed
-            ),
-            None if self.beams <= 1 => "greedy".to_string(),
-            None => format!("beams={}", self.beams),
-        }
-    }
-}
+pub use crate::decode::{Decode, Sampling};
+pub use crate::exit::Failure;
 
 /// The proposer named by `--model`: `rules`, or a model folder (feature `lm`) decoding
 /// as `decode` says.

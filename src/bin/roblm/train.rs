@@ -121,8 +121,3 @@ pub enum MissingTarget {
     /// Leave the sample out.
     Skip,
 }
-
-/// Runs `train`.
-pub fn run(args: TrainArgs) -> u8 {
-    crate::models::run_train(args)
-}
