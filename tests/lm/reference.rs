@@ -374,6 +374,7 @@ fn our_checkpoints_open_in_hugging_face() {
         eprintln!("skipped: no transformers in .venv (run scripts/setup_transformers.sh)");
         return;
     }
+    let _rng = crate::TORCH_RNG.lock().unwrap_or_else(|e| e.into_inner());
     tch::manual_seed(3);
     let mut config = Gpt2Config::tiny(97);
     config.n_inner = Some(40);

@@ -8,8 +8,7 @@ use roblm::lm::{Gpt2, Gpt2Config, PlanTokenizer, TrainOptions, Trainer, Training
 use roblm::subgoal::parse_plan;
 use tch::Device;
 
-/// libtorch's generator is global: tests that seed it and train run one at a time.
-static TORCH_RNG: std::sync::Mutex<()> = std::sync::Mutex::new(());
+use crate::TORCH_RNG;
 
 fn samples() -> (PlanTokenizer, Vec<EncodedSample>) {
     let (records, _) = alfred_samples(
