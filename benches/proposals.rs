@@ -1,7 +1,9 @@
 //! Proposals of the shipped GPT-2 on real requests: the first `valid_seen` trajectories'
 //! requests with their graph contexts, proposed at 1, 4, 8 and 16 beams (constrained and
-//! typed decoding, as `roblm plan` does). Prints a table of proposals/s and the median
-//! and slowest time per request; building the contexts is not timed.
+//! typed decoding, as `roblm plan` does), by libtorch and by the CPU decoder in turn.
+//! Prints a table of proposals/s, the median and slowest time per request, the median
+//! per-request ratio of the two backends, and how many requests they proposed the same
+//! candidates for; building the contexts is not timed.
 //!
 //! Run: `cargo bench --features lm --bench proposals [-- TRAJECTORIES]` (default 10; needs
 //! `../shared` and `models/gpt2-graph`, prints a skip message without them).
@@ -14,7 +16,7 @@ use std::time::Instant;
 
 use roblm::alfred::dataset::trajectory_files;
 use roblm::alfred::{Library, Trajectory};
-use roblm::lm::{Decoding, Gpt2Proposer, ProposerOptions};
+use roblm::lm::{Backend, Decoding, Gpt2Proposer, ProposerOptions};
 use roblm::pipeline::{AlfredWorld, ContextMode, ContextSource, World};
 use roblm::subgoal::{ProposalRequest, SubgoalProposer};
 
@@ -75,10 +77,16 @@ fn main() {
         requests.len(),
         tch::get_num_threads()
     );
-    println!("| beams | proposals/s | median ms | max ms | candidates |");
-    println!("|---:|---:|---:|---:|---:|");
+    println!(
+        "Each request is proposed by both backends in turn (libtorch, then the CPU decoder); \
+         `same` counts the requests whose candidates agree in text and order."
+    );
+    println!(
+        "| beams | backend | proposals/s | median ms | max ms | candidates | median torch / cpu | same |"
+    );
+    println!("|---:|---|---:|---:|---:|---:|---:|---:|");
     for beams in [1usize, 4, 8, 16] {
-        let options = ProposerOptions {
+        let options = |backend| ProposerOptions {
             decoding: if beams == 1 {
                 Decoding::Greedy
             } else {
@@ -87,37 +95,69 @@ fn main() {
                     length_penalty: 1.0,
                 }
             },
+            backend,
             ..ProposerOptions::default()
         };
-        let proposer = match Gpt2Proposer::load(&model, options) {
-            Ok(p) => p,
-            Err(e) => {
+        let proposers = match (
+            Gpt2Proposer::load(&model, options(Backend::Torch)),
+            Gpt2Proposer::load(&model, options(Backend::Cpu)),
+        ) {
+            (Ok(t), Ok(c)) => [t, c],
+            (Err(e), _) | (_, Err(e)) => {
                 eprintln!("skipped: {e}");
                 return;
             }
         };
-        // One warm-up request: the first call pays for libtorch's lazy set-up.
-        let _ = proposer.propose(&requests[0]);
-        let mut times = Vec::with_capacity(requests.len());
-        let mut candidates = 0;
-        let start = Instant::now();
+        // One warm-up request each: the first call pays for lazy set-up.
+        for p in &proposers {
+            let _ = p.propose(&requests[0]);
+        }
+        let mut times = [Vec::new(), Vec::new()];
+        let mut totals = [0.0f64; 2];
+        let mut candidates = [0usize; 2];
+        let mut ratios = Vec::new();
+        let mut same = 0;
         for request in &requests {
             let request = ProposalRequest {
                 max_candidates: beams,
                 ..request.clone()
             };
-            let t = Instant::now();
-            candidates += proposer.propose(&request).map_or(0, |p| p.len());
-            times.push(t.elapsed().as_secs_f64() * 1e3);
+            let mut texts = Vec::new();
+            let mut took = [0.0f64; 2];
+            for (i, proposer) in proposers.iter().enumerate() {
+                let t = Instant::now();
+                let proposals = proposer.propose(&request).unwrap_or_default();
+                took[i] = t.elapsed().as_secs_f64();
+                candidates[i] += proposals.len();
+                texts.push(proposals.into_iter().map(|p| p.text).collect::<Vec<_>>());
+            }
+            for i in 0..2 {
+                times[i].push(took[i] * 1e3);
+                totals[i] += took[i];
+            }
+            ratios.push(took[0] / took[1].max(1e-9));
+            same += usize::from(texts[0] == texts[1]);
         }
-        let total = start.elapsed().as_secs_f64();
-        times.sort_by(f64::total_cmp);
-        println!(
-            "| {beams} | {:.1} | {:.1} | {:.1} | {:.1} |",
-            requests.len() as f64 / total,
-            times[times.len() / 2],
-            times.last().copied().unwrap_or(0.0),
-            candidates as f64 / requests.len() as f64
-        );
+        ratios.sort_by(f64::total_cmp);
+        for (i, name) in ["torch", "cpu"].iter().enumerate() {
+            times[i].sort_by(f64::total_cmp);
+            println!(
+                "| {beams} | {name} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} |",
+                requests.len() as f64 / totals[i],
+                times[i][times[i].len() / 2],
+                times[i].last().copied().unwrap_or(0.0),
+                candidates[i] as f64 / requests.len() as f64,
+                if i == 1 {
+                    format!("{:.2}", ratios[ratios.len() / 2])
+                } else {
+                    String::new()
+                },
+                if i == 1 {
+                    format!("{same}/{}", requests.len())
+                } else {
+                    String::new()
+                },
+            );
+        }
     }
 }

@@ -4,12 +4,15 @@
 //! - [`Gpt2Config`] ([`config`]): the model's shape, Hugging Face `config.json` in and out.
 //! - [`Gpt2`] ([`model`]): the network; loads and saves Hugging Face checkpoints
 //!   (`model.safetensors`) unchanged, with a key/value cache for decoding.
+//! - [`CpuGpt2`] ([`cpu`]): the same network evaluated over its weights on the CPU
+//!   without libtorch's per-operation cost, what proposals decode with there.
 //! - [`PlanTokenizer`] ([`tokenizer`]): a GPT-2 `tokenizer.json`, or a byte-level BPE trained
 //!   on the training texts, with the special tokens `<SEP>`, `<BOS>`, `<EOS>`.
 //! - [`TrainingSample`] ([`sample`]): `sentence [<SEP> context] <BOS> [GOAL ; ]0.Action(arg) ... <EOS>`,
 //!   and [`alfred_samples`], which writes them from an ALFRED split.
 //! - [`train`]: causal-LM fine-tuning or training from scratch on the plan tokens.
-//! - [`generate`]: greedy, sampling, beam search, batched, optionally constrained.
+//! - [`generate`]: greedy, sampling, beam search, batched, optionally constrained, over
+//!   any [`Decoder`].
 //! - [`Gpt2Proposer`] ([`proposer`]): a [`SubgoalProposer`](crate::SubgoalProposer).
 //!
 //! ```no_run
@@ -30,6 +33,7 @@
 use std::path::Path;
 
 pub mod config;
+pub mod cpu;
 pub mod generate;
 pub mod model;
 pub mod proposer;
@@ -39,9 +43,10 @@ pub mod tokenizer;
 pub mod train;
 
 pub use config::Gpt2Config;
-pub use generate::{Decoding, GenerateOptions, Generated, Generator};
+pub use cpu::{CpuCache, CpuGpt2};
+pub use generate::{Decoder, Decoding, GenerateOptions, Generated, Generator};
 pub use model::{Gpt2, KvCache};
-pub use proposer::{Gpt2Proposer, ProposerOptions};
+pub use proposer::{Backend, Gpt2Proposer, ProposerOptions};
 pub use sample::{alfred_samples, MissingTarget, SampleOptions, TrainingSample};
 pub use tokenizer::PlanTokenizer;
 pub use train::{PhaseSeconds, TrainOptions, TrainReport, Trainer};

@@ -22,6 +22,7 @@ use crate::subgoal::{
     SubgoalProposer, SubgoalVocabulary,
 };
 
+use super::cpu::CpuGpt2;
 use super::generate::{Decoding, GenerateOptions, Generator};
 use super::model::Gpt2;
 use super::sample::encode_prompt;
@@ -43,6 +44,8 @@ pub struct ProposerOptions {
     pub typed: bool,
     /// Where to run (`None`: CUDA when available, else CPU).
     pub device: Option<tch::Device>,
+    /// What evaluates the model while decoding.
+    pub backend: Backend,
     /// Longest prompt in tokens; a longer context is cut as in training (see
     /// [`encode_prompt`]). `None`: the model folder's `roblm.json` `max_prompt_tokens`
     /// when [`Gpt2Proposer::load`] finds one, else the positions left after
@@ -76,6 +79,7 @@ impl Default for ProposerOptions {
             constrained: true,
             typed: true,
             device: None,
+            backend: Backend::Auto,
             max_prompt_tokens: None,
             goals: None,
             rank_by_goal: false,
@@ -85,16 +89,44 @@ impl Default for ProposerOptions {
     }
 }
 
+/// What evaluates the model while a proposal is decoded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Backend {
+    /// [`CpuGpt2`] when the model is on the CPU, libtorch on an accelerator.
+    #[default]
+    Auto,
+    /// libtorch ([`Gpt2`]) wherever the model is.
+    Torch,
+    /// [`CpuGpt2`]: the weights copied once, decoded on the CPU.
+    Cpu,
+}
+
+impl std::str::FromStr for Backend {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "auto" => Ok(Backend::Auto),
+            "torch" => Ok(Backend::Torch),
+            "cpu" => Ok(Backend::Cpu),
+            other => Err(format!("unknown backend `{other}` (auto, torch, cpu)")),
+        }
+    }
+}
+
 /// A GPT-2 subgoal proposer.
 pub struct Gpt2Proposer {
     name: String,
     model: Gpt2,
+    /// The CPU copy decoding runs on, when the backend is the CPU's.
+    cpu: Option<CpuGpt2>,
     tokenizer: PlanTokenizer,
     token_texts: Vec<Option<String>>,
     options: ProposerOptions,
     /// The verbs the model writes when a request names no vocabulary.
     vocabulary: Arc<SubgoalVocabulary>,
-    /// libtorch modules are not meant to run one forward from many threads at once.
+    /// libtorch modules are not meant to run one forward from many threads at once (the
+    /// CPU copy needs no lock).
     lock: Mutex<()>,
 }
 
@@ -122,9 +154,16 @@ impl Gpt2Proposer {
             )));
         }
         let token_texts = tokenizer.token_texts(model.config().vocab_size as usize);
+        let on_cpu = model.device() == tch::Device::Cpu;
+        let cpu = match options.backend {
+            Backend::Cpu => Some(CpuGpt2::from_model(&model)?),
+            Backend::Auto if on_cpu => Some(CpuGpt2::from_model(&model)?),
+            _ => None,
+        };
         Ok(Gpt2Proposer {
             name: "gpt2".into(),
             model,
+            cpu,
             tokenizer,
             token_texts,
             options,
@@ -236,18 +275,24 @@ impl Gpt2Proposer {
             eos: Some(self.tokenizer.eos_id()),
             grammar,
         };
-        let generated = {
-            let _lock = self
-                .lock
-                .lock()
-                .map_err(|_| Error::Invalid("proposer lock poisoned".into()))?;
-            if let Some(n) = self.options.threads.filter(|&n| n >= 1) {
-                if tch::get_num_threads() != n {
-                    tch::set_num_threads(n);
-                }
+        let generated = match &self.cpu {
+            // Plain data: any number of threads may decode with it at once.
+            Some(cpu) => {
+                Generator::new(cpu, Some(self.token_texts.clone())).generate(&[prompt], &options)?
             }
-            let generator = Generator::new(&self.model, Some(self.token_texts.clone()));
-            generator.generate(&[prompt], &options)?
+            None => {
+                let _lock = self
+                    .lock
+                    .lock()
+                    .map_err(|_| Error::Invalid("proposer lock poisoned".into()))?;
+                if let Some(n) = self.options.threads.filter(|&n| n >= 1) {
+                    if tch::get_num_threads() != n {
+                        tch::set_num_threads(n);
+                    }
+                }
+                Generator::new(&self.model, Some(self.token_texts.clone()))
+                    .generate(&[prompt], &options)?
+            }
         };
         let mut proposals: Vec<Proposal> = Vec::new();
         for g in generated.into_iter().flatten() {

@@ -338,3 +338,78 @@ fn the_shipped_graph_model_plans_in_a_hand_written_scene() {
         );
     }
 }
+
+/// The CPU decoder and libtorch propose the same candidates, in the same order, with the
+/// same scores, for the shipped graph model on real requests of both `valid_seen` and
+/// the training split (8 beams, constrained and typed, goals first: `roblm plan`'s
+/// defaults).
+#[test]
+fn the_cpu_backend_proposes_what_libtorch_proposes() {
+    use roblm::alfred::dataset::trajectory_files;
+    use roblm::lm::Backend;
+    use roblm::pipeline::{AlfredWorld, ContextMode, ContextSource, World};
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models/gpt2-graph");
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    if !dir.join("model.safetensors").is_file() {
+        eprintln!("skipped: {} is absent", dir.display());
+        return;
+    }
+    let load = |backend| {
+        Gpt2Proposer::load(
+            &dir,
+            ProposerOptions {
+                decoding: Decoding::Beam {
+                    beams: 8,
+                    length_penalty: 1.0,
+                },
+                device: Some(tch::Device::Cpu),
+                backend,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let (torch, cpu) = (load(Backend::Torch), load(Backend::Cpu));
+    let mut library = roblm::alfred::Library::new(&shared.join("alfred/layouts"));
+    let mut compared = 0;
+    for (split, every) in [("valid_seen", 60), ("train", 1500)] {
+        let files = trajectory_files(&shared.join("alfred/json_2.1.0").join(split), None).unwrap();
+        for file in files.iter().step_by(every) {
+            let trajectory = roblm::alfred::Trajectory::load(file).unwrap();
+            let world = AlfredWorld::new(library.world_of(file, &trajectory).unwrap())
+                .unwrap()
+                .with_context(ContextSource::default().with_mode(ContextMode::Graph));
+            let Some((sentence, _)) = trajectory.requests().into_iter().next() else {
+                continue;
+            };
+            let context = world.context(&sentence).unwrap();
+            let request = ProposalRequest {
+                goal: sentence.clone(),
+                context: context.text,
+                scene_types: context.scene_types,
+                goal_vocabulary: context.goal_vocabulary,
+                vocabulary: Some(world.vocabulary()),
+                max_candidates: 8,
+            };
+            let (want, got) = (
+                torch.propose(&request).unwrap(),
+                cpu.propose(&request).unwrap(),
+            );
+            assert!(!want.is_empty(), "{sentence}");
+            assert_eq!(want.len(), got.len(), "{sentence}");
+            for (w, g) in want.iter().zip(&got) {
+                assert_eq!(w.text, g.text, "{sentence}");
+                assert!(
+                    (w.score - g.score).abs() < 1e-3,
+                    "{sentence}: {} vs {}",
+                    w.score,
+                    g.score
+                );
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared >= 6, "only {compared} requests compared");
+}

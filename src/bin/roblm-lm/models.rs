@@ -24,10 +24,16 @@ pub fn set_lm_threads(threads: i32) {
 
 /// A model folder's GPT-2 as a proposer, decoding as `decode` says.
 pub fn load_model(dir: &Path, decode: Decode) -> Result<Box<dyn SubgoalProposer>, Failure> {
-    use roblm::lm::{Decoding, Gpt2Proposer, ProposerOptions};
+    use crate::decode::LmBackend;
+    use roblm::lm::{Backend, Decoding, Gpt2Proposer, ProposerOptions};
     let mut options = ProposerOptions {
         rank_by_goal: decode.rank_by_goal,
         threads: Some(decode.threads),
+        backend: match decode.backend {
+            LmBackend::Auto => Backend::Auto,
+            LmBackend::Torch => Backend::Torch,
+            LmBackend::Cpu => Backend::Cpu,
+        },
         ..ProposerOptions::default()
     };
     if let Some(s) = decode.sampling {

@@ -1,5 +1,5 @@
 //! How a GPT-2 proposer decodes, as the planning commands' options say (`--beams`,
-//! `--rank-by-goal`, `--sample`, `--threads`): read by `plan` and `eval`, and by
+//! `--rank-by-goal`, `--sample`, `--threads`, `--lm-backend`): read by `plan` and `eval`, and by
 //! `roblm-lm`'s model loader.
 
 /// How a GPT-2 proposer decodes and ranks (the CLI's `--beams` and `--rank-by-goal`).
@@ -15,6 +15,20 @@ pub struct Decode {
     pub sampling: Option<Sampling>,
     /// libtorch CPU threads of whichever thread decodes (`--threads`).
     pub threads: i32,
+    /// What evaluates the model (`--lm-backend`).
+    pub backend: LmBackend,
+}
+
+/// `--lm-backend`: what evaluates the GPT-2 while it decodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum LmBackend {
+    /// The CPU decoder when the model runs on the CPU, libtorch on a GPU.
+    #[default]
+    Auto,
+    /// libtorch wherever the model is.
+    Torch,
+    /// The CPU decoder (the weights copied once; no libtorch call per step).
+    Cpu,
 }
 
 /// Sampled decoding: the truncation, temperature, how many sequences and the seed.

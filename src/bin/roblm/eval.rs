@@ -108,6 +108,11 @@ pub struct EvalArgs {
     /// libtorch CPU threads for the GPT-2 (see `roblm plan --help`), in each worker.
     #[arg(long, default_value = "1", value_name = "N", value_parser = crate::args::threads)]
     pub threads: i32,
+    /// What evaluates the GPT-2 while it decodes: `cpu` runs the step as plain loops
+    /// over the weights (the same proposals, without libtorch's cost per operation),
+    /// `torch` through libtorch; `auto` picks `cpu` on the CPU, libtorch on a GPU.
+    #[arg(long, value_enum, default_value = "auto", value_name = "BACKEND")]
+    pub lm_backend: crate::decode::LmBackend,
     /// Worker threads, each with its own proposer (the model loaded once per worker) and
     /// solver; trajectories are shared out and the results are those of one worker.
     /// Default: the machine's CPUs.
@@ -275,6 +280,7 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
             seed: args.seed,
         }),
         threads: args.threads,
+        backend: args.lm_backend,
     };
     let jobs = args.jobs.map_or_else(
         || std::thread::available_parallelism().map_or(1, |n| n.get()),

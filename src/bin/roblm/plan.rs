@@ -90,6 +90,11 @@ pub struct PlanArgs {
     /// share out; more threads only spin, so raise it for a large model only).
     #[arg(long, default_value = "1", value_name = "N", value_parser = crate::args::threads)]
     pub threads: i32,
+    /// What evaluates the GPT-2 while it decodes: `cpu` runs the step as plain loops
+    /// over the weights (the same proposals, without libtorch's cost per operation),
+    /// `torch` through libtorch; `auto` picks `cpu` on the CPU, libtorch on a GPU.
+    #[arg(long, value_enum, default_value = "auto", value_name = "BACKEND")]
+    pub lm_backend: crate::decode::LmBackend,
     /// Time limit for the whole request, in seconds.
     #[arg(long, value_name = "SECS", value_parser = crate::args::seconds)]
     pub time_limit: Option<Duration>,
@@ -276,6 +281,7 @@ fn plan_in<W: World>(
             rank_by_goal: args.rank_by_goal,
             sampling: None,
             threads: args.threads,
+            backend: args.lm_backend,
         },
     )?;
     let solver = make_solver(args.solver)?;

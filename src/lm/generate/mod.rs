@@ -2,14 +2,54 @@
 //! sequences per prompt, batched prompts, a key/value cache (one position per new token),
 //! stop at `<EOS>`, and optional constrained decoding over the proposal language (a goal,
 //! then a plan).
-
-use tch::{Kind, Tensor};
+//!
+//! The [`Generator`] drives any [`Decoder`]: the libtorch [`Gpt2`] (`torch`) or the CPU
+//! [`CpuGpt2`](super::CpuGpt2); both give it log-probabilities on the CPU.
 
 use crate::subgoal::{PrefixState, ProposalCursor, ProposalGrammar};
 
-use super::model::{Gpt2, KvCache};
+use super::model::Gpt2;
 use super::rng::SplitMix64;
 use super::Error;
+
+mod torch;
+
+/// A language model as decoding drives it: prompts in, then one new position per row and
+/// step, rows reordered to follow beams. Log-probabilities of the next token come back on
+/// the CPU as `[rows, vocab]`, row after row.
+pub trait Decoder {
+    /// The keys and values cached for the rows.
+    type Cache;
+
+    /// Positions the model has.
+    fn n_positions(&self) -> usize;
+
+    /// Runs one prompt once for `n` rows that all continue it (the prompt kept once for
+    /// them), with room for `capacity` positions a row.
+    fn prefill_shared(
+        &self,
+        prompt: &[u32],
+        n: usize,
+        capacity: usize,
+    ) -> Result<(Self::Cache, Vec<f32>), Error>;
+
+    /// Runs several prompts as one batch, `n` rows each (prompt after prompt).
+    fn prefill_batch(
+        &self,
+        prompts: &[Vec<u32>],
+        n: usize,
+        capacity: usize,
+    ) -> Result<(Self::Cache, Vec<f32>), Error>;
+
+    /// Feeds each row its next token.
+    fn step(&self, cache: &mut Self::Cache, tokens: &[u32]) -> Result<Vec<f32>, Error>;
+
+    /// Keeps the rows `origin` (in that order, repeats allowed).
+    fn reorder(&self, cache: &mut Self::Cache, origin: &[usize]) -> Result<(), Error>;
+
+    /// Positions a row may still take.
+    fn remaining(&self, cache: &Self::Cache) -> usize;
+}
 
 /// How to pick the next token.
 #[derive(Debug, Clone, PartialEq)]
@@ -124,8 +164,8 @@ pub struct Generated {
 }
 
 /// Runs a model over prompts. Token texts are needed only for constrained decoding.
-pub struct Generator<'a> {
-    model: &'a Gpt2,
+pub struct Generator<'a, M: Decoder = Gpt2> {
+    model: &'a M,
     token_texts: Option<Vec<Option<String>>>,
 }
 
@@ -158,10 +198,10 @@ impl Row {
     }
 }
 
-impl<'a> Generator<'a> {
+impl<'a, M: Decoder> Generator<'a, M> {
     /// A generator; pass the tokenizer's [`token_texts`](super::PlanTokenizer::token_texts)
     /// to allow constrained decoding.
-    pub fn new(model: &'a Gpt2, token_texts: Option<Vec<Option<String>>>) -> Self {
+    pub fn new(model: &'a M, token_texts: Option<Vec<Option<String>>>) -> Self {
         Generator { model, token_texts }
     }
 
@@ -185,7 +225,6 @@ impl<'a> Generator<'a> {
             ));
         }
         options.decoding.validate()?;
-        let _guard = tch::no_grad_guard();
         match &options.decoding {
             Decoding::Beam {
                 beams,
@@ -206,14 +245,14 @@ impl<'a> Generator<'a> {
         }
     }
 
-    fn capacity(&self, longest_prompt: usize, options: &GenerateOptions) -> Result<i64, Error> {
-        let n_positions = self.model.config().n_positions as usize;
+    fn capacity(&self, longest_prompt: usize, options: &GenerateOptions) -> Result<usize, Error> {
+        let n_positions = self.model.n_positions();
         if longest_prompt >= n_positions {
             return Err(Error::Invalid(format!(
                 "prompt of {longest_prompt} tokens, the model has {n_positions} positions"
             )));
         }
-        Ok((longest_prompt + options.max_new_tokens).min(n_positions) as i64)
+        Ok((longest_prompt + options.max_new_tokens).min(n_positions))
     }
 
     /// Greedy or sampled decoding of all prompts (x `num_return_sequences`) in one batch.
@@ -225,12 +264,11 @@ impl<'a> Generator<'a> {
         let n = options.num_return_sequences;
         let longest = prompts.iter().map(Vec::len).max().unwrap_or(0);
         let capacity = self.capacity(longest, options)?;
-        let device = self.model.device();
         let rows_count = prompts.len() * n;
         // One prompt drawn several times is run once; its rows share it.
-        let (mut cache, mut logits) = match prompts {
-            [prompt] if n > 1 => self.prefill_shared(prompt, n, capacity)?,
-            _ => self.prefill_padded(prompts, n, capacity)?,
+        let (mut cache, mut log_probs) = match prompts {
+            [prompt] if n > 1 => self.model.prefill_shared(prompt, n, capacity)?,
+            _ => self.model.prefill_batch(prompts, n, capacity)?,
         };
         let mut rows = vec![Row::new(options.grammar.as_ref()); rows_count];
         let mut rng = match &options.decoding {
@@ -239,20 +277,16 @@ impl<'a> Generator<'a> {
         };
         let max_steps = options
             .max_new_tokens
-            .min((capacity as usize).saturating_sub(longest) + 1);
+            .min(capacity.saturating_sub(longest) + 1);
         for step in 0..max_steps {
-            let next = self.pick(&logits, &mut rows, options, &mut rng)?;
+            let next = self.pick(&log_probs, &mut rows, options, &mut rng);
             if rows.iter().all(|r| r.finished || r.dead)
                 || step + 1 == max_steps
-                || cache.remaining() == 0
+                || self.model.remaining(&cache) == 0
             {
                 break;
             }
-            let next: Vec<i64> = next.iter().map(|&t| t as i64).collect();
-            let input = Tensor::from_slice(&next)
-                .f_view([rows_count as i64, 1])?
-                .f_to_device(device)?;
-            logits = self.model.forward_cached(&input, None, &mut cache)?;
+            log_probs = self.model.step(&mut cache, &next)?;
         }
         Ok(rows
             .chunks(n)
@@ -269,104 +303,44 @@ impl<'a> Generator<'a> {
             .collect())
     }
 
-    /// One prompt run once and shared by its `n` rows: the cache and `[n, vocab]` logits.
-    fn prefill_shared(
-        &self,
-        prompt: &[u32],
-        n: usize,
-        capacity: i64,
-    ) -> Result<(KvCache, Tensor), Error> {
-        let device = self.model.device();
-        let ids: Vec<i64> = prompt.iter().map(|&t| t as i64).collect();
-        let input = Tensor::from_slice(&ids)
-            .f_view([1, ids.len() as i64])?
-            .f_to_device(device)?;
-        let mut cache = self.model.new_cache(1, capacity)?;
-        let logits = self.model.forward_cached(&input, None, &mut cache)?;
-        cache.share_prefix()?;
-        let rows = Tensor::f_zeros([n as i64], (Kind::Int64, device))?;
-        cache.reorder(&rows)?;
-        Ok((cache, logits.f_index_select(0, &rows)?))
-    }
-
-    /// Prompts left-padded to the longest, `n` rows each, run as one batch.
-    fn prefill_padded(
-        &self,
-        prompts: &[Vec<u32>],
-        n: usize,
-        capacity: i64,
-    ) -> Result<(KvCache, Tensor), Error> {
-        let device = self.model.device();
-        let longest = prompts.iter().map(Vec::len).max().unwrap_or(0);
-        let rows_count = prompts.len() * n;
-        // Left-pad to the longest prompt.
-        let mut ids = Vec::with_capacity(rows_count * longest);
-        let mut real = Vec::with_capacity(rows_count * longest);
-        for p in prompts {
-            for _ in 0..n {
-                let pad = longest - p.len();
-                ids.extend(std::iter::repeat_n(0i64, pad));
-                ids.extend(p.iter().map(|&t| t as i64));
-                real.extend(std::iter::repeat_n(false, pad));
-                real.extend(std::iter::repeat_n(true, p.len()));
-            }
-        }
-        let padded = prompts.iter().any(|p| p.len() != longest);
-        let input = Tensor::from_slice(&ids)
-            .f_view([rows_count as i64, longest as i64])?
-            .f_to_device(device)?;
-        let mask = if padded {
-            Some(
-                Tensor::from_slice(&real)
-                    .f_view([rows_count as i64, longest as i64])?
-                    .f_to_device(device)?,
-            )
-        } else {
-            None
-        };
-        let mut cache = self.model.new_cache(rows_count as i64, capacity)?;
-        let logits = self
-            .model
-            .forward_cached(&input, mask.as_ref(), &mut cache)?;
-        Ok((cache, logits))
-    }
-
-    /// Chooses each unfinished row's next token from `logits` `[rows, vocab]`; returns the
-    /// tokens fed back (finished rows repeat their last token; its output is ignored).
+    /// Chooses each unfinished row's next token from `log_probs` `[rows, vocab]`; returns
+    /// the tokens fed back (finished rows repeat their last token; its output is ignored).
     fn pick(
         &self,
-        logits: &Tensor,
+        all: &[f32],
         rows: &mut [Row],
         options: &GenerateOptions,
         rng: &mut SplitMix64,
-    ) -> Result<Vec<u32>, Error> {
-        let log_probs = logits
-            .f_to_kind(Kind::Float)?
-            .f_log_softmax(-1, Kind::Float)?;
+    ) -> Vec<u32> {
+        let width = if rows.is_empty() {
+            0
+        } else {
+            all.len() / rows.len()
+        };
         let greedy_fast = matches!(options.decoding, Decoding::Greedy) && options.grammar.is_none();
         let mut next = Vec::with_capacity(rows.len());
         if greedy_fast {
-            let best = Vec::<i64>::try_from(
-                log_probs
-                    .f_argmax(-1, false)?
-                    .f_to_device(tch::Device::Cpu)?,
-            )?;
-            let best_lp = Vec::<f32>::try_from(
-                log_probs
-                    .f_gather(1, &best_tensor(&best, logits.device())?, false)?
-                    .f_squeeze_dim(1)?
-                    .f_to_device(tch::Device::Cpu)?,
-            )?;
             for (i, row) in rows.iter_mut().enumerate() {
-                let token = best[i] as u32;
+                let lp = all.get(i * width..(i + 1) * width).unwrap_or(&[]);
+                // The first of the likeliest, as an argmax gives it.
+                let (token, best) =
+                    lp.iter()
+                        .enumerate()
+                        .fold((0, f32::NEG_INFINITY), |(bt, bv), (t, &v)| {
+                            if v > bv {
+                                (t, v)
+                            } else {
+                                (bt, bv)
+                            }
+                        });
+                let token = token as u32;
                 next.push(token);
                 if !row.finished {
-                    self.advance(row, token, best_lp[i] as f64, options);
+                    self.advance(row, token, best as f64, options);
                 }
             }
-            return Ok(next);
+            return next;
         }
-        let (all, width) = rows_on_cpu(&log_probs)?;
         for (i, row) in rows.iter_mut().enumerate() {
             if row.finished || row.dead {
                 next.push(row.ids.last().copied().unwrap_or(0));
@@ -393,7 +367,7 @@ impl<'a> Generator<'a> {
             next.push(token);
             self.advance(row, token, token_lp, options);
         }
-        Ok(next)
+        next
     }
 
     fn advance(&self, row: &mut Row, token: u32, token_lp: f64, options: &GenerateOptions) {
@@ -498,18 +472,13 @@ impl<'a> Generator<'a> {
         options: &GenerateOptions,
     ) -> Result<Vec<Generated>, Error> {
         let capacity = self.capacity(prompt.len(), options)?;
-        let device = self.model.device();
         // The prompt is kept once for all beams; following them copies only what they wrote.
-        let (mut cache, mut logits) = self.prefill_shared(prompt, 1, capacity)?;
+        let (mut cache, mut all) = self.model.prefill_shared(prompt, 1, capacity)?;
         let mut alive = vec![Row::new(options.grammar.as_ref())];
         let mut done: Vec<(f64, Row)> = Vec::new();
         let normalized = |lp: f64, len: usize| lp / (len.max(1) as f64).powf(length_penalty);
         for step in 0..options.max_new_tokens {
-            let (all, width) = rows_on_cpu(
-                &logits
-                    .f_to_kind(Kind::Float)?
-                    .f_log_softmax(-1, Kind::Float)?,
-            )?;
+            let width = all.len() / alive.len().max(1);
             let mut candidates: Vec<(f64, usize, u32, f64)> = Vec::new();
             for (b, row) in alive.iter().enumerate() {
                 let lp = all.get(b * width..(b + 1) * width).unwrap_or(&[]);
@@ -531,7 +500,7 @@ impl<'a> Generator<'a> {
                     let mut row = alive[b].clone();
                     self.advance(&mut row, t, tlp, options);
                     next_rows.push(row);
-                    origin.push(b as i64);
+                    origin.push(b);
                 }
                 if next_rows.len() >= beams {
                     break;
@@ -550,7 +519,7 @@ impl<'a> Generator<'a> {
             if next_rows.is_empty()
                 || enough
                 || step + 1 == options.max_new_tokens
-                || cache.remaining() == 0
+                || self.model.remaining(&cache) == 0
             {
                 for row in next_rows {
                     let s = normalized(row.log_prob, row.ids.len());
@@ -558,19 +527,16 @@ impl<'a> Generator<'a> {
                 }
                 break;
             }
-            let identity = origin.len() == alive.len()
-                && origin.iter().enumerate().all(|(i, &o)| o == i as i64);
+            let identity =
+                origin.len() == alive.len() && origin.iter().enumerate().all(|(i, &o)| o == i);
             if !identity {
-                cache.reorder(&Tensor::from_slice(&origin).f_to_device(device)?)?;
+                self.model.reorder(&mut cache, &origin)?;
             }
-            let last: Vec<i64> = next_rows
+            let last: Vec<u32> = next_rows
                 .iter()
-                .map(|r| r.ids.last().copied().unwrap_or(0) as i64)
+                .map(|r| r.ids.last().copied().unwrap_or(0))
                 .collect();
-            let input = Tensor::from_slice(&last)
-                .f_view([last.len() as i64, 1])?
-                .f_to_device(device)?;
-            logits = self.model.forward_cached(&input, None, &mut cache)?;
+            all = self.model.step(&mut cache, &last)?;
             alive = next_rows;
         }
         done.sort_by(|a, b| b.1.finished.cmp(&a.1.finished).then(b.0.total_cmp(&a.0)));
@@ -584,20 +550,6 @@ impl<'a> Generator<'a> {
             })
             .collect())
     }
-}
-
-/// A `[rows, width]` matrix's values on the CPU, row after row, and its width: one copy
-/// for all rows.
-fn rows_on_cpu(matrix: &Tensor) -> Result<(Vec<f32>, usize), Error> {
-    let (_, width) = matrix.size2()?;
-    let values = Vec::<f32>::try_from(matrix.f_to_device(tch::Device::Cpu)?.f_flatten(0, -1)?)?;
-    Ok((values, width.max(0) as usize))
-}
-
-fn best_tensor(best: &[i64], device: tch::Device) -> Result<Tensor, Error> {
-    Ok(Tensor::from_slice(best)
-        .f_view([best.len() as i64, 1])?
-        .f_to_device(device)?)
 }
 
 /// Total order on `f32` for sorting logits (NaN last).

@@ -1,0 +1,731 @@
+//! The arithmetic of a CPU decoding step over plain `f32` slices: matrix products with a
+//! bias, layer norm, the activations, an exponential that vectorises, softmax and
+//! log-softmax.
+//!
+//! Each kernel is written once as an `#[inline(always)]` body and compiled twice: for the
+//! baseline target and, on x86-64, with AVX2 and FMA enabled, chosen at run time when the
+//! CPU has them (the body then becomes fused multiply-adds over 8 lanes). The results of
+//! the two agree to rounding.
+
+use crate::lm::config::Activation;
+
+/// `a * b + c`, fused where the body is compiled with FMA.
+#[inline(always)]
+fn madd<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
+    if FMA {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
+}
+
+/// Whether the AVX2 + FMA bodies may run here (the answer is cached by the standard
+/// library).
+#[inline]
+fn fast_path() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Runs `$body::<true>` compiled for AVX2 + FMA when the CPU has them, else
+/// `$body::<false>`.
+macro_rules! dispatch {
+    ($avx:ident, $body:ident ( $($arg:expr),* )) => {{
+        #[cfg(target_arch = "x86_64")]
+        {
+            if fast_path() {
+                // SAFETY: `$avx` only differs from the portable body in the instructions
+                // it may use, and the CPU was just found to have them.
+                return unsafe { $avx($($arg),*) };
+            }
+        }
+        $body::<false>($($arg),*)
+    }};
+}
+
+/// Rows of the output computed together (each row's accumulators stay in registers).
+const ROWS: usize = 4;
+/// Columns of the output computed together (two AVX registers).
+const COLS: usize = 16;
+
+/// A `k × n` matrix laid out for [`matmul`]: strips of `COLS` columns one after another,
+/// each strip `k` rows of `COLS` values (the last strip padded with zeros), so that the
+/// product reads each strip once, front to back.
+#[derive(Debug, Clone, Default)]
+pub struct Packed {
+    data: Vec<f32>,
+    k: usize,
+    n: usize,
+}
+
+impl Packed {
+    /// Packs a row-major `k × n` matrix.
+    pub fn new(w: &[f32], k: usize, n: usize) -> Self {
+        Self::from_fn(k, n, |row, col| w[row * n + col])
+    }
+
+    /// Packs the `k × n` matrix whose value at `(row, col)` is `at(row, col)`.
+    pub fn from_fn(k: usize, n: usize, at: impl Fn(usize, usize) -> f32) -> Self {
+        let strips = n.div_ceil(COLS);
+        let mut data = vec![0.0f32; strips * k * COLS];
+        for strip in 0..strips {
+            for row in 0..k {
+                for j in 0..COLS {
+                    let col = strip * COLS + j;
+                    if col < n {
+                        data[(strip * k + row) * COLS + j] = at(row, col);
+                    }
+                }
+            }
+        }
+        Packed { data, k, n }
+    }
+
+    /// Columns.
+    pub fn cols(&self) -> usize {
+        self.n
+    }
+}
+
+/// `out[m × n] = x[m × k] · w + bias` (row-major `x` and `out`; no bias: zero), or
+/// `out += x · w + bias` with `accumulate`. `x` must hold `m × k` values and `out`
+/// `m × n`.
+pub fn matmul(
+    x: &[f32],
+    m: usize,
+    w: &Packed,
+    bias: Option<&[f32]>,
+    out: &mut [f32],
+    accumulate: bool,
+) {
+    dispatch!(matmul_avx2, matmul_body(x, m, w, bias, out, accumulate))
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn matmul_avx2(
+    x: &[f32],
+    m: usize,
+    w: &Packed,
+    bias: Option<&[f32]>,
+    out: &mut [f32],
+    accumulate: bool,
+) {
+    matmul_body::<true>(x, m, w, bias, out, accumulate)
+}
+
+#[inline(always)]
+fn matmul_body<const FMA: bool>(
+    x: &[f32],
+    m: usize,
+    w: &Packed,
+    bias: Option<&[f32]>,
+    out: &mut [f32],
+    accumulate: bool,
+) {
+    let (k, n) = (w.k, w.n);
+    let (x, out) = (&x[..m * k], &mut out[..m * n]);
+    // Column strips outside, rows inside: a strip stays in the first-level cache for
+    // every block of rows.
+    for (strip, panel) in w.data.chunks_exact(k * COLS).enumerate() {
+        let c0 = strip * COLS;
+        let cols = COLS.min(n - c0);
+        let mut r0 = 0;
+        while r0 + ROWS <= m {
+            let acc = block::<FMA, ROWS>(x, r0, k, panel);
+            store(&acc, (r0, c0, cols, n), bias, out, accumulate);
+            r0 += ROWS;
+        }
+        for r in r0..m {
+            let acc = block::<FMA, 1>(x, r, k, panel);
+            store(&acc, (r, c0, cols, n), bias, out, accumulate);
+        }
+    }
+}
+
+/// `R` rows (from `r0`) of `x` times one packed strip.
+#[inline(always)]
+fn block<const FMA: bool, const R: usize>(
+    x: &[f32],
+    r0: usize,
+    k: usize,
+    panel: &[f32],
+) -> [[f32; COLS]; R] {
+    let mut acc = [[0.0f32; COLS]; R];
+    let rows: [&[f32]; R] = std::array::from_fn(|r| &x[(r0 + r) * k..(r0 + r + 1) * k]);
+    for (kk, wrow) in panel.chunks_exact(COLS).enumerate() {
+        for (acc_row, xr) in acc.iter_mut().zip(&rows) {
+            let a = xr[kk];
+            for (slot, &b) in acc_row.iter_mut().zip(wrow) {
+                *slot = madd::<FMA>(a, b, *slot);
+            }
+        }
+    }
+    acc
+}
+
+/// Writes (or adds) accumulated rows to `out` at `(r0, c0)`, `cols` of them real.
+#[inline(always)]
+fn store<const R: usize>(
+    acc: &[[f32; COLS]; R],
+    (r0, c0, cols, n): (usize, usize, usize, usize),
+    bias: Option<&[f32]>,
+    out: &mut [f32],
+    accumulate: bool,
+) {
+    for (r, acc_row) in acc.iter().enumerate() {
+        let o = &mut out[(r0 + r) * n + c0..(r0 + r) * n + c0 + cols];
+        match bias {
+            Some(b) => {
+                for ((o, &s), &b) in o.iter_mut().zip(acc_row).zip(&b[c0..c0 + cols]) {
+                    *o = if accumulate { *o + s + b } else { s + b };
+                }
+            }
+            None => {
+                for (o, &s) in o.iter_mut().zip(acc_row) {
+                    *o = if accumulate { *o + s } else { s };
+                }
+            }
+        }
+    }
+}
+
+/// Layer norm of each `width`-wide row of `x` into `out` (`eps` added to the variance).
+pub fn layer_norm(x: &[f32], width: usize, gamma: &[f32], beta: &[f32], eps: f32, out: &mut [f32]) {
+    dispatch!(
+        layer_norm_avx2,
+        layer_norm_body(x, width, gamma, beta, eps, out)
+    )
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn layer_norm_avx2(
+    x: &[f32],
+    width: usize,
+    gamma: &[f32],
+    beta: &[f32],
+    eps: f32,
+    out: &mut [f32],
+) {
+    layer_norm_body::<true>(x, width, gamma, beta, eps, out)
+}
+
+#[inline(always)]
+fn layer_norm_body<const FMA: bool>(
+    x: &[f32],
+    width: usize,
+    gamma: &[f32],
+    beta: &[f32],
+    eps: f32,
+    out: &mut [f32],
+) {
+    if width == 0 {
+        return;
+    }
+    let (gamma, beta) = (&gamma[..width], &beta[..width]);
+    for (row, o) in x.chunks_exact(width).zip(out.chunks_exact_mut(width)) {
+        let mean = sum(row) / width as f32;
+        let mut acc = [0.0f32; 8];
+        let chunks = row.chunks_exact(8);
+        let mut var: f32 = chunks
+            .remainder()
+            .iter()
+            .map(|v| (v - mean) * (v - mean))
+            .sum();
+        for chunk in chunks {
+            for (a, &v) in acc.iter_mut().zip(chunk) {
+                *a += (v - mean) * (v - mean);
+            }
+        }
+        var = (var + acc.iter().sum::<f32>()) / width as f32;
+        let inv = 1.0 / (var + eps).sqrt();
+        for (((o, &v), &g), &b) in o.iter_mut().zip(row).zip(gamma).zip(beta) {
+            *o = madd::<FMA>((v - mean) * inv, g, b);
+        }
+    }
+}
+
+/// `e^x` to about two units in the last place, branch-free so that loops over it
+/// vectorise; `x` below -87 gives 0, above 88 the largest finite power.
+#[inline(always)]
+fn exp<const FMA: bool>(x: f32) -> f32 {
+    const LOG2E: f32 = std::f32::consts::LOG2_E;
+    // ln 2 split in two so that n * ln 2 is exact for the n that occur.
+    const LN2_HI: f32 = 0.693_145_75;
+    const LN2_LO: f32 = 1.428_606_8e-6;
+    let x = x.clamp(-87.0, 88.0);
+    let n = (x * LOG2E + 0.5).floor();
+    let r = madd::<FMA>(-n, LN2_LO, madd::<FMA>(-n, LN2_HI, x));
+    // e^r on [-ln2/2, ln2/2]: Taylor to degree 6.
+    let mut p = 1.0 / 720.0;
+    p = madd::<FMA>(p, r, 1.0 / 120.0);
+    p = madd::<FMA>(p, r, 1.0 / 24.0);
+    p = madd::<FMA>(p, r, 1.0 / 6.0);
+    p = madd::<FMA>(p, r, 0.5);
+    p = madd::<FMA>(p, r, 1.0);
+    p = madd::<FMA>(p, r, 1.0);
+    let scale = f32::from_bits(((n as i32 + 127) as u32) << 23);
+    p * scale
+}
+
+/// Replaces every value `v` by `e^(v - max)` and returns their sum (eight partial sums,
+/// so that the loop vectorises).
+#[inline(always)]
+fn exp_shifted<const FMA: bool>(values: &mut [f32], max: f32) -> f32 {
+    let mut acc = [0.0f32; 8];
+    let mut chunks = values.chunks_exact_mut(8);
+    for chunk in &mut chunks {
+        for (v, a) in chunk.iter_mut().zip(acc.iter_mut()) {
+            *v = exp::<FMA>(*v - max);
+            *a += *v;
+        }
+    }
+    let mut sum: f32 = acc.iter().sum();
+    for v in chunks.into_remainder() {
+        *v = exp::<FMA>(*v - max);
+        sum += *v;
+    }
+    sum
+}
+
+/// The sum of `values` in eight partial sums (so that the loop vectorises).
+#[inline(always)]
+fn sum(values: &[f32]) -> f32 {
+    let mut acc = [0.0f32; 8];
+    let chunks = values.chunks_exact(8);
+    let rest: f32 = chunks.remainder().iter().sum();
+    for chunk in chunks {
+        for (a, &v) in acc.iter_mut().zip(chunk) {
+            *a += v;
+        }
+    }
+    acc.iter().sum::<f32>() + rest
+}
+
+/// The largest of `values` (eight partial maxima).
+#[inline(always)]
+fn max(values: &[f32]) -> f32 {
+    let mut acc = [f32::NEG_INFINITY; 8];
+    let chunks = values.chunks_exact(8);
+    let rest = chunks
+        .remainder()
+        .iter()
+        .copied()
+        .fold(f32::NEG_INFINITY, f32::max);
+    for chunk in chunks {
+        for (a, &v) in acc.iter_mut().zip(chunk) {
+            *a = a.max(v);
+        }
+    }
+    acc.iter().copied().fold(rest, f32::max)
+}
+
+/// Applies `act` to every value in place.
+pub fn activate(values: &mut [f32], act: Activation) {
+    dispatch!(activate_avx2, activate_body(values, act))
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn activate_avx2(values: &mut [f32], act: Activation) {
+    activate_body::<true>(values, act)
+}
+
+#[inline(always)]
+fn activate_body<const FMA: bool>(values: &mut [f32], act: Activation) {
+    match act {
+        Activation::GeluTanh => {
+            const C: f32 = 0.797_884_6; // sqrt(2 / pi)
+            for v in values.iter_mut() {
+                let x = *v;
+                let u = C * madd::<FMA>(0.044715 * x, x * x, x);
+                // tanh(u) = 1 - 2 / (e^{2u} + 1)
+                let t = 1.0 - 2.0 / (exp::<FMA>(2.0 * u) + 1.0);
+                *v = 0.5 * x * (1.0 + t);
+            }
+        }
+        Activation::Gelu => {
+            for v in values.iter_mut() {
+                let x = *v;
+                *v = 0.5 * x * (1.0 + erf::<FMA>(x * std::f32::consts::FRAC_1_SQRT_2));
+            }
+        }
+        Activation::Relu => {
+            for v in values.iter_mut() {
+                *v = v.max(0.0);
+            }
+        }
+    }
+}
+
+/// The error function (Abramowitz and Stegun 7.1.26 with the exponential above; absolute
+/// error under 1.5e-7).
+#[inline(always)]
+fn erf<const FMA: bool>(x: f32) -> f32 {
+    let a = x.abs();
+    let t = 1.0 / madd::<FMA>(0.327_591_1, a, 1.0);
+    let mut p = 1.061_405_4;
+    p = madd::<FMA>(p, t, -1.453_152_1);
+    p = madd::<FMA>(p, t, 1.421_413_8);
+    p = madd::<FMA>(p, t, -0.284_496_74);
+    p = madd::<FMA>(p, t, 0.254_829_6);
+    let y = 1.0 - p * t * exp::<FMA>(-a * a);
+    y.copysign(x)
+}
+
+/// Softmax of `values` in place.
+#[inline(always)]
+fn softmax_body<const FMA: bool>(values: &mut [f32]) {
+    let top = max(values);
+    let inv = 1.0 / exp_shifted::<FMA>(values, top);
+    for v in values.iter_mut() {
+        *v *= inv;
+    }
+}
+
+/// Log-softmax of `values` in place.
+pub fn log_softmax(values: &mut [f32]) {
+    dispatch!(log_softmax_avx2, log_softmax_body(values))
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn log_softmax_avx2(values: &mut [f32]) {
+    log_softmax_body::<true>(values)
+}
+
+#[inline(always)]
+fn log_softmax_body<const FMA: bool>(values: &mut [f32]) {
+    let top = max(values);
+    let mut total = 0.0f32;
+    let mut acc = [0.0f32; 8];
+    let chunks = values.chunks_exact(8);
+    for v in chunks.remainder() {
+        total += exp::<FMA>(v - top);
+    }
+    for chunk in chunks {
+        for (a, &v) in acc.iter_mut().zip(chunk) {
+            *a += exp::<FMA>(v - top);
+        }
+    }
+    total += acc.iter().sum::<f32>();
+    let shift = top + total.ln();
+    for v in values.iter_mut() {
+        *v -= shift;
+    }
+}
+
+/// Causal self-attention of one query `q` (`heads` heads side by side, `q.len()` wide)
+/// over the cached positions `nodes`: each head's scores `scale · q · k`, softmaxed, weigh
+/// the values. `keys` and `values` hold one `q.len()`-wide row per cached position;
+/// `scores` is scratch space.
+#[allow(clippy::too_many_arguments)]
+pub fn attend(
+    q: &[f32],
+    keys: &[f32],
+    values: &[f32],
+    nodes: &[u32],
+    heads: usize,
+    scale: f32,
+    scores: &mut Vec<f32>,
+    out: &mut [f32],
+) {
+    dispatch!(
+        attend_avx2,
+        attend_body(q, keys, values, nodes, heads, scale, scores, out)
+    )
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[allow(clippy::too_many_arguments)]
+fn attend_avx2(
+    q: &[f32],
+    keys: &[f32],
+    values: &[f32],
+    nodes: &[u32],
+    heads: usize,
+    scale: f32,
+    scores: &mut Vec<f32>,
+    out: &mut [f32],
+) {
+    attend_body::<true>(q, keys, values, nodes, heads, scale, scores, out)
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn attend_body<const FMA: bool>(
+    q: &[f32],
+    keys: &[f32],
+    values: &[f32],
+    nodes: &[u32],
+    heads: usize,
+    scale: f32,
+    scores: &mut Vec<f32>,
+    out: &mut [f32],
+) {
+    let width = q.len();
+    let d = width / heads.max(1);
+    scores.clear();
+    scores.resize(nodes.len(), 0.0);
+    for h in 0..heads {
+        let span = h * d..(h + 1) * d;
+        let qh = &q[span.clone()];
+        for (s, &node) in scores.iter_mut().zip(nodes) {
+            let at = node as usize * width + h * d;
+            *s = dot(qh, &keys[at..at + d]) * scale;
+        }
+        softmax_body::<FMA>(scores);
+        let oh = &mut out[span];
+        oh.fill(0.0);
+        for (&p, &node) in scores.iter().zip(nodes) {
+            let at = node as usize * width + h * d;
+            axpy(p, &values[at..at + d], oh);
+        }
+    }
+}
+
+/// One head of one query whose scores against a shared prompt are already in `trunk`
+/// (unscaled `q · k`), over the row's own later positions `nodes` too: scales and
+/// softmaxes the scores of both together, leaves the prompt's weights in `trunk` (their
+/// values are applied by the caller as one product for all rows) and writes the own
+/// positions' weighted values to `out`. `keys` and `values` hold one `width`-wide row per
+/// position, the head's part at `offset`; `scores` is scratch space.
+#[allow(clippy::too_many_arguments)]
+pub fn attend_after_trunk(
+    q: &[f32],
+    trunk: &mut [f32],
+    keys: &[f32],
+    values: &[f32],
+    nodes: &[u32],
+    (width, offset): (usize, usize),
+    scale: f32,
+    scores: &mut Vec<f32>,
+    out: &mut [f32],
+) {
+    dispatch!(
+        attend_after_trunk_avx2,
+        attend_after_trunk_body(
+            q,
+            trunk,
+            keys,
+            values,
+            nodes,
+            (width, offset),
+            scale,
+            scores,
+            out
+        )
+    )
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[allow(clippy::too_many_arguments)]
+fn attend_after_trunk_avx2(
+    q: &[f32],
+    trunk: &mut [f32],
+    keys: &[f32],
+    values: &[f32],
+    nodes: &[u32],
+    layout: (usize, usize),
+    scale: f32,
+    scores: &mut Vec<f32>,
+    out: &mut [f32],
+) {
+    attend_after_trunk_body::<true>(q, trunk, keys, values, nodes, layout, scale, scores, out)
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn attend_after_trunk_body<const FMA: bool>(
+    q: &[f32],
+    trunk: &mut [f32],
+    keys: &[f32],
+    values: &[f32],
+    nodes: &[u32],
+    (width, offset): (usize, usize),
+    scale: f32,
+    scores: &mut Vec<f32>,
+    out: &mut [f32],
+) {
+    let d = q.len();
+    scores.clear();
+    for &node in nodes {
+        let at = node as usize * width + offset;
+        scores.push(dot(q, &keys[at..at + d]) * scale);
+    }
+    for s in trunk.iter_mut() {
+        *s *= scale;
+    }
+    let top = max(trunk).max(max(scores));
+    let inv = 1.0 / (exp_shifted::<FMA>(trunk, top) + exp_shifted::<FMA>(scores, top));
+    for s in trunk.iter_mut() {
+        *s *= inv;
+    }
+    out.fill(0.0);
+    for (&p, &node) in scores.iter().zip(nodes) {
+        let at = node as usize * width + offset;
+        axpy(p * inv, &values[at..at + d], out);
+    }
+}
+
+/// The dot product of two equally long slices.
+#[inline(always)]
+pub fn dot(a: &[f32], b: &[f32]) -> f32 {
+    // Eight partial sums so that the loop vectorises without reassociating.
+    let mut acc = [0.0f32; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for i in 0..8 {
+            acc[i] += x[i] * y[i];
+        }
+    }
+    let mut s: f32 = acc.iter().sum();
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
+}
+
+/// `out += a * x`.
+#[inline(always)]
+pub fn axpy(a: f32, x: &[f32], out: &mut [f32]) {
+    for (o, &v) in out.iter_mut().zip(x) {
+        *o += a * v;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn naive(x: &[f32], (m, k, n): (usize, usize, usize), w: &[f32], b: &[f32]) -> Vec<f32> {
+        let mut out = vec![0.0; m * n];
+        for r in 0..m {
+            for c in 0..n {
+                let mut s = b[c] as f64;
+                for kk in 0..k {
+                    s += x[r * k + kk] as f64 * w[kk * n + c] as f64;
+                }
+                out[r * n + c] = s as f32;
+            }
+        }
+        out
+    }
+
+    fn values(len: usize, seed: u32) -> Vec<f32> {
+        (0..len)
+            .map(|i| (((i as u32).wrapping_mul(2_654_435_761) ^ seed) % 1000) as f32 / 500.0 - 1.0)
+            .collect()
+    }
+
+    #[test]
+    fn matmul_matches_the_naive_product_on_every_shape_edge() {
+        for &(m, k, n) in &[
+            (1, 1, 1),
+            (3, 5, 17),
+            (4, 16, 16),
+            (9, 33, 47),
+            (8, 128, 384),
+        ] {
+            let (x, w, b) = (values(m * k, 1), values(k * n, 2), values(n, 3));
+            let want = naive(&x, (m, k, n), &w, &b);
+            let packed = Packed::new(&w, k, n);
+            let mut got = vec![0.0; m * n];
+            matmul(&x, m, &packed, Some(&b), &mut got, false);
+            for (g, e) in got.iter().zip(&want) {
+                assert!(
+                    (g - e).abs() < 1e-4 * (1.0 + e.abs()),
+                    "{m}x{k}x{n}: {g} vs {e}"
+                );
+            }
+            // Accumulating adds the product to what is there.
+            let mut acc = vec![1.0; m * n];
+            matmul(&x, m, &packed, Some(&b), &mut acc, true);
+            for (a, e) in acc.iter().zip(&want) {
+                assert!((a - 1.0 - e).abs() < 1e-4 * (1.0 + e.abs()));
+            }
+            // The portable body gives the same numbers to rounding.
+            let mut portable = vec![0.0; m * n];
+            matmul_body::<false>(&x, m, &packed, Some(&b), &mut portable, false);
+            for (p, g) in portable.iter().zip(&got) {
+                assert!((p - g).abs() < 1e-4 * (1.0 + g.abs()));
+            }
+        }
+    }
+
+    #[test]
+    fn exponential_and_activations_are_accurate() {
+        for i in -2000..=2000 {
+            let x = i as f32 / 40.0;
+            let want = (x as f64).exp();
+            let got = exp::<false>(x) as f64;
+            assert!(
+                ((got - want) / want).abs() < 5e-7,
+                "exp({x}) = {got}, want {want}"
+            );
+            let fused = exp::<true>(x) as f64;
+            assert!(((fused - want) / want).abs() < 5e-7);
+            let erf_want = libm_erf(x as f64);
+            let e = erf::<false>(x) as f64;
+            assert!(
+                (e - erf_want).abs() < 3e-7,
+                "erf({x}) = {e}, want {erf_want}"
+            );
+        }
+        assert_eq!(exp::<false>(-1000.0), exp::<false>(-87.0));
+        assert!(exp::<false>(1000.0).is_finite());
+        let mut v: Vec<f32> = (-50..50).map(|i| i as f32 / 10.0).collect();
+        let xs = v.clone();
+        activate(&mut v, Activation::GeluTanh);
+        for (&x, &g) in xs.iter().zip(&v) {
+            let x = x as f64;
+            let want = 0.5
+                * x
+                * (1.0 + ((2.0 / std::f64::consts::PI).sqrt() * (x + 0.044715 * x * x * x)).tanh());
+            assert!((g as f64 - want).abs() < 1e-6, "gelu({x})");
+        }
+    }
+
+    /// erf through its series / continued fraction in f64 (reference only).
+    fn libm_erf(x: f64) -> f64 {
+        // erf(x) = 2/sqrt(pi) * sum_{n} (-1)^n x^{2n+1} / (n! (2n+1)), fine for |x| <= 4;
+        // beyond 4, erf is 1 to within 2e-8.
+        if x.abs() > 4.0 {
+            return x.signum();
+        }
+        let mut sum = 0.0;
+        let mut term = x;
+        let mut n = 0.0;
+        while term.abs() > 1e-17 || n < 5.0 {
+            sum += term / (2.0 * n + 1.0);
+            n += 1.0;
+            term *= -x * x / n;
+            if n > 200.0 {
+                break;
+            }
+        }
+        sum * 2.0 / std::f64::consts::PI.sqrt()
+    }
+
+    #[test]
+    fn softmaxes_normalise() {
+        let mut v = vec![1.0f32, 2.0, 3.0, -40.0];
+        let mut l = v.clone();
+        softmax_body::<false>(&mut v);
+        assert!((v.iter().sum::<f32>() - 1.0).abs() < 1e-6);
+        log_softmax(&mut l);
+        for (p, lp) in v.iter().zip(&l) {
+            assert!((p.ln() - lp).abs() < 1e-5);
+        }
+    }
+}
