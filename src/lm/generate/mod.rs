@@ -172,6 +172,10 @@ pub struct Generator<'a, M: Decoder = Gpt2> {
 /// How many of the likeliest tokens constrained decoding tries before it looks further.
 const SCAN: usize = 128;
 
+/// How far below a beam search's cut-off tokens are still looked at (log-probability):
+/// the cut-off is computed in `f64`, the tokens' log-probabilities are `f32`.
+const FLOOR_SLACK: f32 = 1e-3;
+
 /// A row being decoded.
 #[derive(Debug, Clone)]
 struct Row {
@@ -351,7 +355,7 @@ impl<'a, M: Decoder> Generator<'a, M> {
                 Decoding::Sample { top_k, .. } => top_k.unwrap_or(usize::MAX),
                 _ => 1,
             };
-            let candidates = self.allowed(row, lp, want, options);
+            let candidates = self.allowed(row, lp, want, f32::NEG_INFINITY, options);
             if candidates.is_empty() {
                 // Nothing continues it under the grammar: the row ends, unfinished.
                 row.dead = true;
@@ -392,14 +396,24 @@ impl<'a, M: Decoder> Generator<'a, M> {
     /// The most likely tokens allowed after `text` (up to `want`), best first, with their
     /// log-probabilities. Without a grammar every token is allowed; with one, none may
     /// be (the text cannot go on), and the caller drops the row.
+    ///
+    /// Tokens less likely than `floor` are never looked at (a beam search passes the
+    /// log-probability below which a token cannot make the next beams; `-inf`: none).
     fn allowed(
         &self,
         row: &Row,
         log_probs: &[f32],
         want: usize,
+        floor: f32,
         options: &GenerateOptions,
     ) -> Vec<(u32, f64)> {
-        let mut order: Vec<u32> = (0..log_probs.len() as u32).collect();
+        let mut order: Vec<u32> = if floor > f32::NEG_INFINITY {
+            (0..log_probs.len() as u32)
+                .filter(|&t| log_probs[t as usize] >= floor)
+                .collect()
+        } else {
+            (0..log_probs.len() as u32).collect()
+        };
         let want = want.min(order.len());
         let key = |&t: &u32| std::cmp::Reverse(OrderedF32(log_probs[t as usize]));
         let (Some(grammar), Some(texts)) = (&options.grammar, &self.token_texts) else {
@@ -480,10 +494,28 @@ impl<'a, M: Decoder> Generator<'a, M> {
         for step in 0..options.max_new_tokens {
             let width = all.len() / alive.len().max(1);
             let mut candidates: Vec<(f64, usize, u32, f64)> = Vec::new();
+            // The best scores of candidates that would continue a beam (not `eos`): once
+            // there are `beams` of them, a token scoring below the last cannot be kept.
+            let mut best: Vec<f64> = Vec::with_capacity(beams + 1);
             for (b, row) in alive.iter().enumerate() {
                 let lp = all.get(b * width..(b + 1) * width).unwrap_or(&[]);
-                for (t, tlp) in self.allowed(row, lp, 2 * beams, options) {
-                    candidates.push((row.log_prob + tlp, b, t, tlp));
+                let floor = match best.get(beams.saturating_sub(1)) {
+                    // A little below, so that rounding never drops a tie.
+                    Some(&worst) if best.len() >= beams => {
+                        (worst - row.log_prob) as f32 - FLOOR_SLACK
+                    }
+                    _ => f32::NEG_INFINITY,
+                };
+                for (t, tlp) in self.allowed(row, lp, 2 * beams, floor, options) {
+                    let score = row.log_prob + tlp;
+                    candidates.push((score, b, t, tlp));
+                    if Some(t) != options.eos {
+                        let at = best.partition_point(|&s| s >= score);
+                        if at < beams {
+                            best.insert(at, score);
+                            best.truncate(beams);
+                        }
+                    }
                 }
             }
             candidates.sort_by(|a, b| b.0.total_cmp(&a.0));

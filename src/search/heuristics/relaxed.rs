@@ -121,7 +121,14 @@ impl<'t> Relaxed<'t> {
             heap: BinaryHeap::new(),
             done: Vec::new(),
         };
+        // Scratch lists reused for every operator (building one is a few pushes, not
+        // allocations: a search builds this once per goal over the whole grounding).
+        let cond_count: usize = task.operators().iter().map(|o| o.cond.len()).sum();
+        r.ops
+            .reserve(task.operators().len() + cond_count + task.axioms().count());
         let mut effs: Vec<u32> = Vec::new();
+        let mut pre: Vec<u32> = Vec::new();
+        let mut with_cond: Vec<u32> = Vec::new();
         for (i, o) in task.operators().iter().enumerate() {
             effs.clear();
             effs.extend(o.add.iter().map(|f| 2 * f.0));
@@ -131,11 +138,11 @@ impl<'t> Relaxed<'t> {
                     .filter(|f| r.neg_used[f.index()])
                     .map(|f| 2 * f.0 + 1),
             );
-            let pre: Vec<u32> = o.pre.iter().filter_map(|&l| prop(task, l)).collect();
+            pre.clear();
+            pre.extend(o.pre.iter().filter_map(|&l| prop(task, l)));
             let cost = cost_type.adjust(o.cost);
             if !effs.is_empty() {
-                let e = effs.clone();
-                r.push_op(&pre, &e, cost, i as u32);
+                r.push_op(&pre, &effs, cost, i as u32);
             }
             for c in &o.cond {
                 let eff = if c.add {
@@ -145,15 +152,17 @@ impl<'t> Relaxed<'t> {
                 } else {
                     continue;
                 };
-                let mut p = pre.clone();
-                p.extend(c.cond.iter().filter_map(|&l| prop(task, l)));
-                p.sort_unstable();
-                p.dedup();
-                r.push_op(&p, &[eff], cost, i as u32);
+                with_cond.clear();
+                with_cond.extend_from_slice(&pre);
+                with_cond.extend(c.cond.iter().filter_map(|&l| prop(task, l)));
+                with_cond.sort_unstable();
+                with_cond.dedup();
+                r.push_op(&with_cond, &[eff], cost, i as u32);
             }
         }
         for a in task.axioms() {
-            let pre: Vec<u32> = a.body.iter().filter_map(|&l| prop(task, l)).collect();
+            pre.clear();
+            pre.extend(a.body.iter().filter_map(|&l| prop(task, l)));
             r.push_op(&pre, &[2 * a.head.0], 0, AXIOM);
         }
         r.goal = task.goal().iter().filter_map(|&l| prop(task, l)).collect();
