@@ -33,20 +33,31 @@ fn fast_path() -> bool {
     }
 }
 
-/// Runs `$body::<true>` compiled for AVX2 + FMA when the CPU has them, else
-/// `$body::<false>`.
-macro_rules! dispatch {
-    ($avx:ident, $body:ident ( $($arg:expr),* )) => {{
-        #[cfg(target_arch = "x86_64")]
-        {
-            if fast_path() {
-                // SAFETY: `$avx` only differs from the portable body in the instructions
-                // it may use, and the CPU was just found to have them.
-                return unsafe { $avx($($arg),*) };
+/// Defines the public kernel `$name` over `$body`, with a twin `$avx` of the body compiled
+/// for AVX2 + FMA that `$name` runs when the CPU has them (else `$body::<false>`).
+macro_rules! kernel {
+    ($(#[$meta:meta])* pub fn $name:ident, $avx:ident => $body:ident ( $($arg:ident : $ty:ty),* $(,)? )) => {
+        $(#[$meta])*
+        #[allow(clippy::too_many_arguments)]
+        pub fn $name($($arg: $ty),*) {
+            #[cfg(target_arch = "x86_64")]
+            {
+                if fast_path() {
+                    // SAFETY: `$avx` only differs from the portable body in the
+                    // instructions it may use, and the CPU was just found to have them.
+                    return unsafe { $avx($($arg),*) };
+                }
             }
+            $body::<false>($($arg),*)
         }
-        $body::<false>($($arg),*)
-    }};
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        #[allow(clippy::too_many_arguments)]
+        fn $avx($($arg: $ty),*) {
+            $body::<true>($($arg),*)
+        }
+    };
 }
 
 /// Rows of the output computed together (each row's accumulators stay in registers).
@@ -93,31 +104,18 @@ impl Packed {
     }
 }
 
-/// `out[m × n] = x[m × k] · w + bias` (row-major `x` and `out`; no bias: zero), or
-/// `out += x · w + bias` with `accumulate`. `x` must hold `m × k` values and `out`
-/// `m × n`.
-pub fn matmul(
-    x: &[f32],
-    m: usize,
-    w: &Packed,
-    bias: Option<&[f32]>,
-    out: &mut [f32],
-    accumulate: bool,
-) {
-    dispatch!(matmul_avx2, matmul_body(x, m, w, bias, out, accumulate))
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn matmul_avx2(
-    x: &[f32],
-    m: usize,
-    w: &Packed,
-    bias: Option<&[f32]>,
-    out: &mut [f32],
-    accumulate: bool,
-) {
-    matmul_body::<true>(x, m, w, bias, out, accumulate)
+kernel! {
+    /// `out[m × n] = x[m × k] · w + bias` (row-major `x` and `out`; no bias: zero), or
+    /// `out += x · w + bias` with `accumulate`. `x` must hold `m × k` values and `out`
+    /// `m × n`.
+    pub fn matmul, matmul_avx2 => matmul_body(
+        x: &[f32],
+        m: usize,
+        w: &Packed,
+        bias: Option<&[f32]>,
+        out: &mut [f32],
+        accumulate: bool,
+    )
 }
 
 #[inline(always)]
@@ -196,25 +194,16 @@ fn store<const R: usize>(
     }
 }
 
-/// Layer norm of each `width`-wide row of `x` into `out` (`eps` added to the variance).
-pub fn layer_norm(x: &[f32], width: usize, gamma: &[f32], beta: &[f32], eps: f32, out: &mut [f32]) {
-    dispatch!(
-        layer_norm_avx2,
-        layer_norm_body(x, width, gamma, beta, eps, out)
+kernel! {
+    /// Layer norm of each `width`-wide row of `x` into `out` (`eps` added to the variance).
+    pub fn layer_norm, layer_norm_avx2 => layer_norm_body(
+        x: &[f32],
+        width: usize,
+        gamma: &[f32],
+        beta: &[f32],
+        eps: f32,
+        out: &mut [f32],
     )
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn layer_norm_avx2(
-    x: &[f32],
-    width: usize,
-    gamma: &[f32],
-    beta: &[f32],
-    eps: f32,
-    out: &mut [f32],
-) {
-    layer_norm_body::<true>(x, width, gamma, beta, eps, out)
 }
 
 #[inline(always)]
@@ -327,15 +316,9 @@ fn max(values: &[f32]) -> f32 {
     acc.iter().copied().fold(rest, f32::max)
 }
 
-/// Applies `act` to every value in place.
-pub fn activate(values: &mut [f32], act: Activation) {
-    dispatch!(activate_avx2, activate_body(values, act))
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn activate_avx2(values: &mut [f32], act: Activation) {
-    activate_body::<true>(values, act)
+kernel! {
+    /// Applies `act` to every value in place.
+    pub fn activate, activate_avx2 => activate_body(values: &mut [f32], act: Activation)
 }
 
 #[inline(always)]
@@ -380,25 +363,9 @@ fn erf<const FMA: bool>(x: f32) -> f32 {
     y.copysign(x)
 }
 
-/// Softmax of `values` in place.
-#[inline(always)]
-fn softmax_body<const FMA: bool>(values: &mut [f32]) {
-    let top = max(values);
-    let inv = 1.0 / exp_shifted::<FMA>(values, top);
-    for v in values.iter_mut() {
-        *v *= inv;
-    }
-}
-
-/// Log-softmax of `values` in place.
-pub fn log_softmax(values: &mut [f32]) {
-    dispatch!(log_softmax_avx2, log_softmax_body(values))
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn log_softmax_avx2(values: &mut [f32]) {
-    log_softmax_body::<true>(values)
+kernel! {
+    /// Log-softmax of `values` in place.
+    pub fn log_softmax, log_softmax_avx2 => log_softmax_body(values: &mut [f32])
 }
 
 #[inline(always)]
@@ -422,130 +389,30 @@ fn log_softmax_body<const FMA: bool>(values: &mut [f32]) {
     }
 }
 
-/// Causal self-attention of one query `q` (`heads` heads side by side, `q.len()` wide)
-/// over the cached positions `nodes`: each head's scores `scale · q · k`, softmaxed, weigh
-/// the values. `keys` and `values` hold one `q.len()`-wide row per cached position;
-/// `scores` is scratch space.
-#[allow(clippy::too_many_arguments)]
-pub fn attend(
-    q: &[f32],
-    keys: &[f32],
-    values: &[f32],
-    nodes: &[u32],
-    heads: usize,
-    scale: f32,
-    scores: &mut Vec<f32>,
-    out: &mut [f32],
-) {
-    dispatch!(
-        attend_avx2,
-        attend_body(q, keys, values, nodes, heads, scale, scores, out)
+kernel! {
+    /// Attention of one head of one query: over a shared prompt whose scores are already
+    /// in `trunk` (unscaled `q · k`; empty without one) and over the row's own positions
+    /// `nodes` (`q · k` taken here), in causal order: scales and
+    /// softmaxes the scores of both together, leaves the prompt's weights in `trunk` (their
+    /// values are applied by the caller as one product for all rows) and writes the own
+    /// positions' weighted values to `out`. `keys` and `values` hold one `width`-wide row per
+    /// position, the head's part at `offset`; `scores` is scratch space.
+    pub fn attend, attend_avx2 => attend_body(
+        q: &[f32],
+        trunk: &mut [f32],
+        keys: &[f32],
+        values: &[f32],
+        nodes: &[u32],
+        layout: (usize, usize),
+        scale: f32,
+        scores: &mut Vec<f32>,
+        out: &mut [f32],
     )
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[allow(clippy::too_many_arguments)]
-fn attend_avx2(
-    q: &[f32],
-    keys: &[f32],
-    values: &[f32],
-    nodes: &[u32],
-    heads: usize,
-    scale: f32,
-    scores: &mut Vec<f32>,
-    out: &mut [f32],
-) {
-    attend_body::<true>(q, keys, values, nodes, heads, scale, scores, out)
 }
 
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn attend_body<const FMA: bool>(
-    q: &[f32],
-    keys: &[f32],
-    values: &[f32],
-    nodes: &[u32],
-    heads: usize,
-    scale: f32,
-    scores: &mut Vec<f32>,
-    out: &mut [f32],
-) {
-    let width = q.len();
-    let d = width / heads.max(1);
-    scores.clear();
-    scores.resize(nodes.len(), 0.0);
-    for h in 0..heads {
-        let span = h * d..(h + 1) * d;
-        let qh = &q[span.clone()];
-        for (s, &node) in scores.iter_mut().zip(nodes) {
-            let at = node as usize * width + h * d;
-            *s = dot(qh, &keys[at..at + d]) * scale;
-        }
-        softmax_body::<FMA>(scores);
-        let oh = &mut out[span];
-        oh.fill(0.0);
-        for (&p, &node) in scores.iter().zip(nodes) {
-            let at = node as usize * width + h * d;
-            axpy(p, &values[at..at + d], oh);
-        }
-    }
-}
-
-/// One head of one query whose scores against a shared prompt are already in `trunk`
-/// (unscaled `q · k`), over the row's own later positions `nodes` too: scales and
-/// softmaxes the scores of both together, leaves the prompt's weights in `trunk` (their
-/// values are applied by the caller as one product for all rows) and writes the own
-/// positions' weighted values to `out`. `keys` and `values` hold one `width`-wide row per
-/// position, the head's part at `offset`; `scores` is scratch space.
-#[allow(clippy::too_many_arguments)]
-pub fn attend_after_trunk(
-    q: &[f32],
-    trunk: &mut [f32],
-    keys: &[f32],
-    values: &[f32],
-    nodes: &[u32],
-    (width, offset): (usize, usize),
-    scale: f32,
-    scores: &mut Vec<f32>,
-    out: &mut [f32],
-) {
-    dispatch!(
-        attend_after_trunk_avx2,
-        attend_after_trunk_body(
-            q,
-            trunk,
-            keys,
-            values,
-            nodes,
-            (width, offset),
-            scale,
-            scores,
-            out
-        )
-    )
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[allow(clippy::too_many_arguments)]
-fn attend_after_trunk_avx2(
-    q: &[f32],
-    trunk: &mut [f32],
-    keys: &[f32],
-    values: &[f32],
-    nodes: &[u32],
-    layout: (usize, usize),
-    scale: f32,
-    scores: &mut Vec<f32>,
-    out: &mut [f32],
-) {
-    attend_after_trunk_body::<true>(q, trunk, keys, values, nodes, layout, scale, scores, out)
-}
-
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn attend_after_trunk_body<const FMA: bool>(
     q: &[f32],
     trunk: &mut [f32],
     keys: &[f32],
@@ -721,7 +588,9 @@ mod tests {
     fn softmaxes_normalise() {
         let mut v = vec![1.0f32, 2.0, 3.0, -40.0];
         let mut l = v.clone();
-        softmax_body::<false>(&mut v);
+        let top = max(&v);
+        let total = exp_shifted::<false>(&mut v, top);
+        v.iter_mut().for_each(|p| *p /= total);
         assert!((v.iter().sum::<f32>() - 1.0).abs() < 1e-6);
         log_softmax(&mut l);
         for (p, lp) in v.iter().zip(&l) {

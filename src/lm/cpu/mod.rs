@@ -274,17 +274,22 @@ impl CpuGpt2 {
             }
             match &cache.trunk {
                 None => {
+                    let d = c / self.n_head;
                     for i in 0..t {
-                        kernels::attend(
-                            &qkv[i * 3 * c..i * 3 * c + c],
-                            keys,
-                            values,
-                            &paths[path_start[i]..path_start[i + 1]],
-                            self.n_head,
-                            block.scale,
-                            &mut scores,
-                            &mut y[i * c..(i + 1) * c],
-                        );
+                        for h in 0..self.n_head {
+                            let q = i * 3 * c + h * d;
+                            kernels::attend(
+                                &qkv[q..q + d],
+                                &mut [],
+                                keys,
+                                values,
+                                &paths[path_start[i]..path_start[i + 1]],
+                                (c, h * d),
+                                block.scale,
+                                &mut scores,
+                                &mut y[i * c + h * d..i * c + (h + 1) * d],
+                            );
+                        }
                     }
                 }
                 Some(trunk) => self.attend_with_trunk(
@@ -352,7 +357,7 @@ impl CpuGpt2 {
             }
             kernels::matmul(&q, t, &trunk.keys_t[layer][h], None, &mut weights, false);
             for i in 0..t {
-                kernels::attend_after_trunk(
+                kernels::attend(
                     &q[i * d..(i + 1) * d],
                     &mut weights[i * p..(i + 1) * p],
                     keys,
