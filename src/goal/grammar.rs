@@ -26,6 +26,7 @@
 //! ```
 
 use std::collections::{BTreeMap, BTreeSet};
+use std::sync::Arc;
 
 use super::parse::{is_predicate_char, is_type_char};
 
@@ -149,10 +150,11 @@ pub struct GoalCursor {
     terms: Vec<String>,
     /// The type of the term being read (for `#k`).
     term_type: String,
-    /// Completed literals, as text.
-    literals: BTreeSet<String>,
-    /// The highest instance number used of each type (`apple` is 1).
-    instances: BTreeMap<String, u32>,
+    /// Completed literals, as text (shared until one is added: decoding clones a cursor
+    /// for every token it tries).
+    literals: Arc<BTreeSet<String>>,
+    /// The highest instance number used of each type (`apple` is 1; shared likewise).
+    instances: Arc<BTreeMap<String, u32>>,
 }
 
 impl GoalGrammar {
@@ -194,8 +196,8 @@ impl GoalGrammar {
             negated: false,
             terms: Vec::new(),
             term_type: String::new(),
-            literals: BTreeSet::new(),
-            instances: BTreeMap::new(),
+            literals: Arc::default(),
+            instances: Arc::default(),
         }
     }
 
@@ -446,13 +448,15 @@ fn close_literal(c: &mut GoalCursor) -> bool {
         c.predicate,
         c.terms.join(",")
     );
-    if !c.literals.insert(text) {
+    if c.literals.contains(&text) {
         return false;
     }
+    Arc::make_mut(&mut c.literals).insert(text);
     for t in &c.terms {
         if let Some((ty, k)) = split_instance(t) {
-            let e = c.instances.entry(ty.to_string()).or_insert(0);
-            *e = (*e).max(k);
+            if c.instances.get(ty).is_none_or(|&used| used < k) {
+                Arc::make_mut(&mut c.instances).insert(ty.to_string(), k);
+            }
         }
     }
     c.at = At::AfterLiteral;
