@@ -278,7 +278,7 @@ impl Gpt2Proposer {
         let generated = match &self.cpu {
             // Plain data: any number of threads may decode with it at once.
             Some(cpu) => {
-                Generator::new(cpu, Some(self.token_texts.clone())).generate(&[prompt], &options)?
+                Generator::with_token_texts(cpu, &self.token_texts).generate(&[prompt], &options)?
             }
             None => {
                 let _lock = self
@@ -290,7 +290,7 @@ impl Gpt2Proposer {
                         tch::set_num_threads(n);
                     }
                 }
-                Generator::new(&self.model, Some(self.token_texts.clone()))
+                Generator::with_token_texts(&self.model, &self.token_texts)
                     .generate(&[prompt], &options)?
             }
         };

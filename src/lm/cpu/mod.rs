@@ -85,12 +85,43 @@ pub struct CpuCache {
     rows: Vec<u32>,
     /// The one prompt every row continues, laid out for products over all rows.
     trunk: Option<Trunk>,
+    /// Working buffers of a step, kept between steps so that a step allocates nothing
+    /// but its output.
+    scratch: Scratch,
     /// Positions filled in the longest row, and room in all.
     len: usize,
     capacity: usize,
 }
 
 const NONE: u32 = u32::MAX;
+
+/// The working buffers of [`CpuGpt2::run`].
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    /// Hidden states, their norm, projections, attention output, MLP inner values.
+    x: Vec<f32>,
+    h: Vec<f32>,
+    qkv: Vec<f32>,
+    y: Vec<f32>,
+    f: Vec<f32>,
+    /// Each query's positions beyond the trunk, and where each query's start.
+    paths: Vec<u32>,
+    path_start: Vec<usize>,
+    /// Attention: scores of own positions, one head's queries, trunk weights, output.
+    scores: Vec<f32>,
+    q: Vec<f32>,
+    weights: Vec<f32>,
+    own: Vec<f32>,
+    /// Final-norm hidden states of the positions whose next token is asked for.
+    last: Vec<f32>,
+}
+
+/// `v` as `n` zeros, reusing its allocation.
+fn zeroed(v: &mut Vec<f32>, n: usize) -> &mut [f32] {
+    v.clear();
+    v.resize(n, 0.0);
+    v
+}
 
 /// A prompt every row continues (positions `0..len`), its keys and values rearranged per
 /// layer and head so that every row's attention to it is one matrix product.
@@ -215,8 +246,9 @@ impl CpuGpt2 {
         if base + t >= NONE as usize {
             return Err(Error::Invalid("decoding cache full".into()));
         }
+        let mut s = std::mem::take(&mut cache.scratch);
         // Embeddings, and each new position's path back to its prompt's start.
-        let mut x = vec![0.0f32; t * c];
+        let x = zeroed(&mut s.x, t * c);
         for (i, (&token, &parent)) in tokens.iter().zip(parents).enumerate() {
             if token as usize >= self.vocab {
                 return Err(Error::Invalid(format!(
@@ -250,23 +282,24 @@ impl CpuGpt2 {
                 *o = a + b;
             }
         }
-        let mut paths = Vec::new();
-        let mut path_start = Vec::with_capacity(t + 1);
+        let (paths, path_start) = (&mut s.paths, &mut s.path_start);
+        paths.clear();
+        path_start.clear();
         for i in 0..t {
             path_start.push(paths.len());
-            cache.path_into((base + i) as u32, &mut paths);
+            cache.path_into((base + i) as u32, paths);
         }
         path_start.push(paths.len());
 
-        let mut h = vec![0.0f32; t * c];
-        let mut qkv = vec![0.0f32; t * 3 * c];
-        let mut y = vec![0.0f32; t * c];
         let inner = self.blocks.first().map_or(0, |b| b.c_fc.weight.cols());
-        let mut f = vec![0.0f32; t * inner];
-        let mut scores = Vec::new();
+        let h = zeroed(&mut s.h, t * c);
+        let qkv = zeroed(&mut s.qkv, t * 3 * c);
+        let y = zeroed(&mut s.y, t * c);
+        let f = zeroed(&mut s.f, t * inner);
+        let (paths, path_start) = (&s.paths, &s.path_start);
         for (layer, block) in self.blocks.iter().enumerate() {
-            kernels::layer_norm(&x, c, &block.ln_1.gamma, &block.ln_1.beta, self.eps, &mut h);
-            apply(&block.c_attn, &h, t, &mut qkv, false);
+            kernels::layer_norm(x, c, &block.ln_1.gamma, &block.ln_1.beta, self.eps, h);
+            apply(&block.c_attn, h, t, qkv, false);
             let (keys, values) = (&mut cache.keys[layer], &mut cache.values[layer]);
             for row in qkv.chunks_exact(3 * c) {
                 keys.extend_from_slice(&row[c..2 * c]);
@@ -286,7 +319,7 @@ impl CpuGpt2 {
                                 &paths[path_start[i]..path_start[i + 1]],
                                 (c, h * d),
                                 block.scale,
-                                &mut scores,
+                                &mut s.scores,
                                 &mut y[i * c + h * d..i * c + (h + 1) * d],
                             );
                         }
@@ -296,21 +329,22 @@ impl CpuGpt2 {
                     trunk,
                     layer,
                     block.scale,
-                    (&qkv, t),
+                    (qkv, t),
                     (keys, values),
-                    (&paths, &path_start),
-                    &mut y,
+                    (paths, path_start),
+                    (&mut s.q, &mut s.weights, &mut s.own, &mut s.scores),
+                    y,
                 ),
             }
-            apply(&block.attn_proj, &y, t, &mut x, true);
-            kernels::layer_norm(&x, c, &block.ln_2.gamma, &block.ln_2.beta, self.eps, &mut h);
-            apply(&block.c_fc, &h, t, &mut f, false);
-            kernels::activate(&mut f, self.activation);
-            apply(&block.mlp_proj, &f, t, &mut x, true);
+            apply(&block.attn_proj, y, t, x, true);
+            kernels::layer_norm(x, c, &block.ln_2.gamma, &block.ln_2.beta, self.eps, h);
+            apply(&block.c_fc, h, t, f, false);
+            kernels::activate(f, self.activation);
+            apply(&block.mlp_proj, f, t, x, true);
         }
         // The head, on the positions asked for only.
         let picked: Vec<usize> = (0..t).filter(|&i| wanted[i]).collect();
-        let mut last = vec![0.0f32; picked.len() * c];
+        let last = zeroed(&mut s.last, picked.len() * c);
         for (o, &i) in last.chunks_exact_mut(c).zip(&picked) {
             kernels::layer_norm(
                 &x[i * c..(i + 1) * c],
@@ -322,10 +356,11 @@ impl CpuGpt2 {
             );
         }
         let mut logits = vec![0.0f32; picked.len() * self.vocab];
-        kernels::matmul(&last, picked.len(), &self.head, None, &mut logits, false);
+        kernels::matmul(last, picked.len(), &self.head, None, &mut logits, false);
         for row in logits.chunks_exact_mut(self.vocab) {
             kernels::log_softmax(row);
         }
+        cache.scratch = s;
         let nodes = (base..base + t).map(|n| n as u32).collect();
         Ok((nodes, logits))
     }
@@ -342,20 +377,20 @@ impl CpuGpt2 {
         (qkv, t): (&[f32], usize),
         (keys, values): (&[f32], &[f32]),
         (paths, path_start): (&[u32], &[usize]),
+        (q, weights, own, scores): (&mut Vec<f32>, &mut Vec<f32>, &mut Vec<f32>, &mut Vec<f32>),
         y: &mut [f32],
     ) {
         let c = self.n_embd;
         let d = c / self.n_head;
         let p = trunk.len;
-        let mut q = vec![0.0f32; t * d];
-        let mut weights = vec![0.0f32; t * p];
-        let mut own = vec![0.0f32; t * d];
-        let mut scores = Vec::new();
+        let q = zeroed(q, t * d);
+        let weights = zeroed(weights, t * p);
+        let own = zeroed(own, t * d);
         for h in 0..self.n_head {
             for (i, q_row) in q.chunks_exact_mut(d).enumerate() {
                 q_row.copy_from_slice(&qkv[i * 3 * c + h * d..i * 3 * c + (h + 1) * d]);
             }
-            kernels::matmul(&q, t, &trunk.keys_t[layer][h], None, &mut weights, false);
+            kernels::matmul(q, t, &trunk.keys_t[layer][h], None, weights, false);
             for i in 0..t {
                 kernels::attend(
                     &q[i * d..(i + 1) * d],
@@ -365,11 +400,11 @@ impl CpuGpt2 {
                     &paths[path_start[i]..path_start[i + 1]],
                     (c, h * d),
                     scale,
-                    &mut scores,
+                    scores,
                     &mut own[i * d..(i + 1) * d],
                 );
             }
-            kernels::matmul(&weights, t, &trunk.values[layer][h], None, &mut own, true);
+            kernels::matmul(weights, t, &trunk.values[layer][h], None, own, true);
             for (i, o) in own.chunks_exact(d).enumerate() {
                 y[i * c + h * d..i * c + (h + 1) * d].copy_from_slice(o);
             }

@@ -6,6 +6,8 @@
 //! The [`Generator`] drives any [`Decoder`]: the libtorch [`Gpt2`] (`torch`) or the CPU
 //! [`CpuGpt2`](super::CpuGpt2); both give it log-probabilities on the CPU.
 
+use std::borrow::Cow;
+
 use crate::subgoal::{PrefixState, ProposalCursor, ProposalGrammar};
 
 use super::model::Gpt2;
@@ -166,7 +168,7 @@ pub struct Generated {
 /// Runs a model over prompts. Token texts are needed only for constrained decoding.
 pub struct Generator<'a, M: Decoder = Gpt2> {
     model: &'a M,
-    token_texts: Option<Vec<Option<String>>>,
+    token_texts: Option<Cow<'a, [Option<String>]>>,
 }
 
 /// How many of the likeliest tokens constrained decoding tries before it looks further.
@@ -206,7 +208,19 @@ impl<'a, M: Decoder> Generator<'a, M> {
     /// A generator; pass the tokenizer's [`token_texts`](super::PlanTokenizer::token_texts)
     /// to allow constrained decoding.
     pub fn new(model: &'a M, token_texts: Option<Vec<Option<String>>>) -> Self {
-        Generator { model, token_texts }
+        Generator {
+            model,
+            token_texts: token_texts.map(Cow::Owned),
+        }
+    }
+
+    /// A generator for constrained decoding that borrows the token texts (a proposer
+    /// keeps them once for all its requests).
+    pub fn with_token_texts(model: &'a M, token_texts: &'a [Option<String>]) -> Self {
+        Generator {
+            model,
+            token_texts: Some(Cow::Borrowed(token_texts)),
+        }
     }
 
     /// Continuations of each prompt (`num_return_sequences` each, best first for beams).
