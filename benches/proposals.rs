@@ -5,8 +5,10 @@
 //! per-request ratio of the two backends, and how many requests they proposed the same
 //! candidates for; building the contexts is not timed.
 //!
-//! Run: `cargo bench --features lm --bench proposals [-- TRAJECTORIES]` (default 10; needs
+//! Run: `cargo bench --features lm --bench proposals [-- TRAJECTORIES] [--cpu-only]
+//! [--beams N]` (default 10 trajectories, every beam width, both backends; needs
 //! `../shared` and `models/gpt2-graph`, prints a skip message without them).
+//! `--cpu-only` leaves libtorch out (for profiling the CPU decoder alone).
 
 mod common;
 use common::shared;
@@ -61,9 +63,18 @@ fn main() {
         eprintln!("skipped: no model at {}", model.display());
         return;
     }
-    let trajectories = std::env::args()
-        .skip(1)
-        .find_map(|a| a.parse::<usize>().ok())
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let cpu_only = args.iter().any(|a| a == "--cpu-only");
+    let only_beams = args
+        .iter()
+        .position(|a| a == "--beams")
+        .and_then(|i| args.get(i + 1))
+        .and_then(|b| b.parse::<usize>().ok());
+    let trajectories = args
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i == 0 || args[i - 1] != "--beams")
+        .find_map(|(_, a)| a.parse::<usize>().ok())
         .unwrap_or(10);
     // As `roblm plan` and `roblm eval` run it: one libtorch thread.
     tch::set_num_threads(1);
@@ -77,15 +88,27 @@ fn main() {
         requests.len(),
         tch::get_num_threads()
     );
-    println!(
-        "Each request is proposed by both backends in turn (libtorch, then the CPU decoder); \
-         `same` counts the requests whose candidates agree in text and order."
-    );
+    if cpu_only {
+        println!("The CPU decoder alone (`--cpu-only`).");
+    } else {
+        println!(
+            "Each request is proposed by both backends in turn (libtorch, then the CPU decoder); \
+             `same` counts the requests whose candidates agree in text and order."
+        );
+    }
     println!(
         "| beams | backend | proposals/s | median ms | max ms | candidates | median torch / cpu | same |"
     );
     println!("|---:|---|---:|---:|---:|---:|---:|---:|");
+    let backends: &[(Backend, &str)] = if cpu_only {
+        &[(Backend::Cpu, "cpu")]
+    } else {
+        &[(Backend::Torch, "torch"), (Backend::Cpu, "cpu")]
+    };
     for beams in [1usize, 4, 8, 16] {
+        if only_beams.is_some_and(|b| b != beams) {
+            continue;
+        }
         let options = |backend| ProposerOptions {
             decoding: if beams == 1 {
                 Decoding::Greedy
@@ -98,23 +121,24 @@ fn main() {
             backend,
             ..ProposerOptions::default()
         };
-        let proposers = match (
-            Gpt2Proposer::load(&model, options(Backend::Torch)),
-            Gpt2Proposer::load(&model, options(Backend::Cpu)),
-        ) {
-            (Ok(t), Ok(c)) => [t, c],
-            (Err(e), _) | (_, Err(e)) => {
-                eprintln!("skipped: {e}");
-                return;
+        let mut proposers = Vec::new();
+        for (backend, _) in backends {
+            match Gpt2Proposer::load(&model, options(*backend)) {
+                Ok(p) => proposers.push(p),
+                Err(e) => {
+                    eprintln!("skipped: {e}");
+                    return;
+                }
             }
-        };
+        }
         // One warm-up request each: the first call pays for lazy set-up.
         for p in &proposers {
             let _ = p.propose(&requests[0]);
         }
-        let mut times = [Vec::new(), Vec::new()];
-        let mut totals = [0.0f64; 2];
-        let mut candidates = [0usize; 2];
+        let n = proposers.len();
+        let mut times = vec![Vec::new(); n];
+        let mut totals = vec![0.0f64; n];
+        let mut candidates = vec![0usize; n];
         let mut ratios = Vec::new();
         let mut same = 0;
         for request in &requests {
@@ -123,7 +147,7 @@ fn main() {
                 ..request.clone()
             };
             let mut texts = Vec::new();
-            let mut took = [0.0f64; 2];
+            let mut took = vec![0.0f64; n];
             for (i, proposer) in proposers.iter().enumerate() {
                 let t = Instant::now();
                 let proposals = proposer.propose(&request).unwrap_or_default();
@@ -131,28 +155,31 @@ fn main() {
                 candidates[i] += proposals.len();
                 texts.push(proposals.into_iter().map(|p| p.text).collect::<Vec<_>>());
             }
-            for i in 0..2 {
+            for i in 0..n {
                 times[i].push(took[i] * 1e3);
                 totals[i] += took[i];
             }
-            ratios.push(took[0] / took[1].max(1e-9));
-            same += usize::from(texts[0] == texts[1]);
+            if n == 2 {
+                ratios.push(took[0] / took[1].max(1e-9));
+                same += usize::from(texts[0] == texts[1]);
+            }
         }
         ratios.sort_by(f64::total_cmp);
-        for (i, name) in ["torch", "cpu"].iter().enumerate() {
+        for (i, (_, name)) in backends.iter().enumerate() {
             times[i].sort_by(f64::total_cmp);
+            let compared = i == 1 && !ratios.is_empty();
             println!(
                 "| {beams} | {name} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} |",
                 requests.len() as f64 / totals[i],
                 times[i][times[i].len() / 2],
                 times[i].last().copied().unwrap_or(0.0),
                 candidates[i] as f64 / requests.len() as f64,
-                if i == 1 {
+                if compared {
                     format!("{:.2}", ratios[ratios.len() / 2])
                 } else {
                     String::new()
                 },
-                if i == 1 {
+                if compared {
                     format!("{same}/{}", requests.len())
                 } else {
                     String::new()
