@@ -1,10 +1,10 @@
 //! The native solver against Fast Downward on the IPC tasks of `../shared/benchmarks/ipc`
 //! (or another set of `../shared/benchmarks`, `--set ipc-more`).
 //!
-//! For every task: the native solver (parse, ground, and by default lazy greedy search
-//! alternating h^FF, h^add and the landmark count, all on unit costs, with the preferred
-//! operators of h^FF and h^add, boost 1000: LAMA's scheme with h^add beside its two
-//! heuristics; see [`NATIVE_SEARCH`]) and Fast Downward `--alias lama-first` (translate and search, a
+//! For every task: the native solver (parse, ground, and by default the satisficing
+//! portfolio of `roblm solve`, `Portfolio::satisficing()`: three lazy greedy searches
+//! one after another, each in its share of the time) and Fast Downward `--alias
+//! lama-first` (translate and search, a
 //! fresh process per task), each under the same time limit; with `--optimal`, also both
 //! with `astar(lmcut())` to compare plan costs. Every native plan is re-checked by the
 //! validator. Prints one table row per domain and a summary.
@@ -15,9 +15,9 @@
 //! ```
 //!
 //! Options: `--set NAME` (`ipc`, the default, or `ipc-more`), `--per-domain N` (the first
-//! N tasks of each domain), `--time-limit SECS` (default 20), `--native-search SPEC` (an FD-style search
-//! string for the native side, default [`NATIVE_SEARCH`]; `lama-like` is
-//! `SearchConfig::lama_like()`), `--filter TEXT` (domains containing it),
+//! N tasks of each domain), `--time-limit SECS` (default 20), `--native-search SPEC` (an
+//! FD-style search string for the native side, or `portfolio`, the default; `lama-like`
+//! is `SearchConfig::lama_like()`), `--filter TEXT` (domains containing it),
 //! `--no-fd` (native only), `--optimal`, `--optimal-time-limit SECS` (default: the time
 //! limit), `--optimal-only` (skip the satisficing comparison).
 
@@ -26,15 +26,12 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use roblm::pddl::{parse_domain, parse_problem};
-use roblm::search::{Budget, SearchConfig};
+use roblm::search::{Budget, Portfolio, SearchConfig};
 use roblm::solver::{FastDownward, NativeSolver, SymbolicSolver};
 use roblm::validate::Validator;
 
-/// The native side's default search: `SearchConfig::ff_add_landmarks()`, `roblm solve`'s.
-const NATIVE_SEARCH: &str =
-    "lazy_greedy([ff(transform=adapt_costs(one)), add(transform=adapt_costs(one)), \
-     lmcount(transform=adapt_costs(one))], \
-     preferred=[ff(transform=adapt_costs(one)), add(transform=adapt_costs(one))], boost=1000)";
+/// The native side's default search: `Portfolio::satisficing()`, `roblm solve`'s.
+const NATIVE_SEARCH: &str = "portfolio";
 
 struct Run {
     solved: bool,
@@ -66,7 +63,7 @@ fn median(mut xs: Vec<f64>) -> Option<f64> {
 fn run_native(
     d: &Path,
     p: &Path,
-    config: &SearchConfig,
+    config: &Portfolio,
     limit: Duration,
     invalid: &mut Vec<String>,
 ) -> Run {
@@ -87,7 +84,7 @@ fn run_native(
             secs: start.elapsed().as_secs_f64(),
         };
     };
-    let solver = NativeSolver::new(config.clone());
+    let solver = NativeSolver::with_portfolio(config.clone());
     let budget = Budget::unlimited().with_time(limit.saturating_sub(start.elapsed()));
     let report = solver.solve(&domain, &problem, &budget);
     let secs = start.elapsed().as_secs_f64();
@@ -195,9 +192,9 @@ fn main() {
     };
     let native_spec = opt("--native-search").unwrap_or_else(|| NATIVE_SEARCH.to_string());
     let lama = if native_spec == "lama-like" {
-        SearchConfig::lama_like()
+        Portfolio::single(SearchConfig::lama_like())
     } else {
-        match SearchConfig::parse(&native_spec) {
+        match Portfolio::parse(&native_spec) {
             Ok(config) => config,
             Err(e) => {
                 eprintln!("--native-search: {e}");
@@ -206,7 +203,9 @@ fn main() {
         }
     };
     eprintln!("native search: {native_spec}");
-    let lmcut = SearchConfig::parse("astar(lmcut())").unwrap_or_else(|_| SearchConfig::lama_like());
+    let lmcut = Portfolio::single(
+        SearchConfig::parse("astar(lmcut())").unwrap_or_else(|_| SearchConfig::lama_like()),
+    );
     let mut rows = Vec::new();
     let mut invalid = Vec::new();
     for line in tsv.lines().skip(1).filter(|l| !l.trim().is_empty()) {

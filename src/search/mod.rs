@@ -21,11 +21,13 @@
 pub mod engine;
 pub mod heuristics;
 pub mod open_list;
+pub mod portfolio;
 pub mod registry;
 pub mod spec;
 
 pub use engine::{ConfigError, EngineKind, SearchConfig};
 pub use heuristics::{CostType, Heuristic, HeuristicKind, HeuristicSpec};
+pub use portfolio::{solve_portfolio, Portfolio, Stage};
 
 /// The budgets live in [`crate::budget`]; they are re-exported here, beside the search.
 pub use crate::budget::{Budget, CancelToken, Limit, Stop};

@@ -11,31 +11,46 @@
 //! println!("{}", report.outcome.name());
 //! # Ok(()) }
 //! ```
+//!
+//! [`NativeSolver::with_portfolio`] runs a [`Portfolio`] of searches instead (`roblm
+//! solve`'s default is [`Portfolio::satisficing`]).
 
 use std::time::Instant;
 
 use super::{Error, SymbolicSolver};
 use crate::budget::Meter;
 use crate::pddl::{Domain, Problem};
-use crate::search::{self, Budget, Limit, Outcome, SearchConfig, SolveReport, Stats};
+use crate::search::{self, Budget, Limit, Outcome, Portfolio, SearchConfig, SolveReport, Stats};
 use crate::task::Task;
 
-/// The native solver: [`Task::ground`] then [`search::solve`] with a [`SearchConfig`]
-/// (default: lazy greedy search with h^FF and preferred operators).
-#[derive(Debug, Clone, Default)]
+/// The native solver: [`Task::ground`] then [`search::solve_portfolio`] with a
+/// [`Portfolio`] of one [`SearchConfig`] or several (default: one stage, lazy greedy
+/// search with h^FF and preferred operators).
+#[derive(Debug, Clone)]
 pub struct NativeSolver {
-    config: SearchConfig,
+    portfolio: Portfolio,
+}
+
+impl Default for NativeSolver {
+    fn default() -> Self {
+        NativeSolver::new(SearchConfig::default())
+    }
 }
 
 impl NativeSolver {
     /// A solver running `config`.
     pub fn new(config: SearchConfig) -> Self {
-        NativeSolver { config }
+        NativeSolver::with_portfolio(Portfolio::single(config))
     }
 
-    /// The search configuration.
-    pub fn config(&self) -> &SearchConfig {
-        &self.config
+    /// A solver running the stages of `portfolio` one after another.
+    pub fn with_portfolio(portfolio: Portfolio) -> Self {
+        NativeSolver { portfolio }
+    }
+
+    /// The search configurations it runs, in order.
+    pub fn portfolio(&self) -> &Portfolio {
+        &self.portfolio
     }
 }
 
@@ -111,6 +126,6 @@ impl SymbolicSolver for NativeSolver {
     }
 
     fn solve_task(&self, task: &Task, budget: &Budget) -> Result<SolveReport, Error> {
-        Ok(search::solve(task, &self.config, budget)?)
+        Ok(search::solve_portfolio(task, &self.portfolio, budget)?)
     }
 }

@@ -82,6 +82,21 @@ fn solve_exit_codes_follow_the_contract() {
     assert_eq!(v["outcome"], "unsolvable");
     assert_eq!(v["solved"], false);
 
+    // The default portfolio, named: its first stage's proof ends it, with or without a
+    // time limit.
+    for limit in [None, Some("30")] {
+        let mut cmd = roblm();
+        cmd.arg("solve")
+            .arg(&d)
+            .arg(&p)
+            .args(["--search", "portfolio", "--json"]);
+        if let Some(l) = limit {
+            cmd.args(["--time-limit", l]);
+        }
+        let out = cmd.output().expect("runs");
+        assert_eq!(out.status.code(), Some(10), "time limit {limit:?}");
+    }
+
     let out = roblm()
         .arg("solve")
         .arg(&d)

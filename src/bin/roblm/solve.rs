@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use roblm::pddl::check::check_problem_in;
 use roblm::pddl::{parse_domain, parse_problem};
-use roblm::search::{Budget, Outcome, SearchConfig, SolveReport};
+use roblm::search::{Budget, Outcome, Portfolio, SolveReport};
 use roblm::solver::fast_downward::FdSearch;
 use roblm::solver::native::NativeSolver;
 use roblm::solver::FastDownward;
@@ -36,10 +36,11 @@ pub struct SolveArgs {
     #[arg(long, value_enum, default_value = "native")]
     pub solver: SolverChoice,
     /// The search, as an FD-style string, e.g. `lazy_greedy([ff()], preferred=[ff()])`,
-    /// `astar(lmcut())`, `lazy_wastar([ff()], w=5)`, `lama-first`. Default: lazy greedy
-    /// search alternating h^FF, h^add and the landmark count, with the preferred
-    /// operators of h^FF and h^add. With `--solver fast-downward` the spec goes to Fast
-    /// Downward as is: an alias (default `lama-first`) or a search string.
+    /// `astar(lmcut())`, `lazy_wastar([ff()], w=5)`, `lama-first`, or `portfolio`, the
+    /// default: three lazy greedy searches one after another, each within its share of
+    /// the time (h^FF, h^add and the landmark count together; the landmark count alone;
+    /// h^add with the landmark count). With `--solver fast-downward` the spec goes to
+    /// Fast Downward as is: an alias (default `lama-first`) or a search string.
     #[arg(long)]
     pub search: Option<String>,
     /// Wall-clock limit in seconds (parse, ground and search).
@@ -158,11 +159,11 @@ fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
     // After the checks: what they refuse is refused whether a planner is installed or not.
     let solver: Box<dyn SymbolicSolver> = match args.solver {
         SolverChoice::Native => {
-            let config = match &args.search {
-                Some(s) => SearchConfig::parse(s).map_err(|e| bad(format!("--search: {e}")))?,
-                None => SearchConfig::ff_add_landmarks(),
+            let portfolio = match &args.search {
+                Some(s) => Portfolio::parse(s).map_err(|e| bad(format!("--search: {e}")))?,
+                None => Portfolio::satisficing(),
             };
-            Box::new(NativeSolver::new(config))
+            Box::new(NativeSolver::with_portfolio(portfolio))
         }
         SolverChoice::FastDownward => fast_downward_solver(args)?,
     };

@@ -91,9 +91,10 @@ impl SearchConfig {
 
     /// Lazy greedy search alternating h^FF, h^add and the landmark count (unit costs,
     /// one queue each), with the preferred operators of h^FF and h^add boosted: LAMA's
-    /// scheme with h^add beside its two heuristics. The default of `roblm solve`: on
-    /// the IPC sets it solves what either `lama_first` or h^FF with h^add alone solves
-    /// in nearly every task (docs/solver.md).
+    /// scheme with h^add beside its two heuristics. The first stage of
+    /// [`Portfolio::satisficing`](crate::search::Portfolio::satisficing), `roblm
+    /// solve`'s default: on the IPC sets it solves what either `lama_first` or h^FF with
+    /// h^add alone solves in nearly every task (docs/solver.md).
     pub fn ff_add_landmarks() -> Self {
         let ff = HeuristicSpec::new(HeuristicKind::Ff).cost_type(CostType::One);
         let add = HeuristicSpec::new(HeuristicKind::HAdd).cost_type(CostType::One);
