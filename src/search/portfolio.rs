@@ -188,12 +188,19 @@ fn classify(outcome: Outcome) -> Next {
     }
 }
 
-/// The budget of one stage: `slice` of time, the expansions not yet used.
-fn stage_budget(budget: &Budget, slice: Duration, stats: &Stats) -> Budget {
+/// Runs one stage for `slice` of time and the expansions not yet used, and reads its
+/// outcome for the portfolio.
+fn run_slice(
+    task: &Task,
+    config: &SearchConfig,
+    budget: &Budget,
+    slice: Duration,
+    stats: &mut Stats,
+) -> Result<Next, Error> {
     let mut b = budget.clone();
     b.time = Some(slice);
     b.expansions = budget.expansions.map(|n| n.saturating_sub(stats.expanded));
-    b
+    Ok(classify(run_stage(task, config, &b, stats)?))
 }
 
 fn one_pass(
@@ -213,13 +220,7 @@ fn one_pass(
         }
         let weights: u64 = stages[i..].iter().map(|s| u64::from(s.weight)).sum();
         let slice = left.mul_f64(f64::from(stage.weight) / weights as f64);
-        let outcome = run_stage(
-            task,
-            &stage.config,
-            &stage_budget(budget, slice, stats),
-            stats,
-        )?;
-        match classify(outcome) {
+        match run_slice(task, &stage.config, budget, slice, stats)? {
             Next::Stop(o) => return Ok(o),
             Next::SliceOver => last = Outcome::BudgetExhausted(Limit::Time),
             Next::GiveUp(o) => last = o,
@@ -247,13 +248,7 @@ fn doubling_rounds(
                 continue;
             }
             let slice = round.mul_f64(f64::from(stage.weight) / total as f64);
-            let outcome = run_stage(
-                task,
-                &stage.config,
-                &stage_budget(budget, slice, stats),
-                stats,
-            )?;
-            match classify(outcome) {
+            match run_slice(task, &stage.config, budget, slice, stats)? {
                 Next::Stop(o) => return Ok(o),
                 Next::SliceOver => {}
                 Next::GiveUp(o) => given_up[i] = Some(o),
