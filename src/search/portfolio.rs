@@ -48,17 +48,11 @@ impl Portfolio {
     /// zero and a configuration without evaluators.
     pub fn new(stages: Vec<Stage>) -> Result<Portfolio, ConfigError> {
         if stages.is_empty() {
-            return Err(ConfigError::Spec {
-                position: 0,
-                message: "a portfolio needs at least one stage".into(),
-            });
+            return Err(ConfigError::EmptyPortfolio);
         }
         for (i, stage) in stages.iter().enumerate() {
             if stage.weight == 0 {
-                return Err(ConfigError::Spec {
-                    position: 0,
-                    message: format!("stage {} of the portfolio has weight 0", i + 1),
-                });
+                return Err(ConfigError::ZeroWeight(i + 1));
             }
             stage.config.validate()?;
         }
@@ -132,11 +126,12 @@ pub fn solve_portfolio(
     portfolio: &Portfolio,
     budget: &Budget,
 ) -> Result<SolveReport, Error> {
+    if let [stage] = portfolio.stages() {
+        return super::solve(task, &stage.config, budget);
+    }
     let start = Instant::now();
     let mut stats = Stats::default();
-    let outcome = if let [stage] = portfolio.stages() {
-        run_stage(task, &stage.config, budget, &mut stats)?
-    } else if let Some(time) = budget.time {
+    let outcome = if let Some(time) = budget.time {
         one_pass(task, portfolio, budget, start, time, &mut stats)?
     } else {
         doubling_rounds(task, portfolio, budget, &mut stats)?
@@ -316,7 +311,7 @@ mod tests {
     }
 
     #[test]
-    fn the_expansion_budget_counts_over_all_stages() {
+    fn an_exhausted_expansion_budget_ends_the_portfolio() {
         let task = line("(at d)");
         let budget = Budget::unlimited().with_expansions(1);
         let report = solve_portfolio(&task, &Portfolio::satisficing(), &budget).unwrap();
@@ -334,12 +329,12 @@ mod tests {
 
     #[test]
     fn bad_portfolios_are_refused() {
-        assert!(Portfolio::new(Vec::new()).is_err());
+        assert_eq!(Portfolio::new(Vec::new()), Err(ConfigError::EmptyPortfolio));
         let zero = Stage {
             config: SearchConfig::default(),
             weight: 0,
         };
-        assert!(Portfolio::new(vec![zero]).is_err());
+        assert_eq!(Portfolio::new(vec![zero]), Err(ConfigError::ZeroWeight(1)));
         assert_eq!(
             Portfolio::parse("portfolio").unwrap(),
             Portfolio::satisficing()

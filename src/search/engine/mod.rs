@@ -68,6 +68,12 @@ pub enum ConfigError {
     /// A configuration without evaluators.
     #[error("a search needs at least one evaluator")]
     NoEvaluator,
+    /// A portfolio without stages.
+    #[error("a portfolio needs at least one stage")]
+    EmptyPortfolio,
+    /// A portfolio stage with weight 0 (1-based stage number).
+    #[error("stage {0} of the portfolio has weight 0")]
+    ZeroWeight(usize),
     /// An FD-style string does not parse or names something unknown.
     #[error("bad search string at character {position}: {message}")]
     Spec {
