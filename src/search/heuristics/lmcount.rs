@@ -17,11 +17,12 @@
 //! Not admissible (a landmark's achiever can achieve others); safe (a dead end is only
 //! reported when the goal is unreachable even relaxed from the initial state).
 //! Preferred operators: the applicable achievers of landmarks not yet past whose
-//! predecessors all hold.
+//! predecessors all hold, where the effect achieving the landmark fires (its condition
+//! holds, for a conditional effect).
 
 use super::landmarks::{holds, LandmarkGraph};
 use super::{CostType, Heuristic};
-use crate::task::{OpId, Task};
+use crate::task::{FactId, OpId, State, Task};
 
 /// The landmark-count heuristic.
 pub struct LmCount<'t> {
@@ -209,7 +210,9 @@ impl Heuristic for LmCount<'_> {
                     !bit(&past, l) && graph.before[l].iter().all(|&b| bit(&self.now, b as usize));
                 if ready {
                     for &o in &graph.achievers[l] {
-                        if self.task.is_applicable(state, OpId(o)) {
+                        if self.task.is_applicable(state, OpId(o))
+                            && achieves_in(self.task, state, OpId(o), graph.props[l])
+                        {
                             out.push(OpId(o));
                         }
                     }
@@ -225,6 +228,24 @@ impl Heuristic for LmCount<'_> {
     fn has_preferred(&self) -> bool {
         true
     }
+}
+
+/// Whether applying `op` in `state` makes proposition `p` (`2f`: fact `f` holds,
+/// `2f + 1`: it does not) true: an unconditional effect, or a conditional one whose
+/// condition holds in `state`.
+fn achieves_in(task: &Task, state: &[u64], op: OpId, p: u32) -> bool {
+    let o = task.operator(op);
+    let fact = FactId(p / 2);
+    let add = p % 2 == 0;
+    let unconditional = if add {
+        o.add.contains(&fact)
+    } else {
+        o.del.contains(&fact)
+    };
+    unconditional
+        || o.cond.iter().any(|c| {
+            c.fact == fact && c.add == add && c.cond.iter().all(|&l| State::holds_in(state, l))
+        })
 }
 
 #[cfg(test)]

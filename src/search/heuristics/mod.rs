@@ -253,4 +253,71 @@ mod tests {
             assert_eq!(names, ["(move n0 n1)"], "{}", h.name());
         }
     }
+
+    /// `press` works only through its conditional effects: it makes `(lit)` when `(a)`
+    /// or `(b)` holds. Initially neither does, so `press` is applicable but achieves
+    /// nothing.
+    fn switch() -> Task {
+        let d = parse_domain(
+            "(define (domain switch) (:requirements :strips :conditional-effects)
+              (:predicates (a) (b) (lit))
+              (:action make-a :parameters () :precondition () :effect (a))
+              (:action make-b :parameters () :precondition () :effect (b))
+              (:action press :parameters () :precondition ()
+                 :effect (and (when (a) (lit)) (when (b) (lit)))))",
+            "switch.pddl",
+        )
+        .unwrap();
+        let p = parse_problem(
+            "(define (problem p) (:domain switch) (:init) (:goal (lit)))",
+            "p.pddl",
+        )
+        .unwrap();
+        Task::ground(&d, &p).unwrap()
+    }
+
+    #[test]
+    fn an_operator_whose_used_effect_does_not_fire_is_not_preferred() {
+        let task = switch();
+        let names = |state: &[u64], kind| {
+            let mut h = HeuristicSpec::new(kind).build(&task).unwrap();
+            h.set_path(0, None);
+            let mut preferred = Vec::new();
+            h.evaluate(state, Some(&mut preferred));
+            let mut names: Vec<String> = preferred
+                .iter()
+                .map(|&o| task.plan_step(o).to_string())
+                .collect();
+            names.sort();
+            names
+        };
+        let s0 = task.initial_state().words().to_vec();
+        for kind in [HeuristicKind::Ff, HeuristicKind::HAdd] {
+            // The relaxed plan is one maker and press; only the maker starts it.
+            let got = names(&s0, kind);
+            assert_eq!(got.len(), 1, "{kind:?}: {got:?}");
+            assert!(
+                got[0] == "(make-a)" || got[0] == "(make-b)",
+                "{kind:?}: {got:?}"
+            );
+        }
+        // (lit) is the only landmark; press cannot achieve it yet.
+        assert!(names(&s0, HeuristicKind::LmCount).is_empty());
+        // Once (a) holds, press is the first step and achieves the landmark.
+        let op = |name: &str| {
+            (0..task.operators().len() as u32)
+                .map(OpId)
+                .find(|&o| task.plan_step(o).to_string() == name)
+                .unwrap()
+        };
+        let mut s1 = vec![0u64; task.state_words()];
+        task.successor(&s0, op("(make-a)"), &mut s1);
+        for kind in [
+            HeuristicKind::Ff,
+            HeuristicKind::HAdd,
+            HeuristicKind::LmCount,
+        ] {
+            assert_eq!(names(&s1, kind), ["(press)"], "{kind:?}");
+        }
+    }
 }

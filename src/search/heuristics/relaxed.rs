@@ -311,12 +311,23 @@ impl<'t> Relaxed<'t> {
     }
 
     /// After an exploration: marks the relaxed plan of best supporters from the goal.
-    /// Fills `in_plan` (indexed by ground operator) and returns the plan's ground
-    /// operators (each once) and its cost.
-    pub fn relaxed_plan(&mut self, in_plan: &mut Vec<bool>, plan: &mut Vec<u32>) -> u64 {
+    /// Fills `in_plan` (indexed by ground operator) and `plan` (the plan's ground
+    /// operators, each once) and returns the plan's cost. `starts` gets the plan's
+    /// first steps, each once: the ground operators of the relaxed plan's relaxed
+    /// operators whose every precondition (effect condition included) holds in the
+    /// explored state, as Fast Downward marks preferred operators. With conditional
+    /// effects an applicable operator is a first step only where the effect the plan
+    /// uses fires.
+    pub fn relaxed_plan(
+        &mut self,
+        in_plan: &mut Vec<bool>,
+        plan: &mut Vec<u32>,
+        starts: &mut Vec<u32>,
+    ) -> u64 {
         in_plan.clear();
         in_plan.resize(self.task.operators().len(), false);
         plan.clear();
+        starts.clear();
         let mut done = std::mem::take(&mut self.done);
         done.clear();
         done.resize(self.cost.len(), false);
@@ -332,12 +343,22 @@ impl<'t> Relaxed<'t> {
                 continue;
             }
             let o = &self.ops[sup as usize];
-            if o.op != AXIOM && !in_plan[o.op as usize] {
+            if o.op == AXIOM {
+                stack.extend_from_slice(self.pre_of_op(sup));
+                continue;
+            }
+            if !in_plan[o.op as usize] {
                 in_plan[o.op as usize] = true;
                 plan.push(o.op);
                 cost = capped_add(cost, o.cost);
             }
-            stack.extend_from_slice(self.pre_of_op(sup));
+            let pre = self.pre_of_op(sup);
+            if pre.iter().all(|&q| self.supporter[q as usize] == u32::MAX)
+                && !starts.contains(&o.op)
+            {
+                starts.push(o.op);
+            }
+            stack.extend_from_slice(pre);
         }
         self.done = done;
         cost
