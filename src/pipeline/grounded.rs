@@ -1,7 +1,8 @@
 //! [`GroundedProblem`]: what every world read from a PDDL problem shares.
 //!
 //! The domain and problem, the validator's compiled world of them, and the problem
-//! grounded once (with an empty goal, on first use) for goal views; from these, the
+//! grounded once (with an empty goal, on first use) for goal views, with the map from
+//! the validator's atoms to the grounding's facts; from these, the
 //! problem of reaching a goal from a chain state, the goal view a native search takes,
 //! goals read from requests compiled over the problem's instances, and plan checks.
 //! [`PddlWorld`](super::PddlWorld) and [`DomainWorld`](super::DomainWorld) are built on it.
@@ -10,9 +11,9 @@ use std::collections::BTreeMap;
 use std::sync::{Arc, OnceLock};
 
 use crate::goal::{compile, CompileOptions, Goal, ProblemScope};
-use crate::pddl::ast::{Atom, Condition, PlanStep};
+use crate::pddl::ast::{Condition, PlanStep};
 use crate::pddl::{Domain, Plan, Problem};
-use crate::task::Task;
+use crate::task::{AtomMap, Task};
 use crate::validate;
 
 use super::world::Refusal;
@@ -23,9 +24,17 @@ pub(crate) struct GroundedProblem {
     pub domain: Domain,
     pub problem: Problem,
     pub exec: validate::World,
-    /// The problem grounded with an empty goal, on first use; `None` when it cannot be
-    /// grounded (solvers then read problems).
-    ground: Arc<OnceLock<Option<Arc<Task>>>>,
+    /// The problem grounded with an empty goal, on first use, and the map from the
+    /// validator's atoms to its facts; `None` when it cannot be grounded (solvers then
+    /// read problems).
+    ground: Arc<OnceLock<Option<Arc<Grounding>>>>,
+}
+
+/// The problem grounded once, and how the validator's states read in it.
+#[derive(Debug)]
+struct Grounding {
+    task: Task,
+    atoms: AtomMap,
 }
 
 impl GroundedProblem {
@@ -43,6 +52,10 @@ impl GroundedProblem {
 
     /// The problem grounded with an empty goal, once.
     pub fn grounded(&self) -> Option<&Task> {
+        self.grounding().map(|g| &g.task)
+    }
+
+    fn grounding(&self) -> Option<&Grounding> {
         self.ground
             .get_or_init(|| {
                 let p = Problem {
@@ -50,7 +63,14 @@ impl GroundedProblem {
                     ..self.problem.clone()
                 };
                 match Task::ground(&self.domain, &p) {
-                    Ok(t) => Some(Arc::new(t)),
+                    Ok(task) => {
+                        let exec = &self.exec;
+                        let atoms = task.atom_map(
+                            exec.predicates().map(|p| exec.predicate_name(p).as_str()),
+                            exec.objects().map(|o| exec.object_name(o).as_str()),
+                        );
+                        Some(Arc::new(Grounding { task, atoms }))
+                    }
                     Err(e) => {
                         log::debug!("no grounding of the problem ({e}); solvers read problems");
                         None
@@ -85,13 +105,12 @@ impl GroundedProblem {
     }
 
     /// The ground task of reaching `goal` from `state`, a goal view over the one
-    /// grounding; `None` when there is none.
+    /// grounding, the state read by index; `None` when there is none.
     pub fn ground_view(&self, state: &validate::State, goal: &Condition) -> Option<Task> {
-        let task = self.grounded()?;
-        let atoms: Vec<Atom> = state.facts().map(|f| self.exec.to_atom(f)).collect();
+        let Grounding { task, atoms } = self.grounding()?;
         let view = task
-            .with_initial_atoms(atoms.iter())
-            .and_then(|t| t.with_goal(goal));
+            .state_from_mapped(atoms, state.facts().map(validate::Fact::key))
+            .and_then(|s| task.with_initial_state(s).with_goal(goal));
         match view {
             Ok(v) => Some(v),
             Err(e) => {

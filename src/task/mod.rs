@@ -22,6 +22,7 @@
 //! # Ok(()) }
 //! ```
 
+mod atom_map;
 pub mod axioms;
 mod condition;
 pub mod cost;
@@ -36,6 +37,7 @@ mod state;
 #[cfg(test)]
 mod tests;
 
+pub use atom_map::AtomMap;
 pub use cost::Cost;
 pub use ground::{AtomStatus, Axiom, CondEffect, Fact, FactKind, Operator, Task};
 pub use hash::{hash_words, FxHashMap, FxHashSet, FxHasher};

@@ -36,6 +36,11 @@ impl World {
             .map(|&p| PredicateId(p))
     }
 
+    /// All predicates, in declaration order.
+    pub fn predicates(&self) -> impl ExactSizeIterator<Item = PredicateId> {
+        (0..self.syms.predicates.len() as u32).map(PredicateId)
+    }
+
     /// The name of a predicate, as declared.
     pub fn predicate_name(&self, predicate: PredicateId) -> &Name {
         &self.syms.predicates[predicate.index()]
