@@ -29,8 +29,6 @@ use super::context::ContextSource;
 use super::grounded::GroundedProblem;
 use super::world::{ContextMode, GroundingContext, Refusal, World};
 
-type Fact = (String, Vec<String>);
-
 /// A household-domain PDDL problem as a planner world.
 #[derive(Debug, Clone)]
 pub struct PddlWorld {
@@ -60,13 +58,6 @@ const RULES: Rules = Rules {
     closed_after_put: true,
 };
 
-fn fact(predicate: &str, args: &[&str]) -> Fact {
-    (
-        predicate.to_ascii_lowercase(),
-        args.iter().map(|a| a.to_ascii_lowercase()).collect(),
-    )
-}
-
 impl PddlWorld {
     /// The world of `problem` in `domain`; `scene` gives the context's geometry.
     pub fn new(domain: Domain, problem: Problem, scene: Option<Scene>) -> Result<Self, Refusal> {
@@ -91,14 +82,30 @@ impl PddlWorld {
                     .insert(t.to_string(), o.name.original().to_string());
             }
         }
-        for (p, args) in w.facts(w.core.exec.initial_state()) {
-            if (p == "objecttype" || p == "receptacletype") && args.len() == 2 {
-                let t = args[1].strip_suffix("type").unwrap_or(&args[1]).to_string();
-                if p == "objecttype" {
-                    w.objects.insert(args[0].clone());
-                }
-                w.type_of.insert(args[0].clone(), t);
+        // In the order of the facts' text (`objectType` before `receptacleType`), so
+        // that an instance given two types keeps the same one every run.
+        let exec = &w.core.exec;
+        let mut typings: Vec<(u8, String, String)> = exec
+            .initial_state()
+            .facts()
+            .filter(|f| f.arity() == 2)
+            .filter_map(|f| {
+                let rank = match exec.predicate_name(f.predicate()).as_str() {
+                    "objecttype" => 0,
+                    "receptacletype" => 1,
+                    _ => return None,
+                };
+                let mut args = f.args().map(|o| exec.object_name(o).as_str().to_string());
+                Some((rank, args.next()?, args.next()?))
+            })
+            .collect();
+        typings.sort();
+        for (rank, instance, ty) in typings {
+            let t = ty.strip_suffix("type").unwrap_or(&ty).to_string();
+            if rank == 0 {
+                w.objects.insert(instance.clone());
             }
+            w.type_of.insert(instance, t);
         }
         Ok(w)
     }
@@ -135,22 +142,6 @@ impl PddlWorld {
         out
     }
 
-    fn facts(&self, state: &validate::State) -> BTreeSet<Fact> {
-        state
-            .facts()
-            .map(|f| {
-                let a = self.core.exec.to_atom(f);
-                (
-                    a.predicate.as_str().to_string(),
-                    a.args
-                        .iter()
-                        .map(|t| t.name().as_str().to_string())
-                        .collect(),
-                )
-            })
-            .collect()
-    }
-
     fn instances(&self, t: &str) -> Vec<String> {
         self.type_of
             .iter()
@@ -160,20 +151,36 @@ impl PddlWorld {
     }
 }
 
-/// A state of the problem as the household compiler reads it.
+/// A state of the problem as the household compiler reads it: the validator's state
+/// itself, read through the compiled world's names (nothing converted per compile).
 struct PddlFacts<'a> {
     world: &'a PddlWorld,
-    facts: BTreeSet<Fact>,
+    state: &'a validate::State,
 }
 
 impl PddlFacts<'_> {
-    /// The second arguments of `predicate(first, ?)`.
+    fn exec(&self) -> &validate::World {
+        &self.world.core.exec
+    }
+
+    /// The second arguments of `predicate(first, ?)`, lower case, sorted.
     fn second_args(&self, predicate: &str, first: &str) -> Vec<String> {
-        self.facts
-            .iter()
-            .filter(|(p, a)| p == predicate && a.len() == 2 && a[0] == first)
-            .map(|(_, a)| a[1].clone())
-            .collect()
+        let exec = self.exec();
+        let (Some(p), Some(first)) = (exec.predicate(predicate), exec.object(first)) else {
+            return Vec::new();
+        };
+        let mut out: Vec<String> = self
+            .state
+            .facts()
+            .filter(|f| f.predicate() == p && f.arity() == 2)
+            .filter_map(|f| {
+                let mut args = f.args();
+                (args.next() == Some(first)).then(|| args.next()).flatten()
+            })
+            .map(|o| exec.object_name(o).as_str().to_string())
+            .collect();
+        out.sort();
+        out
     }
 
     /// The instances of a type that are objects (`true`) or receptacles (`false`).
@@ -208,14 +215,23 @@ impl HouseholdFacts for PddlFacts<'_> {
     }
 
     fn holds(&self, predicate: &str, args: &[&str]) -> bool {
-        self.facts.contains(&fact(predicate, args))
+        let exec = self.exec();
+        let Some(p) = exec.predicate(predicate) else {
+            return false;
+        };
+        let ids: Option<Vec<validate::ObjectId>> = args.iter().map(|a| exec.object(a)).collect();
+        ids.is_some_and(|ids| self.state.contains(&validate::Fact::new(p, &ids)))
     }
 
     fn agent(&self) -> Option<String> {
-        self.facts
-            .iter()
-            .find(|(p, a)| p == "atlocation" && a.len() == 2)
-            .map(|(_, a)| a[0].clone())
+        let exec = self.exec();
+        let p = exec.predicate("atlocation")?;
+        self.state
+            .facts()
+            .filter(|f| f.predicate() == p && f.arity() == 2)
+            .filter_map(|f| f.args().next())
+            .map(|o| exec.object_name(o).as_str().to_string())
+            .min()
     }
 
     fn held(&self) -> Vec<String> {
@@ -296,7 +312,7 @@ impl World for PddlWorld {
     ) -> Result<(PddlGoal, Condition), Refusal> {
         let facts = PddlFacts {
             world: self,
-            facts: self.facts(&s.state),
+            state: &s.state,
         };
         let goal = compile_subgoal(&facts, &s.memory, RULES, subgoal, next)
             .map_err(|e| Refusal::new(format!("{subgoal}: {e}")))?;
@@ -330,7 +346,7 @@ impl World for PddlWorld {
         let state = self.core.run(&s.state, plan)?;
         let after = PddlFacts {
             world: self,
-            facts: self.facts(&state),
+            state: &state,
         };
         let mut memory = s.memory.clone();
         // The option's atom binds instances; the whole condition (a put's receptacle
