@@ -5,8 +5,7 @@
 //! state is then read with [`Task::state_from_mapped`], which checks what
 //! [`Task::state_from_atoms`] checks and gives the same state.
 
-use super::normalize::PredKind;
-use super::state::{self, State};
+use super::state::State;
 use super::{Error, Task};
 
 /// Marks a name the task does not declare.
@@ -77,44 +76,18 @@ impl Task {
                      (source indices {atom:?})"
                 )));
             }
-            let predicate = &sym.predicates[key[0] as usize];
-            if predicate.arity != args.len() {
+            let arity = sym.predicates[key[0] as usize].arity;
+            if arity != args.len() {
                 return Err(Error::InvalidTask(format!(
-                    "predicate `{}` takes {} arguments, got {}",
+                    "predicate `{}` takes {arity} arguments, got {}",
                     self.predicate_name(key[0]),
-                    predicate.arity,
                     args.len()
                 )));
             }
-            match predicate.kind {
-                PredKind::Static => {
-                    if !self.core.static_atoms.contains(&key[..]) {
-                        return Err(Error::StaticMismatch(format!(
-                            "{} is static and false in the problem",
-                            self.key_text(&key)
-                        )));
-                    }
-                }
-                PredKind::Derived => {}
-                PredKind::Fluent => match self.core.fact_index.get(&key[..]) {
-                    Some(&f) => state::set(&mut words, f),
-                    None => return Err(Error::UnreachableAtom(self.key_text(&key))),
-                },
-            }
+            self.set_atom(&mut words, &key)?;
         }
         self.evaluate_axioms(&mut words);
         Ok(State::from_words(&words))
-    }
-
-    /// `(predicate arg ...)` of an atom key, with the original spellings.
-    fn key_text(&self, key: &[u32]) -> String {
-        let mut s = format!("({}", self.predicate_name(key[0]).original());
-        for &o in &key[1..] {
-            s.push(' ');
-            s.push_str(self.object_name(o).original());
-        }
-        s.push(')');
-        s
     }
 }
 

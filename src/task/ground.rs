@@ -473,30 +473,43 @@ impl Task {
         let mut words = vec![0u64; self.state_words()];
         for (pred, args) in atoms {
             let key = self.atom_key(pred, &args)?;
-            let sym = &self.core.symbols;
-            match sym.predicates[key[0] as usize].kind {
-                PredKind::Static => {
-                    if !self.core.static_atoms.contains(&key[..]) {
-                        return Err(Error::StaticMismatch(format!(
-                            "({pred} {}) is static and false in the problem",
-                            args.join(" ")
-                        )));
-                    }
-                }
-                PredKind::Derived => {}
-                PredKind::Fluent => match self.core.fact_index.get(&key[..]) {
-                    Some(&f) => state::set(&mut words, f),
-                    None => {
-                        return Err(Error::UnreachableAtom(format!(
-                            "({pred} {})",
-                            args.join(" ")
-                        )))
-                    }
-                },
-            }
+            self.set_atom(&mut words, &key)?;
         }
         self.evaluate_axioms(&mut words);
         Ok(State::from_words(&words))
+    }
+
+    /// Records in `words` that the atom `key` (`[predicate, args...]`, declared, of the
+    /// right arity) holds: a fluent sets its fact, a static atom must be true in the
+    /// problem, a derived one is left to the axioms.
+    pub(super) fn set_atom(&self, words: &mut [u64], key: &[u32]) -> Result<(), Error> {
+        match self.core.symbols.predicates[key[0] as usize].kind {
+            PredKind::Static if !self.core.static_atoms.contains(key) => {
+                Err(Error::StaticMismatch(format!(
+                    "{} is static and false in the problem",
+                    self.key_text(key)
+                )))
+            }
+            PredKind::Static | PredKind::Derived => Ok(()),
+            PredKind::Fluent => match self.core.fact_index.get(key) {
+                Some(&f) => {
+                    state::set(words, f);
+                    Ok(())
+                }
+                None => Err(Error::UnreachableAtom(self.key_text(key))),
+            },
+        }
+    }
+
+    /// `(predicate arg ...)` of an atom key, with the original spellings.
+    fn key_text(&self, key: &[u32]) -> String {
+        let mut s = format!("({}", self.predicate_name(key[0]).original());
+        for &o in &key[1..] {
+            s.push(' ');
+            s.push_str(self.object_name(o).original());
+        }
+        s.push(')');
+        s
     }
 
     /// A new view with the initial state given by its true atoms (see
