@@ -2,67 +2,113 @@
 //! bias, layer norm, the activations, an exponential that vectorises, softmax and
 //! log-softmax.
 //!
-//! Each kernel is written once as an `#[inline(always)]` body and compiled twice: for the
-//! baseline target and, on x86-64, with AVX2 and FMA enabled, chosen at run time when the
-//! CPU has them (the body then becomes fused multiply-adds over 8 lanes). The results of
-//! the two agree to rounding.
+//! Each kernel is written once as an `#[inline(always)]` body and compiled three times:
+//! for the baseline target and, on x86-64, with AVX2 and FMA and with AVX-512 enabled,
+//! the best one the CPU has chosen at run time (the body then becomes fused multiply-adds
+//! over 8 or 16 lanes). Every sum keeps its order in every tier, so the two vector tiers
+//! give the same bits; the portable one agrees with them to rounding (it does not fuse).
 
 use crate::lm::config::Activation;
 
+/// The portable bodies: plain multiply-adds, whatever the CPU.
+pub(crate) const PORTABLE: u8 = 0;
+/// AVX2 and FMA: fused multiply-adds over 8 lanes.
+pub(crate) const AVX2: u8 = 1;
+/// AVX-512 (with AVX2 and FMA): fused multiply-adds over 16 lanes, and twice the rows per
+/// block of a product (32 vector registers hold their accumulators).
+pub(crate) const AVX512: u8 = 2;
+
 /// `a * b + c`, fused where the body is compiled with FMA.
 #[inline(always)]
-fn madd<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
-    if FMA {
+fn madd<const LEVEL: u8>(a: f32, b: f32, c: f32) -> f32 {
+    if LEVEL >= AVX2 {
         a.mul_add(b, c)
     } else {
         a * b + c
     }
 }
 
-/// Whether the AVX2 + FMA bodies may run here (the answer is cached by the standard
-/// library).
+/// The best tier of bodies this CPU runs, at most the one `ROBLM_CPU_KERNELS` names
+/// (`portable`, `avx2` or `avx512`: for comparing tiers on one machine), read once.
 #[inline]
-fn fast_path() -> bool {
+pub(crate) fn level() -> u8 {
+    static LEVEL: std::sync::OnceLock<u8> = std::sync::OnceLock::new();
+    *LEVEL.get_or_init(|| {
+        let cap = match std::env::var("ROBLM_CPU_KERNELS").as_deref() {
+            Ok("portable") => PORTABLE,
+            Ok("avx2") => AVX2,
+            _ => AVX512,
+        };
+        detected().min(cap)
+    })
+}
+
+/// The best tier the CPU has.
+fn detected() -> u8 {
     #[cfg(target_arch = "x86_64")]
     {
-        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+        let avx2 = std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+        if avx2 && std::is_x86_feature_detected!("avx512f") {
+            AVX512
+        } else if avx2 {
+            AVX2
+        } else {
+            PORTABLE
+        }
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        false
+        PORTABLE
     }
 }
 
-/// Defines the public kernel `$name` over `$body`, with a twin `$avx` of the body compiled
-/// for AVX2 + FMA that `$name` runs when the CPU has them (else `$body::<false>`).
+/// Defines the public kernel `$name` over `$body`, with twins of the body compiled for
+/// AVX2 + FMA (`$avx`) and for AVX-512 (`$avx512`) that `$name` runs when the CPU has
+/// them (else the portable `$body::<PORTABLE>`).
 macro_rules! kernel {
-    ($(#[$meta:meta])* pub fn $name:ident, $avx:ident => $body:ident ( $($arg:ident : $ty:ty),* $(,)? )) => {
+    ($(#[$meta:meta])* pub fn $name:ident, $avx:ident, $avx512:ident => $body:ident ( $($arg:ident : $ty:ty),* $(,)? )) => {
         $(#[$meta])*
         #[allow(clippy::too_many_arguments)]
         pub fn $name($($arg: $ty),*) {
             #[cfg(target_arch = "x86_64")]
             {
-                if fast_path() {
-                    // SAFETY: `$avx` only differs from the portable body in the
-                    // instructions it may use, and the CPU was just found to have them.
-                    return unsafe { $avx($($arg),*) };
+                match level() {
+                    // SAFETY: the twins only differ from the portable body in the
+                    // instructions they may use, and the CPU was found to have them.
+                    AVX512 => return unsafe { $avx512($($arg),*) },
+                    AVX2 => return unsafe { $avx($($arg),*) },
+                    _ => {}
                 }
             }
-            $body::<false>($($arg),*)
+            $body::<PORTABLE>($($arg),*)
         }
 
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx2,fma")]
         #[allow(clippy::too_many_arguments)]
         fn $avx($($arg: $ty),*) {
-            $body::<true>($($arg),*)
+            $body::<AVX2>($($arg),*)
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx2,fma")]
+        #[allow(clippy::too_many_arguments)]
+        fn $avx512($($arg: $ty),*) {
+            $body::<AVX512>($($arg),*)
         }
     };
 }
 
-/// Rows of the output computed together (each row's accumulators stay in registers).
-const ROWS: usize = 4;
-/// Columns of the output computed together (two AVX registers).
+/// Rows of the output computed together (each row's accumulators stay in registers):
+/// 4 rows of two AVX registers fill half of AVX2's 16; AVX-512's 32 hold 8 rows of one.
+const fn rows_per_block(level: u8) -> usize {
+    if level >= AVX512 {
+        8
+    } else {
+        4
+    }
+}
+/// Columns of the output computed together (two AVX2 registers, one AVX-512 register).
 const COLS: usize = 16;
 
 /// A `k × n` matrix laid out for [`matmul`]: strips of `COLS` columns one after another,
@@ -108,7 +154,7 @@ kernel! {
     /// `out[m × n] = x[m × k] · w + bias` (row-major `x` and `out`; no bias: zero), or
     /// `out += x · w + bias` with `accumulate`. `x` must hold `m × k` values and `out`
     /// `m × n`.
-    pub fn matmul, matmul_avx2 => matmul_body(
+    pub fn matmul, matmul_avx2, matmul_avx512 => matmul_body(
         x: &[f32],
         m: usize,
         w: &Packed,
@@ -119,7 +165,24 @@ kernel! {
 }
 
 #[inline(always)]
-fn matmul_body<const FMA: bool>(
+fn matmul_body<const LEVEL: u8>(
+    x: &[f32],
+    m: usize,
+    w: &Packed,
+    bias: Option<&[f32]>,
+    out: &mut [f32],
+    accumulate: bool,
+) {
+    if rows_per_block(LEVEL) == 8 {
+        matmul_blocks::<LEVEL, 8>(x, m, w, bias, out, accumulate);
+    } else {
+        matmul_blocks::<LEVEL, 4>(x, m, w, bias, out, accumulate);
+    }
+}
+
+/// [`matmul_body`] over blocks of `ROWS` rows.
+#[inline(always)]
+fn matmul_blocks<const LEVEL: u8, const ROWS: usize>(
     x: &[f32],
     m: usize,
     w: &Packed,
@@ -130,18 +193,23 @@ fn matmul_body<const FMA: bool>(
     let (k, n) = (w.k, w.n);
     let (x, out) = (&x[..m * k], &mut out[..m * n]);
     // Column strips outside, rows inside: a strip stays in the first-level cache for
-    // every block of rows.
+    // every block of rows; the rows left over go in fours, then one by one.
     for (strip, panel) in w.data.chunks_exact(k * COLS).enumerate() {
         let c0 = strip * COLS;
         let cols = COLS.min(n - c0);
         let mut r0 = 0;
         while r0 + ROWS <= m {
-            let acc = block::<FMA, ROWS>(x, r0, k, panel);
+            let acc = block::<LEVEL, ROWS>(x, r0, k, panel);
             store(&acc, (r0, c0, cols, n), bias, out, accumulate);
             r0 += ROWS;
         }
+        while ROWS > 4 && r0 + 4 <= m {
+            let acc = block::<LEVEL, 4>(x, r0, k, panel);
+            store(&acc, (r0, c0, cols, n), bias, out, accumulate);
+            r0 += 4;
+        }
         for r in r0..m {
-            let acc = block::<FMA, 1>(x, r, k, panel);
+            let acc = block::<LEVEL, 1>(x, r, k, panel);
             store(&acc, (r, c0, cols, n), bias, out, accumulate);
         }
     }
@@ -149,7 +217,7 @@ fn matmul_body<const FMA: bool>(
 
 /// `R` rows (from `r0`) of `x` times one packed strip.
 #[inline(always)]
-fn block<const FMA: bool, const R: usize>(
+fn block<const LEVEL: u8, const R: usize>(
     x: &[f32],
     r0: usize,
     k: usize,
@@ -161,7 +229,7 @@ fn block<const FMA: bool, const R: usize>(
         for (acc_row, xr) in acc.iter_mut().zip(&rows) {
             let a = xr[kk];
             for (slot, &b) in acc_row.iter_mut().zip(wrow) {
-                *slot = madd::<FMA>(a, b, *slot);
+                *slot = madd::<LEVEL>(a, b, *slot);
             }
         }
     }
@@ -196,7 +264,7 @@ fn store<const R: usize>(
 
 kernel! {
     /// Layer norm of each `width`-wide row of `x` into `out` (`eps` added to the variance).
-    pub fn layer_norm, layer_norm_avx2 => layer_norm_body(
+    pub fn layer_norm, layer_norm_avx2, layer_norm_avx512 => layer_norm_body(
         x: &[f32],
         width: usize,
         gamma: &[f32],
@@ -207,7 +275,7 @@ kernel! {
 }
 
 #[inline(always)]
-fn layer_norm_body<const FMA: bool>(
+fn layer_norm_body<const LEVEL: u8>(
     x: &[f32],
     width: usize,
     gamma: &[f32],
@@ -236,7 +304,7 @@ fn layer_norm_body<const FMA: bool>(
         var = (var + acc.iter().sum::<f32>()) / width as f32;
         let inv = 1.0 / (var + eps).sqrt();
         for (((o, &v), &g), &b) in o.iter_mut().zip(row).zip(gamma).zip(beta) {
-            *o = madd::<FMA>((v - mean) * inv, g, b);
+            *o = madd::<LEVEL>((v - mean) * inv, g, b);
         }
     }
 }
@@ -244,22 +312,22 @@ fn layer_norm_body<const FMA: bool>(
 /// `e^x` to about two units in the last place, branch-free so that loops over it
 /// vectorise; `x` below -87 gives 0, above 88 the largest finite power.
 #[inline(always)]
-fn exp<const FMA: bool>(x: f32) -> f32 {
+fn exp<const LEVEL: u8>(x: f32) -> f32 {
     const LOG2E: f32 = std::f32::consts::LOG2_E;
     // ln 2 split in two so that n * ln 2 is exact for the n that occur.
     const LN2_HI: f32 = 0.693_145_75;
     const LN2_LO: f32 = 1.428_606_8e-6;
     let x = x.clamp(-87.0, 88.0);
     let n = (x * LOG2E + 0.5).floor();
-    let r = madd::<FMA>(-n, LN2_LO, madd::<FMA>(-n, LN2_HI, x));
+    let r = madd::<LEVEL>(-n, LN2_LO, madd::<LEVEL>(-n, LN2_HI, x));
     // e^r on [-ln2/2, ln2/2]: Taylor to degree 6.
     let mut p = 1.0 / 720.0;
-    p = madd::<FMA>(p, r, 1.0 / 120.0);
-    p = madd::<FMA>(p, r, 1.0 / 24.0);
-    p = madd::<FMA>(p, r, 1.0 / 6.0);
-    p = madd::<FMA>(p, r, 0.5);
-    p = madd::<FMA>(p, r, 1.0);
-    p = madd::<FMA>(p, r, 1.0);
+    p = madd::<LEVEL>(p, r, 1.0 / 120.0);
+    p = madd::<LEVEL>(p, r, 1.0 / 24.0);
+    p = madd::<LEVEL>(p, r, 1.0 / 6.0);
+    p = madd::<LEVEL>(p, r, 0.5);
+    p = madd::<LEVEL>(p, r, 1.0);
+    p = madd::<LEVEL>(p, r, 1.0);
     let scale = f32::from_bits(((n as i32 + 127) as u32) << 23);
     p * scale
 }
@@ -267,18 +335,18 @@ fn exp<const FMA: bool>(x: f32) -> f32 {
 /// Replaces every value `v` by `e^(v - max)` and returns their sum (eight partial sums,
 /// so that the loop vectorises).
 #[inline(always)]
-fn exp_shifted<const FMA: bool>(values: &mut [f32], max: f32) -> f32 {
+fn exp_shifted<const LEVEL: u8>(values: &mut [f32], max: f32) -> f32 {
     let mut acc = [0.0f32; 8];
     let mut chunks = values.chunks_exact_mut(8);
     for chunk in &mut chunks {
         for (v, a) in chunk.iter_mut().zip(acc.iter_mut()) {
-            *v = exp::<FMA>(*v - max);
+            *v = exp::<LEVEL>(*v - max);
             *a += *v;
         }
     }
     let mut sum: f32 = acc.iter().sum();
     for v in chunks.into_remainder() {
-        *v = exp::<FMA>(*v - max);
+        *v = exp::<LEVEL>(*v - max);
         sum += *v;
     }
     sum
@@ -318,26 +386,26 @@ fn max(values: &[f32]) -> f32 {
 
 kernel! {
     /// Applies `act` to every value in place.
-    pub fn activate, activate_avx2 => activate_body(values: &mut [f32], act: Activation)
+    pub fn activate, activate_avx2, activate_avx512 => activate_body(values: &mut [f32], act: Activation)
 }
 
 #[inline(always)]
-fn activate_body<const FMA: bool>(values: &mut [f32], act: Activation) {
+fn activate_body<const LEVEL: u8>(values: &mut [f32], act: Activation) {
     match act {
         Activation::GeluTanh => {
             const C: f32 = 0.797_884_6; // sqrt(2 / pi)
             for v in values.iter_mut() {
                 let x = *v;
-                let u = C * madd::<FMA>(0.044715 * x, x * x, x);
+                let u = C * madd::<LEVEL>(0.044715 * x, x * x, x);
                 // tanh(u) = 1 - 2 / (e^{2u} + 1)
-                let t = 1.0 - 2.0 / (exp::<FMA>(2.0 * u) + 1.0);
+                let t = 1.0 - 2.0 / (exp::<LEVEL>(2.0 * u) + 1.0);
                 *v = 0.5 * x * (1.0 + t);
             }
         }
         Activation::Gelu => {
             for v in values.iter_mut() {
                 let x = *v;
-                *v = 0.5 * x * (1.0 + erf::<FMA>(x * std::f32::consts::FRAC_1_SQRT_2));
+                *v = 0.5 * x * (1.0 + erf::<LEVEL>(x * std::f32::consts::FRAC_1_SQRT_2));
             }
         }
         Activation::Relu => {
@@ -351,35 +419,35 @@ fn activate_body<const FMA: bool>(values: &mut [f32], act: Activation) {
 /// The error function (Abramowitz and Stegun 7.1.26 with the exponential above; absolute
 /// error under 1.5e-7).
 #[inline(always)]
-fn erf<const FMA: bool>(x: f32) -> f32 {
+fn erf<const LEVEL: u8>(x: f32) -> f32 {
     let a = x.abs();
-    let t = 1.0 / madd::<FMA>(0.327_591_1, a, 1.0);
+    let t = 1.0 / madd::<LEVEL>(0.327_591_1, a, 1.0);
     let mut p = 1.061_405_4;
-    p = madd::<FMA>(p, t, -1.453_152_1);
-    p = madd::<FMA>(p, t, 1.421_413_8);
-    p = madd::<FMA>(p, t, -0.284_496_74);
-    p = madd::<FMA>(p, t, 0.254_829_6);
-    let y = 1.0 - p * t * exp::<FMA>(-a * a);
+    p = madd::<LEVEL>(p, t, -1.453_152_1);
+    p = madd::<LEVEL>(p, t, 1.421_413_8);
+    p = madd::<LEVEL>(p, t, -0.284_496_74);
+    p = madd::<LEVEL>(p, t, 0.254_829_6);
+    let y = 1.0 - p * t * exp::<LEVEL>(-a * a);
     y.copysign(x)
 }
 
 kernel! {
     /// Log-softmax of `values` in place.
-    pub fn log_softmax, log_softmax_avx2 => log_softmax_body(values: &mut [f32])
+    pub fn log_softmax, log_softmax_avx2, log_softmax_avx512 => log_softmax_body(values: &mut [f32])
 }
 
 #[inline(always)]
-fn log_softmax_body<const FMA: bool>(values: &mut [f32]) {
+fn log_softmax_body<const LEVEL: u8>(values: &mut [f32]) {
     let top = max(values);
     let mut total = 0.0f32;
     let mut acc = [0.0f32; 8];
     let chunks = values.chunks_exact(8);
     for v in chunks.remainder() {
-        total += exp::<FMA>(v - top);
+        total += exp::<LEVEL>(v - top);
     }
     for chunk in chunks {
         for (a, &v) in acc.iter_mut().zip(chunk) {
-            *a += exp::<FMA>(v - top);
+            *a += exp::<LEVEL>(v - top);
         }
     }
     total += acc.iter().sum::<f32>();
@@ -397,7 +465,7 @@ kernel! {
     /// values are applied by the caller as one product for all rows) and writes the own
     /// positions' weighted values to `out`. `keys` and `values` hold one `width`-wide row per
     /// position, the head's part at `offset`; `scores` is scratch space.
-    pub fn attend, attend_avx2 => attend_body(
+    pub fn attend, attend_avx2, attend_avx512 => attend_body(
         q: &[f32],
         trunk: &mut [f32],
         keys: &[f32],
@@ -412,7 +480,7 @@ kernel! {
 
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn attend_body<const FMA: bool>(
+fn attend_body<const LEVEL: u8>(
     q: &[f32],
     trunk: &mut [f32],
     keys: &[f32],
@@ -433,7 +501,7 @@ fn attend_body<const FMA: bool>(
         *s *= scale;
     }
     let top = max(trunk).max(max(scores));
-    let inv = 1.0 / (exp_shifted::<FMA>(trunk, top) + exp_shifted::<FMA>(scores, top));
+    let inv = 1.0 / (exp_shifted::<LEVEL>(trunk, top) + exp_shifted::<LEVEL>(scores, top));
     for s in trunk.iter_mut() {
         *s *= inv;
     }
@@ -523,11 +591,95 @@ mod tests {
             }
             // The portable body gives the same numbers to rounding.
             let mut portable = vec![0.0; m * n];
-            matmul_body::<false>(&x, m, &packed, Some(&b), &mut portable, false);
+            matmul_body::<PORTABLE>(&x, m, &packed, Some(&b), &mut portable, false);
             for (p, g) in portable.iter().zip(&got) {
                 assert!((p - g).abs() < 1e-4 * (1.0 + g.abs()));
             }
         }
+    }
+
+    /// Every kernel of the vector tiers this CPU has, on the same inputs: the same bits
+    /// (each sum keeps its order in every tier).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_vector_tiers_give_the_same_bits() {
+        let tiers = detected();
+        if tiers < AVX512 {
+            eprintln!("skipped: this CPU has no AVX-512, one vector tier only");
+            return;
+        }
+        for &(m, k, n) in &[(1, 7, 5), (8, 128, 384), (13, 128, 2126), (3, 512, 128)] {
+            let (x, w, b) = (values(m * k, 4), values(k * n, 5), values(n, 6));
+            let packed = Packed::new(&w, k, n);
+            let (mut a, mut z) = (vec![0.5; m * n], vec![0.5; m * n]);
+            // SAFETY: the CPU has both tiers (checked above).
+            unsafe {
+                matmul_avx2(&x, m, &packed, Some(&b), &mut a, true);
+                matmul_avx512(&x, m, &packed, Some(&b), &mut z, true);
+            }
+            assert_eq!(bits(&a), bits(&z), "matmul {m}x{k}x{n}");
+        }
+        let x = values(8 * 128, 7);
+        let (gamma, beta) = (values(128, 8), values(128, 9));
+        let (mut a, mut z) = (vec![0.0; 8 * 128], vec![0.0; 8 * 128]);
+        // SAFETY: as above.
+        unsafe {
+            layer_norm_avx2(&x, 128, &gamma, &beta, 1e-5, &mut a);
+            layer_norm_avx512(&x, 128, &gamma, &beta, 1e-5, &mut z);
+        }
+        assert_eq!(bits(&a), bits(&z), "layer norm");
+        for act in [Activation::GeluTanh, Activation::Gelu, Activation::Relu] {
+            let (mut a, mut z) = (x.clone(), x.clone());
+            // SAFETY: as above.
+            unsafe {
+                activate_avx2(&mut a, act);
+                activate_avx512(&mut z, act);
+            }
+            assert_eq!(bits(&a), bits(&z), "{act:?}");
+        }
+        let (mut a, mut z) = (values(2126, 10), values(2126, 10));
+        // SAFETY: as above.
+        unsafe {
+            log_softmax_avx2(&mut a);
+            log_softmax_avx512(&mut z);
+        }
+        assert_eq!(bits(&a), bits(&z), "log-softmax");
+        let (q, keys, vals) = (values(32, 11), values(20 * 128, 12), values(20 * 128, 13));
+        let nodes: Vec<u32> = vec![2, 5, 6, 11, 19];
+        let (mut ta, mut tz) = (values(9, 14), values(9, 14));
+        let (mut oa, mut oz) = (vec![0.0; 32], vec![0.0; 32]);
+        let (mut sa, mut sz) = (Vec::new(), Vec::new());
+        // SAFETY: as above.
+        unsafe {
+            attend_avx2(
+                &q,
+                &mut ta,
+                &keys,
+                &vals,
+                &nodes,
+                (128, 64),
+                0.17,
+                &mut sa,
+                &mut oa,
+            );
+            attend_avx512(
+                &q,
+                &mut tz,
+                &keys,
+                &vals,
+                &nodes,
+                (128, 64),
+                0.17,
+                &mut sz,
+                &mut oz,
+            );
+        }
+        assert_eq!((bits(&ta), bits(&oa)), (bits(&tz), bits(&oz)), "attention");
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    fn bits(v: &[f32]) -> Vec<u32> {
+        v.iter().map(|f| f.to_bits()).collect()
     }
 
     #[test]
@@ -535,22 +687,22 @@ mod tests {
         for i in -2000..=2000 {
             let x = i as f32 / 40.0;
             let want = (x as f64).exp();
-            let got = exp::<false>(x) as f64;
+            let got = exp::<PORTABLE>(x) as f64;
             assert!(
                 ((got - want) / want).abs() < 5e-7,
                 "exp({x}) = {got}, want {want}"
             );
-            let fused = exp::<true>(x) as f64;
+            let fused = exp::<AVX2>(x) as f64;
             assert!(((fused - want) / want).abs() < 5e-7);
             let erf_want = libm_erf(x as f64);
-            let e = erf::<false>(x) as f64;
+            let e = erf::<PORTABLE>(x) as f64;
             assert!(
                 (e - erf_want).abs() < 3e-7,
                 "erf({x}) = {e}, want {erf_want}"
             );
         }
-        assert_eq!(exp::<false>(-1000.0), exp::<false>(-87.0));
-        assert!(exp::<false>(1000.0).is_finite());
+        assert_eq!(exp::<PORTABLE>(-1000.0), exp::<PORTABLE>(-87.0));
+        assert!(exp::<PORTABLE>(1000.0).is_finite());
         let mut v: Vec<f32> = (-50..50).map(|i| i as f32 / 10.0).collect();
         let xs = v.clone();
         activate(&mut v, Activation::GeluTanh);
@@ -589,7 +741,7 @@ mod tests {
         let mut v = vec![1.0f32, 2.0, 3.0, -40.0];
         let mut l = v.clone();
         let top = max(&v);
-        let total = exp_shifted::<false>(&mut v, top);
+        let total = exp_shifted::<PORTABLE>(&mut v, top);
         v.iter_mut().for_each(|p| *p /= total);
         assert!((v.iter().sum::<f32>() - 1.0).abs() < 1e-6);
         log_softmax(&mut l);
