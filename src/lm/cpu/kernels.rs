@@ -99,15 +99,6 @@ macro_rules! kernel {
     };
 }
 
-/// Rows of the output computed together (each row's accumulators stay in registers):
-/// 4 rows of two AVX registers fill half of AVX2's 16; AVX-512's 32 hold 8 rows of one.
-const fn rows_per_block(level: u8) -> usize {
-    if level >= AVX512 {
-        8
-    } else {
-        4
-    }
-}
 /// Columns of the output computed together (two AVX2 registers, one AVX-512 register).
 const COLS: usize = 16;
 
@@ -173,37 +164,22 @@ fn matmul_body<const LEVEL: u8>(
     out: &mut [f32],
     accumulate: bool,
 ) {
-    if rows_per_block(LEVEL) == 8 {
-        matmul_blocks::<LEVEL, 8>(x, m, w, bias, out, accumulate);
-    } else {
-        matmul_blocks::<LEVEL, 4>(x, m, w, bias, out, accumulate);
-    }
-}
-
-/// [`matmul_body`] over blocks of `ROWS` rows.
-#[inline(always)]
-fn matmul_blocks<const LEVEL: u8, const ROWS: usize>(
-    x: &[f32],
-    m: usize,
-    w: &Packed,
-    bias: Option<&[f32]>,
-    out: &mut [f32],
-    accumulate: bool,
-) {
     let (k, n) = (w.k, w.n);
     let (x, out) = (&x[..m * k], &mut out[..m * n]);
     // Column strips outside, rows inside: a strip stays in the first-level cache for
-    // every block of rows; the rows left over go in fours, then one by one.
+    // every block of rows. Blocks of 8 rows where AVX-512's 32 registers hold their
+    // accumulators, of 4 (two AVX2 registers a row, half of AVX2's 16) otherwise and for
+    // the rows left over, then one by one.
     for (strip, panel) in w.data.chunks_exact(k * COLS).enumerate() {
         let c0 = strip * COLS;
         let cols = COLS.min(n - c0);
         let mut r0 = 0;
-        while r0 + ROWS <= m {
-            let acc = block::<LEVEL, ROWS>(x, r0, k, panel);
+        while LEVEL >= AVX512 && r0 + 8 <= m {
+            let acc = block::<LEVEL, 8>(x, r0, k, panel);
             store(&acc, (r0, c0, cols, n), bias, out, accumulate);
-            r0 += ROWS;
+            r0 += 8;
         }
-        while ROWS > 4 && r0 + 4 <= m {
+        while r0 + 4 <= m {
             let acc = block::<LEVEL, 4>(x, r0, k, panel);
             store(&acc, (r0, c0, cols, n), bias, out, accumulate);
             r0 += 4;
