@@ -393,6 +393,19 @@ impl HouseholdFacts for EpisodeFacts<'_> {
         names_of_type(&self.episode.world.objects, type_name)
     }
 
+    fn receptacle_objects(&self) -> Vec<String> {
+        let mut out: Vec<String> = self
+            .episode
+            .world
+            .objects
+            .iter()
+            .filter(|i| i.receptacle_object)
+            .map(|i| i.name.clone())
+            .collect();
+        out.sort();
+        out
+    }
+
     fn receptacles(&self, type_name: &str) -> Vec<String> {
         names_of_type(&self.episode.world.receptacles, type_name)
     }

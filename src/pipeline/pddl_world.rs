@@ -202,6 +202,15 @@ impl HouseholdFacts for PddlFacts<'_> {
         self.typed(type_name, true)
     }
 
+    fn receptacle_objects(&self) -> Vec<String> {
+        self.world
+            .objects
+            .iter()
+            .filter(|o| self.holds("isReceptacleObject", &[o.as_str()]))
+            .cloned()
+            .collect()
+    }
+
     fn receptacles(&self, type_name: &str) -> Vec<String> {
         self.typed(type_name, false)
     }

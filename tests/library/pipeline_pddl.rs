@@ -418,6 +418,12 @@ fn a_scene_world_plans_in_the_shipped_kitchen() {
             .any(|s| s.starts_with("CleanObject agent, near sinkbasin_1, sinkbasin_1, apple_1")),
         "{wash:?}"
     );
+    // On the table itself, not in the bowl that stands there.
+    assert_eq!(
+        wash.last().map(String::as_str),
+        Some("PutObjectInReceptacle1 agent, near diningtable_1, AppleType, apple_1, diningtable_1"),
+        "{wash:?}"
+    );
     let heat = args_of(&plan_in_scene(
         &world,
         "Heat the egg and put it on the counter.",

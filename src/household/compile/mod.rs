@@ -31,6 +31,9 @@
 //! - `GotoLocation(t)` may name an object (`desklamp`); given the next subgoal it
 //!   prefers a location where that subgoal's object is (for a put, the receptacle the
 //!   held object will go into);
+//! - `PutObject(o,r)` with a receptacle r means the object directly in it: not inside a
+//!   bowl or cup that stands in r (the domain's put into a receptacle object also makes
+//!   the object `inReceptacle` the receptacle under it, at the same cost);
 //! - with [`Rules::closed_after_put`], an object placed in an openable receptacle
 //!   counts once the receptacle is closed again.
 
@@ -48,6 +51,8 @@ pub trait HouseholdFacts {
     fn has_type(&self, type_name: &str) -> bool;
     /// The objects of a type, sorted.
     fn objects(&self, type_name: &str) -> Vec<String>;
+    /// The objects that hold others (`isReceptacleObject`: bowls, plates, cups), sorted.
+    fn receptacle_objects(&self) -> Vec<String>;
     /// The receptacles of a type, sorted.
     fn receptacles(&self, type_name: &str) -> Vec<String>;
     /// The type of an instance.
@@ -302,22 +307,34 @@ pub fn compile_subgoal(
     if let Some(o) = options.iter().find(|o| !facts.declares(o.predicate)) {
         return Err(CompileError::Undeclared(o.predicate.to_string()));
     }
+    // The receptacle objects a put into a receptacle must not go through.
+    let outers = if action == HouseholdAction::PutObject && facts.declares("inReceptacleObject") {
+        facts.receptacle_objects()
+    } else {
+        Vec::new()
+    };
     let atoms: Vec<Condition> = options
         .iter()
         .map(|o| {
-            let goal = atom(o.predicate, &o.args);
-            match o.args.get(1) {
-                Some(r)
-                    if rules.closed_after_put
-                        && o.predicate == "inReceptacle"
-                        && facts.holds("openable", &[r]) =>
-                {
-                    Condition::And(vec![
-                        goal,
-                        Condition::Not(Box::new(atom("opened", std::slice::from_ref(r)))),
-                    ])
+            let mut parts = vec![atom(o.predicate, &o.args)];
+            if let (Some(x), Some(r), "inReceptacle") = (o.args.first(), o.args.get(1), o.predicate)
+            {
+                // The domain never deletes `inReceptacleObject`: only the receptacle
+                // objects the object is not in already can be refused.
+                for outer in outers.iter().filter(|m| *m != x) {
+                    if !facts.holds("inReceptacleObject", &[x, outer]) {
+                        let inside = atom("inReceptacleObject", &[x.clone(), outer.clone()]);
+                        parts.push(Condition::Not(Box::new(inside)));
+                    }
                 }
-                _ => goal,
+                if rules.closed_after_put && facts.holds("openable", &[r]) {
+                    let opened = atom("opened", std::slice::from_ref(r));
+                    parts.push(Condition::Not(Box::new(opened)));
+                }
+            }
+            match <[Condition; 1]>::try_from(parts) {
+                Ok([one]) => one,
+                Err(all) => Condition::And(all),
             }
         })
         .collect();

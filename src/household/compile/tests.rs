@@ -73,6 +73,16 @@ impl HouseholdFacts for Kitchen {
     fn objects(&self, t: &str) -> Vec<String> {
         self.of(t, false)
     }
+    fn receptacle_objects(&self) -> Vec<String> {
+        let mut out: Vec<String> = self
+            .instances
+            .iter()
+            .filter(|(n, (_, rec, ..))| !rec && self.holds("isReceptacleObject", &[n.as_str()]))
+            .map(|(n, _)| n.clone())
+            .collect();
+        out.sort();
+        out
+    }
     fn receptacles(&self, t: &str) -> Vec<String> {
         self.of(t, true)
     }
@@ -203,22 +213,76 @@ fn a_put_does_not_go_straight_back_and_binds_its_receptacle() {
     assert_eq!(again.target(), Some("apple_far"));
 }
 
+/// A compiled goal's conjuncts as text (`inReceptacle(a,b)`, `!opened(f)`).
+fn conjuncts(goal: &CompiledSubgoal) -> Vec<String> {
+    fn text(c: &Condition) -> String {
+        match c {
+            Condition::Atom(a) => {
+                let args: Vec<String> = a.args.iter().map(|t| t.name().to_string()).collect();
+                format!("{}({})", a.predicate, args.join(","))
+            }
+            Condition::Not(inner) => format!("!{}", text(inner)),
+            other => format!("{other:?}"),
+        }
+    }
+    match &goal.condition {
+        Condition::And(all) => all.iter().map(text).collect(),
+        one => vec![text(one)],
+    }
+}
+
 #[test]
 fn a_put_into_an_openable_receptacle_asks_it_closed_when_the_rules_say_so() {
     let mut k = Kitchen::new();
     let mut memory = ChainMemory::default();
     k.pick(&mut memory, "apple_far", "countertop_2");
     let open = compile(&k, &memory, NEAREST, "PutObject(apple,fridge)", None).unwrap();
-    assert!(matches!(open.condition, Condition::Atom(_)));
+    assert_eq!(
+        conjuncts(&open),
+        [
+            "inReceptacle(apple_far,fridge_1)",
+            "!inReceptacleObject(apple_far,plate_1)"
+        ]
+    );
     let closed = compile(&k, &memory, ANY, "PutObject(apple,fridge)", None).unwrap();
-    assert!(
-        matches!(&closed.condition, Condition::And(v) if matches!(v[1], Condition::Not(_))),
-        "{:?}",
-        closed.condition
+    assert_eq!(
+        conjuncts(&closed),
+        [
+            "inReceptacle(apple_far,fridge_1)",
+            "!inReceptacleObject(apple_far,plate_1)",
+            "!opened(fridge_1)"
+        ]
     );
     // No receptacle of the type: a receptacle object (the plate) takes it.
     let plate = compile(&k, &memory, NEAREST, "PutObject(apple,plate)", None).unwrap();
     assert_eq!(targets(&plate), ["inReceptacleObject(apple_far,plate_1)"]);
+}
+
+#[test]
+fn a_put_into_a_receptacle_means_directly_in_it_not_in_a_bowl_there() {
+    let mut k = Kitchen::new();
+    let mut memory = ChainMemory::default();
+    // The plate stands on the far counter; the domain's put into it would also make the
+    // apple `inReceptacle` that counter.
+    k.set("inReceptacle", &["plate_1", "countertop_2"]);
+    k.pick(&mut memory, "apple_near", "countertop_1");
+    let put = compile(&k, &memory, NEAREST, "PutObject(apple,countertop)", None).unwrap();
+    assert_eq!(
+        conjuncts(&put),
+        [
+            "inReceptacle(apple_near,countertop_2)",
+            "!inReceptacleObject(apple_near,plate_1)"
+        ]
+    );
+    // A receptacle object the apple was in before (the domain never deletes the fact)
+    // is not refused: that goal could never hold again.
+    k.set("inReceptacleObject", &["apple_near", "plate_1"]);
+    let again = compile(&k, &memory, NEAREST, "PutObject(apple,countertop)", None).unwrap();
+    assert_eq!(conjuncts(&again), ["inReceptacle(apple_near,countertop_2)"]);
+    // A put into the plate itself asks for nothing more.
+    k.unset("inReceptacleObject", &["apple_near", "plate_1"]);
+    let into = compile(&k, &memory, NEAREST, "PutObject(apple,plate)", None).unwrap();
+    assert_eq!(conjuncts(&into), ["inReceptacleObject(apple_near,plate_1)"]);
 }
 
 #[test]
