@@ -253,10 +253,16 @@ impl RuleProposer {
             knife: None,
         };
         if has(LOOK) {
+            // A lamp named by its type ("the light of a floor lamp") before one a
+            // synonym stands for ("light").
+            let spelled = |t: &str| {
+                words.windows(2).any(|w| w.concat() == t) || words.contains(&t.to_string())
+            };
+            let lamps = || mentioned.iter().filter(|t| lamp(t));
             reading.lamp = Some(
-                mentioned
-                    .iter()
-                    .find(|t| lamp(t))
+                lamps()
+                    .find(|t| spelled(t))
+                    .or_else(|| lamps().next())
                     .map(String::as_str)
                     .or_else(|| ["desklamp", "floorlamp"].into_iter().find(|t| in_scene(t)))
                     .unwrap_or("desklamp")
@@ -538,6 +544,24 @@ mod tests {
             text("Examine a watch by the light of a lamp", &["watch", "floorlamp"]),
             "0.GotoLocation(watch) 1.PickupObject(watch) 2.GotoLocation(floorlamp) 3.ToggleObject(floorlamp)"
         );
+        // "light" stands for either lamp; the one spelled out wins, wherever it comes.
+        let both = ["creditcard", "desklamp", "floorlamp"];
+        for (sentence, lamp) in [
+            (
+                "Examine a credit card by the light of a floor lamp.",
+                "floorlamp",
+            ),
+            (
+                "Look at the card under the light of the desk lamp",
+                "desklamp",
+            ),
+            ("Look at the card under the light", "desklamp"),
+        ] {
+            assert!(
+                text(sentence, &both).ends_with(&format!("ToggleObject({lamp})")),
+                "{sentence}"
+            );
+        }
     }
 
     #[test]
