@@ -9,6 +9,11 @@
 //! positions of objects picked up from each receptacle. [`FloorPlanIndex::map_for`]
 //! builds the map for one trajectory from every trajectory *except* that one, so a
 //! sample's own plan never leaks into its scene.
+//!
+//! A lamp the layout's `-objects.json` lists but no other plan saw (every lamp of a
+//! floor plan with no labelled trajectory) is assumed on or beside the receptacle such
+//! lamps stand by ([`ASSUMED_SUPPORTS`]): the world keeps a thing it knows is there,
+//! at a guessed place, rather than dropping it.
 
 use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -35,7 +40,28 @@ pub struct MapEntry {
     pub pose: GridPose,
     /// Whether the pose comes from the layout's `-openable.json` (else from plans).
     pub from_layout: bool,
+    /// For a static object no plan saw: the id of the receptacle it is assumed to stand
+    /// on or beside, whose position and pose it takes ([`ASSUMED_SUPPORTS`]).
+    pub assumed_on: Option<String>,
 }
+
+/// Where a static object the layout lists, but no plan saw, is assumed to stand: on or
+/// beside the first of these receptacle types the floor plan has (its first instance by
+/// id). Read from the lamps the labelled floor plans' plans toggle, by the receptacle
+/// nearest to each: desk lamps stand on side tables (9 of 25), in dressers' and desks'
+/// drawers (5), on desks (6) and dressers (3); floor lamps stand free, nearest a sofa
+/// (6 of 24), an armchair (5) or a side table (5). Put back by this rule on layouts
+/// alone, 7 of the 12 desk lamps `valid_seen` toggles land within 1 m of where they are;
+/// floor lamps 1.4 to 4.4 m off: a place to walk to and switch the lamp on, not where it
+/// is (the test `assumed_lamps_land_near_the_lamps_the_plans_toggle` prints each). Other
+/// static types are left out.
+pub const ASSUMED_SUPPORTS: &[(&str, &[&str])] = &[
+    (
+        "DeskLamp",
+        &["SideTable", "Dresser", "Desk", "CoffeeTable", "Shelf"],
+    ),
+    ("FloorLamp", &["Sofa", "ArmChair", "SideTable", "TVStand"]),
+];
 
 /// Where an object was found inside a receptacle: the object's position and the index
 /// of the receptacle in [`FloorPlanMap::receptacles`].
@@ -164,7 +190,9 @@ impl FloorPlanIndex {
             out
         };
         let receptacles = finish(receptacles);
-        let statics = finish(statics);
+        let mut statics = finish(statics);
+        statics.extend(self.assumed_statics(&receptacles, &statics));
+        statics.sort_by(|a, b| a.id.cmp(&b.id));
         let supports = supports
             .into_iter()
             .filter_map(|(obj, ty, pos)| {
@@ -183,6 +211,50 @@ impl FloorPlanIndex {
             statics,
             supports,
         }
+    }
+}
+
+impl FloorPlanIndex {
+    /// One entry per static type of [`ASSUMED_SUPPORTS`] the layout lists and `seen`
+    /// lacks, at the first receptacle of its support types.
+    fn assumed_statics(&self, receptacles: &[MapEntry], seen: &[MapEntry]) -> Vec<MapEntry> {
+        let types = &self.types;
+        let mut listed: Vec<String> = self
+            .layout
+            .object_types
+            .iter()
+            .map(|t| types.canonical(t))
+            .collect();
+        listed.sort();
+        listed.dedup();
+        let mut out = Vec::new();
+        for type_name in listed {
+            let Some((_, supports)) = ASSUMED_SUPPORTS.iter().find(|(t, _)| *t == type_name) else {
+                continue;
+            };
+            if types.is_movable(&type_name) || seen.iter().any(|s| s.type_name == type_name) {
+                continue;
+            }
+            let support = supports
+                .iter()
+                .find_map(|want| receptacles.iter().find(|r| r.type_name == *want));
+            let Some(r) = support else {
+                log::debug!(
+                    "{}: {type_name} listed but no receptacle to stand it by",
+                    self.layout.floor_plan
+                );
+                continue;
+            };
+            out.push(MapEntry {
+                id: ObjectId::format(&type_name, r.position),
+                type_name,
+                position: r.position,
+                pose: r.pose,
+                from_layout: false,
+                assumed_on: Some(r.id.clone()),
+            });
+        }
+        out
     }
 }
 
@@ -243,6 +315,7 @@ impl Builder {
             position: self.position,
             pose,
             from_layout,
+            assumed_on: None,
         })
     }
 }
@@ -363,4 +436,81 @@ fn sight(t: &Trajectory, types: &TypeTable) -> Sighting {
         }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::alfred::layout::Grid;
+
+    /// A 4 x 4 m floor plan listing `objects`, with these receptacles in `-openable.json`.
+    fn index(objects: &[&str], receptacles: &[&str]) -> FloorPlanIndex {
+        let cells = (0..16).flat_map(|x| (0..16).map(move |z| (x as f64 * 0.25, z as f64 * 0.25)));
+        let openable = receptacles
+            .iter()
+            .enumerate()
+            .map(|(i, id)| {
+                let pose = GridPose::from_metres(i as f64 * 0.5, 0.0, 0.0, 30.0);
+                (id.to_string(), pose)
+            })
+            .collect();
+        let layout = Layout {
+            floor_plan: "FloorPlan999".into(),
+            grid: Grid::from_metres(cells),
+            openable,
+            object_types: objects.iter().map(|s| s.to_string()).collect(),
+        };
+        FloorPlanIndex::new(layout, [], &TypeTable::default())
+    }
+
+    fn statics(map: &FloorPlanMap) -> Vec<(&str, Option<&str>)> {
+        map.statics
+            .iter()
+            .map(|s| (s.type_name.as_str(), s.assumed_on.as_deref()))
+            .collect()
+    }
+
+    #[test]
+    fn a_listed_lamp_stands_by_the_first_support_type_present() {
+        let ix = index(
+            &["DeskLamp", "FloorLamp", "Pen"],
+            &[
+                "Desk|+01.00|+00.00|+01.00",
+                "SideTable|+03.00|+00.00|+01.00",
+                "SideTable|+02.00|+00.00|+03.00",
+                "ArmChair|+01.00|+00.00|+03.00",
+            ],
+        );
+        let map = ix.map_for(Path::new("any/traj_data.json"));
+        // Side tables come before desks; of two, the first by id. No sofa: the armchair.
+        assert_eq!(
+            statics(&map),
+            [
+                ("DeskLamp", Some("SideTable|+02.00|+00.00|+03.00")),
+                ("FloorLamp", Some("ArmChair|+01.00|+00.00|+03.00")),
+            ]
+        );
+        let lamp = &map.statics[0];
+        let table = map
+            .receptacles
+            .iter()
+            .find(|r| r.id == "SideTable|+02.00|+00.00|+03.00")
+            .unwrap();
+        assert_eq!((lamp.position, lamp.pose), (table.position, table.pose));
+        assert!(lamp.id.starts_with("DeskLamp|"));
+        assert!(!lamp.from_layout);
+    }
+
+    #[test]
+    fn nothing_is_assumed_without_a_support_or_a_rule() {
+        // A desk lamp with nothing to stand on; a television and a light switch have no
+        // rule; a lamp the layout does not list is not invented.
+        let ix = index(
+            &["DeskLamp", "Television", "LightSwitch"],
+            &["Bed|+01.00|+00.00|+01.00"],
+        );
+        assert!(ix.map_for(Path::new("x")).statics.is_empty());
+        let ix = index(&["Pen"], &["SideTable|+01.00|+00.00|+01.00"]);
+        assert!(ix.map_for(Path::new("x")).statics.is_empty());
+    }
 }

@@ -8,7 +8,8 @@
 //! receptacle and to the support points other trajectories saw in it; an object sitting
 //! in a bowl or on a plate is also `inReceptacleObject` of it. An object shares the
 //! location of its receptacle; an unplaced one gets a pose facing it on the nearest
-//! reachable cell.
+//! reachable cell. A static object the map only assumes (a lamp no plan saw) stands at
+//! the receptacle it is assumed by, unless the scene lists one of its type.
 
 use std::collections::{BTreeMap, BTreeSet, HashSet};
 use std::path::{Path, PathBuf};
@@ -239,6 +240,12 @@ impl TrajectoryWorld {
         }
         let movable_count = objects.len();
         for e in &map.statics {
+            let in_scene = objects[..movable_count]
+                .iter()
+                .any(|o| o.type_name == e.type_name);
+            if e.assumed_on.is_some() && in_scene {
+                continue; // the scene has it where it is
+            }
             let location = add_pose(e.pose, &mut poses);
             objects.push(Instance {
                 name: unique(pddl_name(&e.id).to_ascii_lowercase()),

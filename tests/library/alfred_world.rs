@@ -126,13 +126,156 @@ fn a_trajectorys_own_plan_never_enters_its_map() {
     let types = roblm::alfred::types::TypeTable::default();
     let index = FloorPlanIndex::new(layout, [(file.as_path(), &t)], &types);
     let own = index.map_for(&file);
-    // The desk lamp is known only from this trajectory's ToggleObject step.
-    assert!(own.statics.is_empty(), "{:?}", own.statics);
+    // The desk lamp is known only from this trajectory's ToggleObject step: its own map
+    // only assumes one, by a receptacle, never where the plan found it.
+    let seen = t
+        .expert_steps()
+        .iter()
+        .find_map(|s| {
+            s.planner_action
+                .object_id
+                .clone()
+                .filter(|o| o.starts_with("DeskLamp|"))
+        })
+        .unwrap();
+    assert!(own
+        .statics
+        .iter()
+        .all(|s| s.assumed_on.is_some() && s.id != seen));
     assert!(own.receptacles.iter().all(|r| r.from_layout));
     assert!(own.supports.is_empty());
     let other = index.map_for(Path::new("some/other/traj_data.json"));
-    assert!(other.statics.iter().any(|s| s.type_name == "DeskLamp"));
+    assert!(other
+        .statics
+        .iter()
+        .any(|s| s.type_name == "DeskLamp" && s.id == seen && s.assumed_on.is_none()));
+    assert_eq!(
+        other
+            .statics
+            .iter()
+            .filter(|s| s.type_name == "DeskLamp")
+            .count(),
+        1
+    );
     assert!(!other.supports.is_empty());
+}
+
+/// A lamp the layout lists but no other plan saw stands by a receptacle, so the task of
+/// looking at something under it can be solved in the world rebuilt without its plan.
+#[test]
+fn a_lamp_no_plan_saw_is_assumed_and_the_task_can_be_solved() {
+    let Some((data, layouts)) = paths() else {
+        return;
+    };
+    let file = data.join(LOOK_AT);
+    let t = Trajectory::load(&file).unwrap();
+    let layout = Layout::load(&layouts, &t.scene.floor_plan).unwrap();
+    let types = roblm::alfred::types::TypeTable::default();
+    let index = FloorPlanIndex::new(layout.clone(), [(file.as_path(), &t)], &types);
+    let map = index.map_for(&file);
+    let lamp = map
+        .statics
+        .iter()
+        .find(|s| s.type_name == "DeskLamp")
+        .expect("the layout lists a desk lamp");
+    let support = map
+        .receptacles
+        .iter()
+        .find(|r| Some(&r.id) == lamp.assumed_on.as_ref())
+        .unwrap();
+    assert!(["SideTable", "Dresser", "Desk"].contains(&support.type_name.as_str()));
+    assert_eq!(lamp.pose, support.pose);
+
+    let world = roblm::alfred::TrajectoryWorld::build(&file, &t, &layout, &map, &types).unwrap();
+    let desk_lamp = world
+        .objects
+        .iter()
+        .find(|o| o.type_name == "DeskLamp")
+        .unwrap();
+    assert!(desk_lamp.toggleable && !desk_lamp.movable);
+    let domain = roblm::alfred::domain().expect("household domain parses");
+    let problem = Episode::new(world)
+        .unwrap()
+        .dataset_problem()
+        .unwrap()
+        .unwrap();
+    let solver = roblm::solver::native::NativeSolver::new(Default::default());
+    let report = roblm::SymbolicSolver::solve(
+        &solver,
+        &domain,
+        &problem,
+        &roblm::budget::Budget::unlimited(),
+    )
+    .unwrap();
+    let plan = report
+        .outcome
+        .plan()
+        .expect("the task is solvable with the assumed lamp")
+        .to_plan();
+    let verdict = roblm::validate::validate(&domain, &problem, &plan).unwrap();
+    assert!(verdict.is_valid(), "{verdict}");
+    let actions: Vec<&str> = plan.steps.iter().map(|s| s.action.as_str()).collect();
+    assert!(
+        actions
+            .iter()
+            .any(|a| a.eq_ignore_ascii_case("toggleobject")),
+        "{actions:?}"
+    );
+}
+
+/// The rule that stands an unseen lamp by a receptacle, measured against the lamps the
+/// `valid_seen` plans toggle, each floor plan's map built from its layout alone: every
+/// lamp type toggled is assumed somewhere, and most desk lamps land within 1 m of a
+/// lamp of their type (floor lamps stand free: only the count is checked).
+#[test]
+fn assumed_lamps_land_near_the_lamps_the_plans_toggle() {
+    let Some((data, layouts)) = paths() else {
+        return;
+    };
+    let split = data.join("valid_seen");
+    let types = roblm::alfred::types::TypeTable::default();
+    let mut toggled: std::collections::BTreeMap<(u32, String), Vec<[f64; 3]>> = Default::default();
+    for file in roblm::alfred::dataset::trajectory_files(&split, None).unwrap() {
+        let t = Trajectory::load(&file).unwrap();
+        for s in t.expert_steps() {
+            let pa = &s.planner_action;
+            let Some(id) = pa
+                .object_id
+                .as_deref()
+                .filter(|_| pa.action == "ToggleObject")
+            else {
+                continue;
+            };
+            let parsed = roblm::alfred::ids::ObjectId::parse(id).unwrap();
+            let at = toggled
+                .entry((t.scene.scene_num, parsed.type_name.clone()))
+                .or_default();
+            at.push(parsed.position);
+        }
+    }
+    assert!(toggled.len() >= 20, "{}", toggled.len());
+    let (mut desk, mut desk_near) = (0, 0);
+    for ((scene, type_name), positions) in &toggled {
+        let layout = Layout::load(&layouts, &format!("FloorPlan{scene}")).unwrap();
+        let map = FloorPlanIndex::new(layout, [], &types).map_for(Path::new("none"));
+        let lamp = map
+            .statics
+            .iter()
+            .find(|s| &s.type_name == type_name)
+            .unwrap_or_else(|| panic!("FloorPlan{scene}: no {type_name} assumed"));
+        assert!(lamp.assumed_on.is_some());
+        let off = positions
+            .iter()
+            .map(|p| (p[0] - lamp.position[0]).hypot(p[2] - lamp.position[2]))
+            .fold(f64::INFINITY, f64::min);
+        eprintln!("FloorPlan{scene} {type_name}: {off:.2} m");
+        if type_name == "DeskLamp" {
+            desk += 1;
+            desk_near += usize::from(off <= 1.0);
+        }
+    }
+    eprintln!("desk lamps within 1 m: {desk_near} of {desk}");
+    assert!(2 * desk_near >= desk, "{desk_near} of {desk}");
 }
 
 #[test]

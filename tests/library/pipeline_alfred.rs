@@ -392,6 +392,56 @@ fn an_unlabelled_trajectory_is_planned_for() {
     assert!(planned >= 5, "{planned} of 10");
 }
 
+/// Floor plans no labelled trajectory covers: the lamps their layouts list stand by a
+/// receptacle in the rebuilt world, so a request to look at something under one is
+/// read as toggling it and planned, and the plan is checked against the goal read.
+#[test]
+fn a_lamp_of_an_unlabelled_floor_plan_is_planned_for() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let split = shared.join("alfred/json_2.1.0/tests_unseen");
+    let mut library = Library::new(&shared.join("alfred/layouts"));
+    let planner = Planner::new(RuleProposer::new(), native());
+    for (trial, sentence, lamp) in [
+        // FloorPlan315 (a bedroom) lists a desk lamp, FloorPlan215 (a living room) a
+        // floor lamp too; neither has a labelled trajectory.
+        (
+            "trial_T20190909_074353_686606",
+            "Examine the pen under the light of the lamp",
+            "desklamp",
+        ),
+        (
+            "trial_T20190908_075703_979386",
+            "Examine a credit card by the light of a floor lamp.",
+            "floorlamp",
+        ),
+    ] {
+        let file = split.join(trial).join("traj_data.json");
+        let t = Trajectory::load(&file).unwrap();
+        assert!(t.dataset_task().is_none());
+        let world = AlfredWorld::new(library.world_of(&file, &t).unwrap()).unwrap();
+        let r = planner.plan(&world, &PlanRequest::new(sentence)).unwrap();
+        assert!(
+            r.achieved_without_fallback(),
+            "{trial}: {:?}",
+            r.failure_reason()
+        );
+        let read = r.read_goal.as_ref().unwrap().to_string();
+        assert!(
+            read.contains(&format!("isToggled({lamp})")),
+            "{trial}: {read}"
+        );
+        let goal = world.compile_goal(r.read_goal.as_ref().unwrap()).unwrap();
+        let problem = world.goal_problem(&world.initial_state(), &goal);
+        let plan = Plan {
+            steps: r.steps.clone(),
+        };
+        let verdict = roblm::validate::validate(world.domain(), &problem, &plan).unwrap();
+        assert!(verdict.is_valid(), "{trial}: {verdict}");
+    }
+}
+
 /// The native solver made to read PDDL problems, as an external solver does, so the
 /// planner gives it pruned subgoal problems.
 struct ProblemReader(NativeSolver);
