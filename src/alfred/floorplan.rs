@@ -10,10 +10,11 @@
 //! builds the map for one trajectory from every trajectory *except* that one, so a
 //! sample's own plan never leaks into its scene.
 //!
-//! A lamp the layout's `-objects.json` lists but no other plan saw (every lamp of a
-//! floor plan with no labelled trajectory) is assumed on or beside the receptacle such
-//! lamps stand by ([`ASSUMED_SUPPORTS`]): the world keeps a thing it knows is there,
-//! at a guessed place, rather than dropping it.
+//! A lamp or a sink basin the layout's `-objects.json` lists but neither
+//! `-openable.json` nor another plan placed (every lamp of a floor plan with no labelled
+//! trajectory) is assumed on or beside the receptacle such things stand by
+//! ([`ASSUMED_SUPPORTS`]): the world keeps a thing it knows is there, at a guessed
+//! place, rather than dropping it.
 
 use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -40,22 +41,26 @@ pub struct MapEntry {
     pub pose: GridPose,
     /// Whether the pose comes from the layout's `-openable.json` (else from plans).
     pub from_layout: bool,
-    /// For a static object no plan saw: the id of the receptacle it is assumed to stand
-    /// on or beside, whose position and pose it takes ([`ASSUMED_SUPPORTS`]).
+    /// For a thing only the layout's object list names: the id of the receptacle it is
+    /// assumed to stand on or beside, whose position and pose it takes
+    /// ([`ASSUMED_SUPPORTS`]).  An assumed receptacle holds nothing at the start.
     pub assumed_on: Option<String>,
 }
 
-/// Where a static object the layout lists, but no plan saw, is assumed to stand: on or
+/// Where a fixed thing the layout lists, but nothing placed, is assumed to stand: on or
 /// beside the first of these receptacle types the floor plan has (its first instance by
-/// id). Read from the lamps the labelled floor plans' plans toggle, by the receptacle
+/// id). Lamps: read from the lamps the labelled floor plans' plans toggle, by the receptacle
 /// nearest to each: desk lamps stand on side tables (9 of 25), in dressers' and desks'
 /// drawers (5), on desks (6) and dressers (3); floor lamps stand free, nearest a sofa
 /// (6 of 24), an armchair (5) or a side table (5). Put back by this rule on layouts
 /// alone, 7 of the 12 desk lamps `valid_seen` toggles land within 1 m of where they are;
 /// floor lamps 1.4 to 4.4 m off: a place to walk to and switch the lamp on, not where it
-/// is (the test `assumed_lamps_land_near_the_lamps_the_plans_toggle` prints each). Other
-/// static types are left out.
+/// is (the test `assumed_lamps_land_near_the_lamps_the_plans_toggle` prints each). Sink
+/// basins (what cleaning needs; FloorPlan425's layout has none): put back on the first
+/// countertop, 18 of the 23 bathroom layouts' basins are within 1 m of it (median 0.51 m;
+/// kitchen countertops are long: 10 of 30). Other types are left out.
 pub const ASSUMED_SUPPORTS: &[(&str, &[&str])] = &[
+    ("SinkBasin", &["CounterTop", "Cabinet"]),
     (
         "DeskLamp",
         &["SideTable", "Dresser", "Desk", "CoffeeTable", "Shelf"],
@@ -189,9 +194,16 @@ impl FloorPlanIndex {
             out.sort_by(|a, b| a.id.cmp(&b.id));
             out
         };
-        let receptacles = finish(receptacles);
+        let mut receptacles = finish(receptacles);
         let mut statics = finish(statics);
-        statics.extend(self.assumed_statics(&receptacles, &statics));
+        for e in self.assumed(&receptacles, &statics) {
+            if self.types.is_receptacle(&e.type_name) {
+                receptacles.push(e);
+            } else {
+                statics.push(e);
+            }
+        }
+        receptacles.sort_by(|a, b| a.id.cmp(&b.id));
         statics.sort_by(|a, b| a.id.cmp(&b.id));
         let supports = supports
             .into_iter()
@@ -215,9 +227,9 @@ impl FloorPlanIndex {
 }
 
 impl FloorPlanIndex {
-    /// One entry per static type of [`ASSUMED_SUPPORTS`] the layout lists and `seen`
-    /// lacks, at the first receptacle of its support types.
-    fn assumed_statics(&self, receptacles: &[MapEntry], seen: &[MapEntry]) -> Vec<MapEntry> {
+    /// One entry per type of [`ASSUMED_SUPPORTS`] the layout lists and the map lacks, at
+    /// the first receptacle of its support types.
+    fn assumed(&self, receptacles: &[MapEntry], statics: &[MapEntry]) -> Vec<MapEntry> {
         let types = &self.types;
         let mut listed: Vec<String> = self
             .layout
@@ -232,7 +244,11 @@ impl FloorPlanIndex {
             let Some((_, supports)) = ASSUMED_SUPPORTS.iter().find(|(t, _)| *t == type_name) else {
                 continue;
             };
-            if types.is_movable(&type_name) || seen.iter().any(|s| s.type_name == type_name) {
+            let placed = receptacles
+                .iter()
+                .chain(statics)
+                .any(|s| s.type_name == type_name);
+            if types.is_movable(&type_name) || placed {
                 continue;
             }
             let support = supports
@@ -499,6 +515,39 @@ mod tests {
         assert_eq!((lamp.position, lamp.pose), (table.position, table.pose));
         assert!(lamp.id.starts_with("DeskLamp|"));
         assert!(!lamp.from_layout);
+    }
+
+    #[test]
+    fn a_listed_sink_basin_is_assumed_on_the_countertop_unless_the_layout_has_one() {
+        let ix = index(
+            &["SinkBasin", "SoapBar"],
+            &[
+                "Cabinet|+01.00|+00.00|+01.00",
+                "CounterTop|+02.00|+00.90|+01.00",
+            ],
+        );
+        let map = ix.map_for(Path::new("x"));
+        let basins: Vec<_> = map
+            .receptacles
+            .iter()
+            .filter(|r| r.type_name == "SinkBasin")
+            .collect();
+        assert_eq!(basins.len(), 1);
+        assert_eq!(
+            basins[0].assumed_on.as_deref(),
+            Some("CounterTop|+02.00|+00.90|+01.00")
+        );
+        assert!(map.statics.is_empty());
+        let ix = index(
+            &["SinkBasin"],
+            &[
+                "CounterTop|+02.00|+00.90|+01.00",
+                "Sink|+01.00|+00.90|+01.00|SinkBasin",
+            ],
+        );
+        let map = ix.map_for(Path::new("x"));
+        assert!(map.receptacles.iter().all(|r| r.assumed_on.is_none()));
+        assert_eq!(map.receptacles.len(), 2);
     }
 
     #[test]

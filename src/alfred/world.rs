@@ -8,8 +8,9 @@
 //! receptacle and to the support points other trajectories saw in it; an object sitting
 //! in a bowl or on a plate is also `inReceptacleObject` of it. An object shares the
 //! location of its receptacle; an unplaced one gets a pose facing it on the nearest
-//! reachable cell. A static object the map only assumes (a lamp no plan saw) stands at
-//! the receptacle it is assumed by, unless the scene lists one of its type.
+//! reachable cell. A thing the map only assumes (a lamp no plan saw, a sink basin the
+//! layout omits) stands at the receptacle it is assumed by and holds nothing; an assumed
+//! lamp is left out when the scene lists one of its type.
 
 use std::collections::{BTreeMap, BTreeSet, HashSet};
 use std::path::{Path, PathBuf};
@@ -523,6 +524,7 @@ pub fn room_of(scene_num: u32) -> &'static str {
 
 /// Places movable objects: each in the compatible receptacle nearest to it (to the
 /// receptacle or to a support point of it), and inside a receptacle object it sits in.
+/// A receptacle the map only assumes holds nothing.
 fn place(
     objects: &[Instance],
     receptacles: &[Instance],
@@ -534,6 +536,12 @@ fn place(
         .iter()
         .enumerate()
         .map(|(i, r)| (r.id.as_str(), i))
+        .collect();
+    let assumed: HashSet<&str> = map
+        .receptacles
+        .iter()
+        .filter(|e| e.assumed_on.is_some())
+        .map(|e| e.id.as_str())
         .collect();
     let mut supports: Vec<Vec<[f64; 3]>> = vec![Vec::new(); receptacles.len()];
     for s in &map.supports {
@@ -551,6 +559,9 @@ fn place(
             let mut best: Option<(f64, usize)> = None;
             let consider = |only_compatible: bool, best: &mut Option<(f64, usize)>| {
                 for (i, r) in receptacles.iter().enumerate() {
+                    if assumed.contains(r.id.as_str()) {
+                        continue;
+                    }
                     if only_compatible && !types.fits(&o.type_name, &r.type_name) {
                         continue;
                     }

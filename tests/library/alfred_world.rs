@@ -278,6 +278,50 @@ fn assumed_lamps_land_near_the_lamps_the_plans_toggle() {
     assert!(2 * desk_near >= desk, "{desk_near} of {desk}");
 }
 
+/// The rule that assumes a sink basin on the countertop, measured on the bathroom
+/// layouts that list their basins: with the basins taken out of `-openable.json`, most
+/// are put back within 1 m of one of them.
+#[test]
+fn assumed_sink_basins_land_near_the_layouts_own() {
+    let Some((_, layouts)) = paths() else {
+        return;
+    };
+    let types = roblm::alfred::types::TypeTable::default();
+    let (mut rooms, mut near) = (0, 0);
+    for scene in 401..=430 {
+        let Ok(mut layout) = Layout::load(&layouts, &format!("FloorPlan{scene}")) else {
+            continue;
+        };
+        let basins: Vec<[f64; 3]> = layout
+            .openable
+            .keys()
+            .filter_map(|id| roblm::alfred::ids::ObjectId::parse(id))
+            .filter(|o| o.type_name == "SinkBasin")
+            .map(|o| o.position)
+            .collect();
+        if basins.is_empty() {
+            continue;
+        }
+        layout.openable.retain(|id, _| !id.ends_with("SinkBasin"));
+        layout.object_types.push("SinkBasin".into());
+        let map = FloorPlanIndex::new(layout, [], &types).map_for(Path::new("none"));
+        let Some(basin) = map.receptacles.iter().find(|r| r.type_name == "SinkBasin") else {
+            continue;
+        };
+        assert!(basin.assumed_on.is_some());
+        let off = basins
+            .iter()
+            .map(|p| (p[0] - basin.position[0]).hypot(p[2] - basin.position[2]))
+            .fold(f64::INFINITY, f64::min);
+        eprintln!("FloorPlan{scene}: {off:.2} m");
+        rooms += 1;
+        near += usize::from(off <= 1.0);
+    }
+    eprintln!("sink basins within 1 m: {near} of {rooms}");
+    assert!(rooms >= 20, "{rooms}");
+    assert!(2 * near >= rooms, "{near} of {rooms}");
+}
+
 #[test]
 fn the_scene_has_room_agent_and_positions() {
     let Some((data, layouts)) = paths() else {

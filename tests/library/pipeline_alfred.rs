@@ -442,6 +442,60 @@ fn a_lamp_of_an_unlabelled_floor_plan_is_planned_for() {
     }
 }
 
+/// FloorPlan425's layout lists a sink basin that `-openable.json` leaves out: the
+/// rebuilt world assumes one on the countertop, so a request to clean the soap is
+/// planned (it was refused: `isClean(soapbar)` cannot hold here), the soap cleaned there.
+#[test]
+fn a_sink_basin_the_layout_omits_is_assumed_for_cleaning() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let file =
+        shared.join("alfred/json_2.1.0/tests_unseen/trial_T20190908_225459_907405/traj_data.json");
+    let mut library = Library::new(&shared.join("alfred/layouts"));
+    let t = Trajectory::load(&file).unwrap();
+    let rebuilt = library.world_of(&file, &t).unwrap();
+    assert_eq!(rebuilt.floor_plan, "FloorPlan425");
+    let basin = rebuilt
+        .receptacles
+        .iter()
+        .position(|r| r.type_name == "SinkBasin")
+        .expect("a sink basin is assumed");
+    assert!(
+        rebuilt
+            .placements
+            .iter()
+            .all(|p| p.receptacle != Some(basin)),
+        "an assumed basin holds nothing"
+    );
+    let basin_name = rebuilt.receptacles[basin].name.clone();
+    let world = AlfredWorld::new(rebuilt).unwrap();
+    let planner = Planner::new(RuleProposer::new(), native());
+    let r = planner
+        .plan(
+            &world,
+            &PlanRequest::new("Put a clean bar of soap on the counter."),
+        )
+        .unwrap();
+    assert!(r.achieved_without_fallback(), "{:?}", r.failure_reason());
+    let clean = r
+        .steps
+        .iter()
+        .find(|s| s.action.as_str().eq_ignore_ascii_case("cleanobject"))
+        .expect("the soap is cleaned");
+    assert!(
+        clean.args.iter().any(|a| a.as_str() == basin_name),
+        "{clean:?}"
+    );
+    let goal = world.compile_goal(r.read_goal.as_ref().unwrap()).unwrap();
+    let problem = world.goal_problem(&world.initial_state(), &goal);
+    let plan = Plan {
+        steps: r.steps.clone(),
+    };
+    let verdict = roblm::validate::validate(world.domain(), &problem, &plan).unwrap();
+    assert!(verdict.is_valid(), "{verdict}");
+}
+
 /// The native solver made to read PDDL problems, as an external solver does, so the
 /// planner gives it pruned subgoal problems.
 struct ProblemReader(NativeSolver);
