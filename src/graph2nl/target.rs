@@ -11,8 +11,11 @@
 //! to the first of them present in the scene, the type its words spell or start (`salt`:
 //! a salt shaker before the pepper shakers annotators also call salt) before the ones
 //! only the table links to it. A verb that opens the request ("Stick a knife in the
-//! cup", "Empty the bin") is no mention when the sentence names something else. Of the phrases found, the target is the
-//! one whose type is most often the manipulated object when named (the table's prior:
+//! cup", "Empty the bin") is no mention when the sentence names something else. A word
+//! the table links to a type is an adjective before a type's own name ("an empty box"),
+//! unless the scene has nothing of that type and something the word stands for: "a tea
+//! pot" by a watering can and no pot names the watering can. Of the phrases found, the
+//! target is the one whose type is most often the manipulated object when named (the table's prior:
 //! in "slice the apple with the knife" the apple, not the knife), the earlier on ties.
 //! When that phrase names no type of the scene, the answer says so
 //! ([`TargetMatch::Absent`]: "no sofa in this scene"); nothing is guessed.
@@ -419,8 +422,14 @@ fn split_direct(
     (found, runs)
 }
 
-/// The phrases of a sentence that name types, in sentence order.
-fn mentions(ws: &[String], table: &TargetTable, names: &HashMap<String, String>) -> Vec<Mention> {
+/// The phrases of a sentence that name types, in sentence order; `in_scene` holds the
+/// scene's types (lower case).
+fn mentions(
+    ws: &[String],
+    table: &TargetTable,
+    names: &HashMap<String, String>,
+    in_scene: &HashMap<String, &str>,
+) -> Vec<Mention> {
     let mut out = Vec::new();
     let mut i = 0;
     while i < ws.len() {
@@ -449,13 +458,39 @@ fn mentions(ws: &[String], table: &TargetTable, names: &HashMap<String, String>)
         // A word the table links to a type but that stands before a type's own name is
         // an adjective: "an empty box", "the pink arm chair", "the black desk"; so is
         // a descriptive word anywhere ("the bowl full of water").
+        let noun = |i: usize| {
+            (1..=MAX_PHRASE.min(ws.len() - i - 1))
+                .rev()
+                .find_map(|m| direct(&ws[i + 1..i + 1 + m], names).map(|t| (m, t)))
+        };
         let adjective = hit.as_ref().is_some_and(|(n, _)| {
             *n == 1
                 && direct(&ws[i..i + 1], names).is_none()
-                && (DESCRIPTIVE_WORDS.contains(&ws[i].as_str())
-                    || (1..=MAX_PHRASE.min(ws.len() - i - 1))
-                        .any(|m| direct(&ws[i + 1..i + 1 + m], names).is_some()))
+                && (DESCRIPTIVE_WORDS.contains(&ws[i].as_str()) || noun(i).is_some())
         });
+        // Unless the scene has nothing of the noun's type and something the word stands
+        // for: then the two name that ("a tea pot" by a watering can and no pot, "the
+        // coffee cup" by a mug and no cup).
+        let present = |t: &str| in_scene.contains_key(&t.to_ascii_lowercase());
+        let compound = match (&hit, noun(i)) {
+            (Some((_, types)), Some((m, noun_type)))
+                if adjective
+                    && !DESCRIPTIVE_WORDS.contains(&ws[i].as_str())
+                    && !present(noun_type)
+                    && types.iter().any(|t| present(t)) =>
+            {
+                Some(m)
+            }
+            _ => None,
+        };
+        if let (Some(m), Some((_, types))) = (compound, &hit) {
+            out.push(Mention {
+                phrase: ws[i..i + 1 + m].join(" "),
+                types: types.clone(),
+            });
+            i += 1 + m;
+            continue;
+        }
         match hit {
             Some((n, types)) if !adjective => {
                 out.push(Mention {
@@ -489,7 +524,7 @@ pub fn find_target_with(
         .map(|p| (p.to_ascii_lowercase(), *p))
         .collect();
     let ws = words(goal);
-    let mut found = mentions(&ws, table, &names);
+    let mut found = mentions(&ws, table, &names, &in_scene);
     // A request's opening verb is no thing when the sentence names something else.
     if found.len() > 1
         && ws
@@ -543,7 +578,7 @@ pub fn find_mentions(sentence: &str, present: &[&str], table: &TargetTable) -> V
         .map(|p| (p.to_ascii_lowercase(), *p))
         .collect();
     let mut out: Vec<String> = Vec::new();
-    for m in mentions(&words(sentence), table, &names) {
+    for m in mentions(&words(sentence), table, &names, &in_scene) {
         if let Some(t) = m
             .types
             .iter()
@@ -695,6 +730,53 @@ mod tests {
         assert_eq!(
             find_target("Place a bowl on a table.", &["Vase", "CoffeeTable"], t).to_string(),
             "no bowl in this scene"
+        );
+    }
+
+    #[test]
+    fn a_word_before_a_noun_the_scene_lacks_names_what_it_stands_for() {
+        let t = TargetTable::builtin();
+        // `tea` stands for a kettle or a watering can, `coffee` for a mug: before a noun
+        // the scene has, they are adjectives; before one it lacks, the two words name
+        // the thing the word stands for.
+        let lamp_room = ["WateringCan", "DeskLamp", "Vase"];
+        assert_eq!(
+            find_target("Examine a tea pot by the light of a lamp", &lamp_room, t),
+            found("WateringCan", "tea pot")
+        );
+        assert_eq!(
+            find_target(
+                "Put the tea pot on the stove",
+                &["Pot", "WateringCan", "StoveBurner"],
+                t
+            ),
+            found("Pot", "pot")
+        );
+        assert_eq!(
+            find_target(
+                "Look at the coffee cup in the lamp light",
+                &["Mug", "DeskLamp"],
+                t
+            ),
+            found("Mug", "coffee cup")
+        );
+        assert_eq!(
+            find_target(
+                "Look at the coffee cup in the lamp light",
+                &["Cup", "Mug", "DeskLamp"],
+                t
+            ),
+            found("Cup", "cup")
+        );
+        // Descriptive words never do: "the pink arm chair" by no arm chair stays absent.
+        assert_eq!(
+            find_target(
+                "Put the pillow on the pink arm chair",
+                &["SoapBar", "Sofa"],
+                t
+            )
+            .to_string(),
+            "no pillow in this scene"
         );
     }
 
