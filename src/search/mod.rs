@@ -210,34 +210,47 @@ pub struct SolveReport {
     pub stats: Stats,
 }
 
-/// The answer for a task whose goal two facts that never hold together make
-/// unreachable ([`crate::task::Task::goal_proven_unreachable`]): unsolvable, before any
-/// search.
-pub(crate) fn proven_unreachable(task: &crate::task::Task) -> SolveReport {
-    SolveReport {
-        outcome: Outcome::Unsolvable,
+/// The refutation every search starts with
+/// ([`crate::task::Task::goal_proven_unreachable_within`], on `budget`): `Err` with the
+/// answer when it settles the task (unsolvable, or the budget ran out in it), else
+/// what is left of `budget` for the search.
+pub(crate) fn refute_first(
+    task: &crate::task::Task,
+    budget: &Budget,
+) -> Result<Budget, SolveReport> {
+    let meter = crate::budget::Meter::new(budget);
+    let outcome = match task.goal_proven_unreachable_within(&meter) {
+        Ok(false) => return Ok(budget.after(&meter)),
+        Ok(true) => Outcome::Unsolvable,
+        Err(stop) => Outcome::from(stop),
+    };
+    Err(SolveReport {
+        outcome,
         stats: Stats {
             facts: task.num_facts() as u64,
             ground_actions: task.operators().len() as u64,
+            search_s: meter.elapsed().as_secs_f64(),
+            total_s: meter.elapsed().as_secs_f64(),
             ..Stats::default()
         },
-    }
+    })
 }
 
 /// Searches `task` (any view: goal and initial state as set on it) with `config` within
 /// `budget`. The report's stats carry the task size and the search time; parse and
 /// ground times are left for the caller to fill. A goal proven unreachable
 /// ([`crate::task::Task::goal_proven_unreachable`]) is answered unsolvable without a
-/// search.
+/// search; the proof runs on `budget` too.
 pub fn solve(
     task: &crate::task::Task,
     config: &SearchConfig,
     budget: &Budget,
 ) -> Result<SolveReport, Error> {
-    if task.goal_proven_unreachable() {
-        return Ok(proven_unreachable(task));
-    }
-    let (outcome, mut stats) = engine::run(task, config, budget)?;
+    let budget = match refute_first(task, budget) {
+        Ok(rest) => rest,
+        Err(answer) => return Ok(answer),
+    };
+    let (outcome, mut stats) = engine::run(task, config, &budget)?;
     stats.facts = task.num_facts() as u64;
     stats.ground_actions = task.operators().len() as u64;
     stats.total_s = stats.search_s;

@@ -130,9 +130,10 @@ pub fn solve_portfolio(
     if let [stage] = portfolio.stages() {
         return super::solve(task, &stage.config, budget);
     }
-    if task.goal_proven_unreachable() {
-        return Ok(super::proven_unreachable(task));
-    }
+    let budget = &match super::refute_first(task, budget) {
+        Ok(rest) => rest,
+        Err(answer) => return Ok(answer),
+    };
     let start = Instant::now();
     let mut stats = Stats::default();
     let outcome = if let Some(time) = budget.time {

@@ -22,11 +22,16 @@
 //! answer "unsolvable" at once for a goal that asks for the impossible ("hold the pen
 //! and the mug", "hold the bowl while it is on the table"), instead of exhausting its
 //! budget on a state space without such a state.
+//!
+//! The proof reads a [`Meter`] like every other stage: the index of operators by the
+//! literals they make true is charged to its memory when first built, and each
+//! operator check is one unit of work, so a time limit or a cancellation stops it.
 
 use super::ground::{FactKind, Task};
 use super::hash::{FxHashMap, FxHashSet};
 use super::ids::{FactId, Literal, OpId};
 use super::state;
+use crate::budget::{Meter, Stop};
 
 /// Operator checks one goal refutation may spend, all groups together.
 const STEP_BUDGET: usize = 200_000;
@@ -43,9 +48,22 @@ const MAX_DEPTH: usize = 3;
 /// At most this many ways of satisfying the goal are refuted before giving up.
 const MAX_DISJUNCTS: usize = 4_096;
 
-/// Operators that may make each literal true, by [`Literal::index`].
-pub(super) fn makers(task: &Task) -> &[Vec<OpId>] {
-    task.core.makers.get_or_init(|| {
+/// Operators that may make each literal true, by [`Literal::index`]; its bytes are
+/// charged to `meter` when it is built.
+pub(super) fn makers<'t>(task: &'t Task, meter: &Meter) -> Result<&'t [Vec<OpId>], Stop> {
+    if let Some(index) = task.core.makers.get() {
+        return Ok(index);
+    }
+    let entries: usize = task
+        .operators()
+        .iter()
+        .map(|op| op.add.len() + op.del.len() + op.cond.len())
+        .sum();
+    meter.charge(
+        2 * task.core.facts.len() * std::mem::size_of::<Vec<OpId>>()
+            + entries * std::mem::size_of::<OpId>(),
+    )?;
+    Ok(task.core.makers.get_or_init(|| {
         let mut out = vec![Vec::new(); 2 * task.core.facts.len()];
         for (i, op) in task.operators().iter().enumerate() {
             let id = OpId(i as u32);
@@ -63,7 +81,7 @@ pub(super) fn makers(task: &Task) -> &[Vec<OpId>] {
             }
         }
         out
-    })
+    }))
 }
 
 /// Why one operator does not break a group.
@@ -84,6 +102,7 @@ enum Check {
 struct Prover<'t> {
     task: &'t Task,
     makers: &'t [Vec<OpId>],
+    meter: &'t Meter,
     steps_left: usize,
     /// Groups proven so far.
     groups: Vec<FxHashSet<Literal>>,
@@ -97,16 +116,17 @@ struct Prover<'t> {
 }
 
 impl<'t> Prover<'t> {
-    fn new(task: &'t Task) -> Self {
-        Prover {
+    fn new(task: &'t Task, meter: &'t Meter) -> Result<Self, Stop> {
+        Ok(Prover {
             task,
-            makers: makers(task),
+            makers: makers(task, meter)?,
+            meter,
             steps_left: STEP_BUDGET,
             groups: Vec::new(),
             failed: FxHashMap::default(),
             pair_budget: PAIR_BUDGETS[0],
             ran_out: false,
-        }
+        })
     }
 
     fn is_basic(&self, l: Literal) -> bool {
@@ -266,7 +286,7 @@ impl<'t> Prover<'t> {
         while let Some(l) = pending.pop() {
             let makers = self.makers.get(l.index())?;
             for &op in makers {
-                if self.steps_left == 0 {
+                if self.steps_left == 0 || self.meter.tick().is_err() {
                     self.ran_out = true;
                     return None;
                 }
@@ -424,23 +444,32 @@ impl Task {
     /// # Ok(()) }
     /// ```
     pub fn goal_proven_unreachable(&self) -> bool {
+        self.goal_proven_unreachable_within(&Meter::unlimited())
+            .unwrap_or(false)
+    }
+
+    /// [`Task::goal_proven_unreachable`] on `meter`: its index charged to the meter's
+    /// memory, each operator check one unit of work. `Err` when the meter stopped the
+    /// proof before it refuted the goal.
+    pub fn goal_proven_unreachable_within(&self, meter: &Meter) -> Result<bool, Stop> {
         let mut bodies: FxHashMap<FactId, Vec<&[Literal]>> = FxHashMap::default();
         for a in self.axioms() {
             if matches!(self.fact(a.head).kind, FactKind::Auxiliary(_)) {
                 bodies.entry(a.head).or_default().push(&a.body);
             }
         }
-        let mut prover = Prover::new(self);
+        let mut prover = Prover::new(self, meter)?;
         for pair_budget in PAIR_BUDGETS {
             prover.pair_budget = pair_budget;
             let mut disjuncts = 0;
             if prover.refutes(self.goal(), &bodies, 0, &mut disjuncts) {
-                return true;
+                return Ok(true);
             }
+            meter.result()?;
             if prover.steps_left == 0 || !prover.failed.values().any(|&b| b < usize::MAX) {
                 break;
             }
         }
-        false
+        Ok(false)
     }
 }

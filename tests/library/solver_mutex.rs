@@ -282,3 +282,26 @@ fn an_object_held_while_in_a_receptacle_is_refuted_in_the_household_domain() {
         ],
     );
 }
+
+/// The refutation reads the solve's budget: its index is charged to the memory the
+/// first time it is built (a budget too small for it stops the proof), never twice.
+#[test]
+fn the_refutation_is_charged_to_the_budget() {
+    let domain = shipped_domain("gripper");
+    let problem = "(define (problem g) (:domain gripper)
+        (:objects rooma roomb - room ball1 ball2 - ball left right - gripper)
+        (:init (at-robot rooma) (at ball1 rooma) (at ball2 rooma) (free left) (free right))
+        (:goal (and (carry ball1 left) (carry ball2 left))))";
+    let (_, _, t) = ground(&domain, problem);
+    let tiny = Budget::unlimited().with_memory_bytes(8);
+    let meter = roblm::budget::Meter::new(&tiny);
+    assert_eq!(
+        t.goal_proven_unreachable_within(&meter),
+        Err(roblm::search::Stop::Limit(roblm::search::Limit::Memory))
+    );
+    // Once built, the index costs the next proof nothing.
+    assert!(t.goal_proven_unreachable());
+    let meter = roblm::budget::Meter::new(&tiny);
+    assert_eq!(t.goal_proven_unreachable_within(&meter), Ok(true));
+    assert_eq!(meter.used_bytes(), 0);
+}
