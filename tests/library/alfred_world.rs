@@ -115,16 +115,31 @@ fn every_task_type_converts_and_round_trips_through_pddl() {
     }
 }
 
+/// The look-at trajectory with an index of its floor plan that holds it alone.
+fn look_at_alone(
+    data: &Path,
+    layouts: &Path,
+) -> (
+    PathBuf,
+    Trajectory,
+    Layout,
+    roblm::alfred::types::TypeTable,
+    FloorPlanIndex,
+) {
+    let file = data.join(LOOK_AT);
+    let t = Trajectory::load(&file).unwrap();
+    let layout = Layout::load(layouts, &t.scene.floor_plan).unwrap();
+    let types = roblm::alfred::types::TypeTable::default();
+    let index = FloorPlanIndex::new(layout.clone(), [(file.as_path(), &t)], &types);
+    (file, t, layout, types, index)
+}
+
 #[test]
 fn a_trajectorys_own_plan_never_enters_its_map() {
     let Some((data, layouts)) = paths() else {
         return;
     };
-    let file = data.join(LOOK_AT);
-    let t = Trajectory::load(&file).unwrap();
-    let layout = Layout::load(&layouts, &t.scene.floor_plan).unwrap();
-    let types = roblm::alfred::types::TypeTable::default();
-    let index = FloorPlanIndex::new(layout, [(file.as_path(), &t)], &types);
+    let (file, t, _, _, index) = look_at_alone(&data, &layouts);
     let own = index.map_for(&file);
     // The desk lamp is known only from this trajectory's ToggleObject step: its own map
     // only assumes one, by a receptacle, never where the plan found it.
@@ -167,11 +182,7 @@ fn a_lamp_no_plan_saw_is_assumed_and_the_task_can_be_solved() {
     let Some((data, layouts)) = paths() else {
         return;
     };
-    let file = data.join(LOOK_AT);
-    let t = Trajectory::load(&file).unwrap();
-    let layout = Layout::load(&layouts, &t.scene.floor_plan).unwrap();
-    let types = roblm::alfred::types::TypeTable::default();
-    let index = FloorPlanIndex::new(layout.clone(), [(file.as_path(), &t)], &types);
+    let (file, t, layout, types, index) = look_at_alone(&data, &layouts);
     let map = index.map_for(&file);
     let lamp = map
         .statics

@@ -44,6 +44,19 @@ fn assert_valid(world: &AlfredWorld, steps: &[PlanStep]) {
     assert!(verdict.is_valid(), "{verdict}");
 }
 
+/// The report's plan reaches the goal it read, from the initial state (checked by the
+/// validator, apart from the planner's own check).
+fn assert_serves_read_goal(world: &AlfredWorld, r: &roblm::pipeline::PlanReport) {
+    let read = r.read_goal.as_ref().expect("a goal was read");
+    let goal = world.compile_goal(read).unwrap();
+    let problem = world.goal_problem(&world.initial_state(), &goal);
+    let plan = Plan {
+        steps: r.steps.clone(),
+    };
+    let verdict = roblm::validate::validate(world.domain(), &problem, &plan).unwrap();
+    assert!(verdict.is_valid(), "{read}: {verdict}");
+}
+
 fn native() -> NativeSolver {
     NativeSolver::new(SearchConfig::default())
 }
@@ -432,13 +445,7 @@ fn a_lamp_of_an_unlabelled_floor_plan_is_planned_for() {
             read.contains(&format!("isToggled({lamp})")),
             "{trial}: {read}"
         );
-        let goal = world.compile_goal(r.read_goal.as_ref().unwrap()).unwrap();
-        let problem = world.goal_problem(&world.initial_state(), &goal);
-        let plan = Plan {
-            steps: r.steps.clone(),
-        };
-        let verdict = roblm::validate::validate(world.domain(), &problem, &plan).unwrap();
-        assert!(verdict.is_valid(), "{trial}: {verdict}");
+        assert_serves_read_goal(&world, &r);
     }
 }
 
@@ -487,13 +494,7 @@ fn a_sink_basin_the_layout_omits_is_assumed_for_cleaning() {
         clean.args.iter().any(|a| a.as_str() == basin_name),
         "{clean:?}"
     );
-    let goal = world.compile_goal(r.read_goal.as_ref().unwrap()).unwrap();
-    let problem = world.goal_problem(&world.initial_state(), &goal);
-    let plan = Plan {
-        steps: r.steps.clone(),
-    };
-    let verdict = roblm::validate::validate(world.domain(), &problem, &plan).unwrap();
-    assert!(verdict.is_valid(), "{verdict}");
+    assert_serves_read_goal(&world, &r);
 }
 
 /// The native solver made to read PDDL problems, as an external solver does, so the
