@@ -57,8 +57,9 @@ pub struct MapEntry {
 /// floor lamps 1.4 to 4.4 m off: a place to walk to and switch the lamp on, not where it
 /// is (the test `assumed_lamps_land_near_the_lamps_the_plans_toggle` prints each). Sink
 /// basins (what cleaning needs; FloorPlan425's layout has none): put back on the first
-/// countertop, 18 of the 23 bathroom layouts' basins are within 1 m of it (median 0.51 m;
-/// kitchen countertops are long: 10 of 30). Other types are left out.
+/// countertop, 18 of the 23 bathroom layouts' basins are within 1 m of it (the test
+/// `assumed_sink_basins_land_near_the_layouts_own` prints each). Other types are left
+/// out.
 pub const ASSUMED_SUPPORTS: &[(&str, &[&str])] = &[
     ("SinkBasin", &["CounterTop", "Cabinet"]),
     (
