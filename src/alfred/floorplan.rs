@@ -225,9 +225,7 @@ impl FloorPlanIndex {
             supports,
         }
     }
-}
 
-impl FloorPlanIndex {
     /// One entry per type of [`ASSUMED_SUPPORTS`] the layout lists and the map lacks, at
     /// the first receptacle of its support types.
     fn assumed(&self, receptacles: &[MapEntry], statics: &[MapEntry]) -> Vec<MapEntry> {
@@ -242,7 +240,8 @@ impl FloorPlanIndex {
         listed.dedup();
         let mut out = Vec::new();
         for type_name in listed {
-            let Some((_, supports)) = ASSUMED_SUPPORTS.iter().find(|(t, _)| *t == type_name) else {
+            let Some((_, stands_by)) = ASSUMED_SUPPORTS.iter().find(|(t, _)| *t == type_name)
+            else {
                 continue;
             };
             let placed = receptacles
@@ -252,7 +251,7 @@ impl FloorPlanIndex {
             if types.is_movable(&type_name) || placed {
                 continue;
             }
-            let support = supports
+            let support = stands_by
                 .iter()
                 .find_map(|want| receptacles.iter().find(|r| r.type_name == *want));
             let Some(r) = support else {

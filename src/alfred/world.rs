@@ -241,10 +241,8 @@ impl TrajectoryWorld {
         }
         let movable_count = objects.len();
         for e in &map.statics {
-            let in_scene = objects[..movable_count]
-                .iter()
-                .any(|o| o.type_name == e.type_name);
-            if e.assumed_on.is_some() && in_scene {
+            let in_scene = |o: &Instance| o.type_name == e.type_name;
+            if e.assumed_on.is_some() && objects[..movable_count].iter().any(in_scene) {
                 continue; // the scene has it where it is
             }
             let location = add_pose(e.pose, &mut poses);

@@ -458,38 +458,28 @@ fn mentions(
         // A word the table links to a type but that stands before a type's own name is
         // an adjective: "an empty box", "the pink arm chair", "the black desk"; so is
         // a descriptive word anywhere ("the bowl full of water").
-        let noun = |i: usize| {
-            (1..=MAX_PHRASE.min(ws.len() - i - 1))
-                .rev()
-                .find_map(|m| direct(&ws[i + 1..i + 1 + m], names).map(|t| (m, t)))
-        };
+        let noun = (1..=MAX_PHRASE.min(ws.len() - i - 1))
+            .rev()
+            .find_map(|m| direct(&ws[i + 1..i + 1 + m], names).map(|t| (m, t)));
+        let descriptive = DESCRIPTIVE_WORDS.contains(&ws[i].as_str());
         let adjective = hit.as_ref().is_some_and(|(n, _)| {
-            *n == 1
-                && direct(&ws[i..i + 1], names).is_none()
-                && (DESCRIPTIVE_WORDS.contains(&ws[i].as_str()) || noun(i).is_some())
+            *n == 1 && direct(&ws[i..i + 1], names).is_none() && (descriptive || noun.is_some())
         });
         // Unless the scene has nothing of the noun's type and something the word stands
         // for: then the two name that ("a tea pot" by a watering can and no pot, "the
         // coffee cup" by a mug and no cup).
         let present = |t: &str| in_scene.contains_key(&t.to_ascii_lowercase());
-        let compound = match (&hit, noun(i)) {
-            (Some((_, types)), Some((m, noun_type)))
-                if adjective
-                    && !DESCRIPTIVE_WORDS.contains(&ws[i].as_str())
-                    && !present(noun_type)
-                    && types.iter().any(|t| present(t)) =>
-            {
-                Some(m)
+        if let (true, false, Some((_, types)), Some((m, noun_type))) =
+            (adjective, descriptive, &hit, noun)
+        {
+            if !present(noun_type) && types.iter().any(|t| present(t)) {
+                out.push(Mention {
+                    phrase: ws[i..i + 1 + m].join(" "),
+                    types: types.clone(),
+                });
+                i += 1 + m;
+                continue;
             }
-            _ => None,
-        };
-        if let (Some(m), Some((_, types))) = (compound, &hit) {
-            out.push(Mention {
-                phrase: ws[i..i + 1 + m].join(" "),
-                types: types.clone(),
-            });
-            i += 1 + m;
-            continue;
         }
         match hit {
             Some((n, types)) if !adjective => {

@@ -208,8 +208,8 @@ impl RuleProposer {
             .map(str::to_lowercase)
             .collect();
         let named = mentioned_types(&words, &known, &in_scene);
-        let mentioned: Vec<String> = named.iter().map(|(t, _)| t.clone()).collect();
-        let source = |t: &str| named.iter().any(|(n, s)| n == t && *s);
+        let mentioned: Vec<String> = named.iter().map(|n| n.type_name.clone()).collect();
+        let source = |t: &str| named.iter().any(|n| n.type_name == t && n.source);
         let put = words.iter().any(|w| w == "put" || w == "place");
         // "Microwave the potato" heats it; "put the egg in the microwave" does not.
         let microwave_verb = words.iter().any(|w| w == "microwave")
@@ -255,15 +255,12 @@ impl RuleProposer {
         if has(LOOK) {
             // A lamp named by its type ("the light of a floor lamp") before one a
             // synonym stands for ("light").
-            let spelled = |t: &str| {
-                words.windows(2).any(|w| w.concat() == t) || words.contains(&t.to_string())
-            };
-            let lamps = || mentioned.iter().filter(|t| lamp(t));
+            let lamps = || named.iter().filter(|n| lamp(&n.type_name));
             reading.lamp = Some(
                 lamps()
-                    .find(|t| spelled(t))
+                    .find(|n| n.spelled)
                     .or_else(|| lamps().next())
-                    .map(String::as_str)
+                    .map(|n| n.type_name.as_str())
                     .or_else(|| ["desklamp", "floorlamp"].into_iter().find(|t| in_scene(t)))
                     .unwrap_or("desklamp")
                     .to_string(),
@@ -433,14 +430,22 @@ impl Reading {
     }
 }
 
-/// The types a sentence names, in order of mention, without repeats, each with whether
-/// it is named as where something comes from ("from the dresser").
+/// A type a sentence names.
+struct Named {
+    type_name: String,
+    /// Named as where something comes from ("from the dresser").
+    source: bool,
+    /// Spelled out at least once ("floor lamp"), not only read from a synonym ("light").
+    spelled: bool,
+}
+
+/// The types a sentence names, in order of mention, without repeats.
 fn mentioned_types(
     words: &[String],
     known: &dyn Fn(&str) -> bool,
     in_scene: &dyn Fn(&str) -> bool,
-) -> Vec<(String, bool)> {
-    let mut found: Vec<(String, bool)> = Vec::new();
+) -> Vec<Named> {
+    let mut found: Vec<Named> = Vec::new();
     let mut i = 0;
     while i < words.len() {
         let mut matched = None;
@@ -453,7 +458,7 @@ fn mentioned_types(
             let singular = joined.strip_suffix('s').unwrap_or(&joined).to_string();
             let candidates = [joined.clone(), singular];
             if let Some(t) = candidates.iter().find(|c| known(c)) {
-                matched = Some((t.clone(), n));
+                matched = Some((t.clone(), n, true));
                 break;
             }
             if n == 1 {
@@ -466,18 +471,23 @@ fn mentioned_types(
                             .or_else(|| ts.iter().find(|t| known(t)))
                     });
                 if let Some(t) = syn {
-                    matched = Some((t.to_string(), 1));
+                    matched = Some((t.to_string(), 1, false));
                 }
             }
         }
         match matched {
-            Some((t, n)) => {
+            Some((type_name, n, spelled)) => {
                 let source = words[i.saturating_sub(3)..i].iter().any(|w| w == "from")
                     && !words[i.saturating_sub(3)..i]
                         .iter()
                         .any(|w| matches!(w.as_str(), "to" | "in" | "into" | "on" | "onto"));
-                if !found.iter().any(|(f, _)| *f == t) {
-                    found.push((t, source));
+                match found.iter_mut().find(|f| f.type_name == type_name) {
+                    Some(f) => f.spelled |= spelled,
+                    None => found.push(Named {
+                        type_name,
+                        source,
+                        spelled,
+                    }),
                 }
                 i += n;
             }

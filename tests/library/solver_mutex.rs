@@ -219,21 +219,23 @@ fn assert_answers(
     }
 }
 
+/// A gripper problem: two rooms, two balls in the first, two free hands.
+fn gripper_problem(goal: &str) -> String {
+    format!(
+        "(define (problem g) (:domain gripper)
+           (:objects rooma roomb - room ball1 ball2 - ball left right - gripper)
+           (:init (at-robot rooma) (at ball1 rooma) (at ball2 rooma)
+                  (free left) (free right))
+           (:goal {goal}))"
+    )
+}
+
 #[test]
 fn a_gripper_carrying_two_balls_in_one_hand_is_refuted_before_any_search() {
     let domain = shipped_domain("gripper");
-    let problem = |goal: &str| {
-        format!(
-            "(define (problem g) (:domain gripper)
-               (:objects rooma roomb - room ball1 ball2 - ball left right - gripper)
-               (:init (at-robot rooma) (at ball1 rooma) (at ball2 rooma)
-                      (free left) (free right))
-               (:goal {goal}))"
-        )
-    };
     assert_answers(
         &domain,
-        problem,
+        gripper_problem,
         &[
             "(and (carry ball1 left) (carry ball2 left))",
             // The robot is in one room; a ball is in a room or carried.
@@ -288,11 +290,8 @@ fn an_object_held_while_in_a_receptacle_is_refuted_in_the_household_domain() {
 #[test]
 fn the_refutation_is_charged_to_the_budget() {
     let domain = shipped_domain("gripper");
-    let problem = "(define (problem g) (:domain gripper)
-        (:objects rooma roomb - room ball1 ball2 - ball left right - gripper)
-        (:init (at-robot rooma) (at ball1 rooma) (at ball2 rooma) (free left) (free right))
-        (:goal (and (carry ball1 left) (carry ball2 left))))";
-    let (_, _, t) = ground(&domain, problem);
+    let problem = gripper_problem("(and (carry ball1 left) (carry ball2 left))");
+    let (_, _, t) = ground(&domain, &problem);
     let tiny = Budget::unlimited().with_memory_bytes(8);
     let meter = roblm::budget::Meter::new(&tiny);
     assert_eq!(
