@@ -156,19 +156,12 @@ pub fn bar_panels(
                 .x_label_area_size(34)
                 .y_label_area_size(44)
                 .build_cartesian_2d(0u32..span, 0f64..1.12)?;
-            let label = |x: &u32| -> String {
-                let (g, j) = ((*x / stride) as usize, *x % stride);
-                if j == m / 2 {
-                    groups.get(g).map(|s| short(s)).unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            };
+            // Group names are drawn centred under their bars below, not on ticks.
             chart
                 .configure_mesh()
                 .disable_x_mesh()
                 .x_labels(span as usize + 1)
-                .x_label_formatter(&label)
+                .x_label_formatter(&|_| String::new())
                 .y_labels(6)
                 .light_line_style(WHITE)
                 .y_label_formatter(&|y| format!("{y:.1}"))
@@ -201,6 +194,20 @@ pub fn bar_panels(
                         style,
                     ))?;
                 }
+            }
+            for (g, group) in groups.iter().enumerate() {
+                let first = g as u32 * stride;
+                let (left, bottom) = chart.backend_coord(&(first, 0.0));
+                let (right, _) = chart.backend_coord(&(first + m, 0.0));
+                let style = ("sans-serif", 12)
+                    .into_font()
+                    .color(&BLACK)
+                    .pos(Pos::new(HPos::Center, VPos::Top));
+                root.draw(&Text::new(
+                    short(group),
+                    ((left + right) / 2, bottom + 8),
+                    style,
+                ))?;
             }
         }
         root.present()?;
@@ -405,5 +412,43 @@ mod tests {
         ];
         let e = bar_panels(Path::new("x.svg"), "t", &groups, &other).unwrap_err();
         assert!(e.to_string().contains("other series"), "{e}");
+    }
+
+    /// The value of an SVG element's numeric attribute `name` (plotters writes `name="N"`).
+    fn attribute(element: &str, name: &str) -> f64 {
+        let start = element.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        let end = start + element[start..].find('"').unwrap();
+        element[start..end].parse().unwrap()
+    }
+
+    #[test]
+    fn a_group_name_is_centred_under_its_bars() {
+        let dir = std::env::temp_dir().join(format!("roblm-plot-centre-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("bars.svg");
+        let groups = vec!["greedy".to_string(), "beams=8".to_string()];
+        // One series: the bar sits in the first slot of its group's stride.
+        grouped_bars(&path, "decoding", &groups, &[series("graph", &[0.5, 0.6])]).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        // The first bar: the first filled rectangle of the series' colour below the legend.
+        let fill = format!("fill=\"{}\"", hex(series_color("graph", 0)));
+        let bar = svg
+            .split('<')
+            .filter(|e| e.starts_with("rect ") && e.contains(&fill))
+            .nth(1)
+            .unwrap();
+        let centre = attribute(bar, "x") + attribute(bar, "width") / 2.0;
+        let text_start = svg.find(">\ngreedy\n</text>").unwrap();
+        let text = &svg[svg[..text_start].rfind("<text").unwrap()..text_start];
+        let x = attribute(text, "x");
+        assert!(
+            (x - centre).abs() <= 1.0,
+            "label at {x}, bar centre {centre}"
+        );
+    }
+
+    fn hex(c: RGBColor) -> String {
+        format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
     }
 }
