@@ -94,6 +94,13 @@ fn section(p: &mut Parser<'_>, d: &mut Domain) -> PResult<()> {
             d.derived.push(DerivedPredicate { head, body, span });
             p.close()
         }
+        ":durative-action" | ":process" | ":event" => {
+            p.open()?;
+            Err(p.unsupported(
+                format!("`{kw}`"),
+                "a plan is a sequence of instantaneous actions (temporal planning and PDDL+ are not)",
+            ))
+        }
         _ => {
             p.open()?;
             Err(p.error(SECTIONS))

@@ -157,6 +157,20 @@ pub enum Error {
         /// Its name, as written.
         name: String,
     },
+    /// A construct of PDDL or of one of its extensions that is read but not planned with:
+    /// numeric conditions and assignments, non-deterministic effects, preferences,
+    /// durative actions. It points at the construct's keyword.
+    #[error("{at}: {construct} is not supported: {reason}{}", snippet(source_line, at.col))]
+    Unsupported {
+        /// Where the construct's keyword is.
+        at: Location,
+        /// The construct, with its keyword (``numeric comparison `>=` ``).
+        construct: String,
+        /// What is supported instead.
+        reason: &'static str,
+        /// The text of the offending line.
+        source_line: String,
+    },
     /// An effect or the initial state sets a derived predicate (its atoms are computed).
     #[error("{at}: derived predicate `{name}` cannot be set by an effect or the initial state")]
     DerivedSet {
@@ -192,7 +206,8 @@ impl Error {
             | Error::UnknownRequirement { at, .. }
             | Error::TypeMismatch { at, .. }
             | Error::Duplicate { at, .. }
-            | Error::DerivedSet { at, .. } => at.clone(),
+            | Error::DerivedSet { at, .. }
+            | Error::Unsupported { at, .. } => at.clone(),
         }
     }
 

@@ -3,17 +3,32 @@
 //! terms, atoms, conditions, effects, numeric expressions).
 //!
 //! Keywords match case-insensitively. Nesting is bounded ([`MAX_DEPTH`]) so no input can
-//! exhaust the stack.
+//! exhaust the stack. Constructs that are read but not planned with (numeric conditions and
+//! assignments, non-deterministic effects, preferences) are [`Error::Unsupported`] at their
+//! keyword, not a syntax error somewhere inside them.
 
 use crate::pddl::ast::{
     AssignOp, Atom, BinaryOp, Condition, Effect, FunctionTerm, Name, NumericExpr, Span, Term, Type,
     TypedName,
 };
-use crate::pddl::error::Error;
+use crate::pddl::error::{Error, Location};
 use crate::pddl::lexer::{tokenize, LineIndex, Token, TokenKind};
 
 /// How deeply conditions, effects and expressions may nest.
 pub const MAX_DEPTH: usize = 200;
+
+/// Why a numeric comparison is refused.
+const NUMERIC_CONDITION: &str =
+    "numeric fluents are read as action costs only (`increase`/`decrease` effects and a `:metric`), never tested by a condition";
+/// Why a numeric assignment is refused.
+const NUMERIC_EFFECT: &str =
+    "numeric fluents change only by `increase` and `decrease` (action costs)";
+/// Why a non-deterministic effect is refused.
+const ONE_OUTCOME: &str =
+    "every action has one outcome here (non-deterministic and probabilistic planning are not)";
+/// Why a preference is refused.
+const PREFERENCE: &str =
+    "goals and preconditions are hard conditions here (PDDL 3 soft goals are not)";
 
 /// A cursor over the tokens of one source text.
 pub(crate) struct Parser<'a> {
@@ -71,6 +86,17 @@ impl<'a> Parser<'a> {
             Some(t) => format!("`{}`", shorten(t.text)),
         };
         self.error_found(expected, found)
+    }
+
+    /// An error at the next token, the keyword of a construct read but not planned with.
+    pub(crate) fn unsupported(&self, construct: impl Into<String>, reason: &'static str) -> Error {
+        let span = self.span();
+        Error::Unsupported {
+            at: Location::new(self.file, span),
+            construct: construct.into(),
+            reason,
+            source_line: self.index.line_text(span.line).to_string(),
+        }
     }
 
     pub(crate) fn error_found(&self, expected: impl Into<String>, found: String) -> Error {
@@ -176,10 +202,17 @@ impl<'a> Parser<'a> {
         match self.peek() {
             Some(t) if t.kind == TokenKind::Word && t.text.len() > 1 && t.text.starts_with(':') => {
                 let flag = &t.text[1..];
+                // The extensions of the uncertain-planning tracks, named for what they are.
+                if ["non-deterministic", "probabilistic-effects"]
+                    .iter()
+                    .any(|k| flag.eq_ignore_ascii_case(k))
+                {
+                    return Err(self.unsupported(format!("requirement `:{flag}`"), ONE_OUTCOME));
+                }
                 if !crate::pddl::check::is_known_requirement(flag) {
                     let span = self.span();
                     return Err(Error::UnknownRequirement {
-                        at: crate::pddl::error::Location::new(self.file, span),
+                        at: Location::new(self.file, span),
                         name: flag.to_string(),
                     });
                 }
@@ -403,6 +436,14 @@ impl<'a> Parser<'a> {
                 Condition::Forall(params, Box::new(body))
             });
         }
+        let compares_numbers = matches!(kw, "<" | "<=" | ">" | ">=")
+            || (kw == "=" && self.peek_at(1).is_some_and(|t| t.kind == TokenKind::Open));
+        if compares_numbers {
+            return Err(self.unsupported(format!("numeric comparison `{kw}`"), NUMERIC_CONDITION));
+        }
+        if kw.eq_ignore_ascii_case("preference") {
+            return Err(self.unsupported("`preference`", PREFERENCE));
+        }
         if kw == "=" {
             self.bump();
             let a = self.term()?;
@@ -479,6 +520,15 @@ impl<'a> Parser<'a> {
             let value = self.numeric_expr()?;
             self.close()?;
             return Ok(Effect::Assign(op, target, value));
+        }
+        if ["assign", "scale-up", "scale-down"]
+            .iter()
+            .any(|k| kw.eq_ignore_ascii_case(k))
+        {
+            return Err(self.unsupported(format!("numeric assignment `{kw}`"), NUMERIC_EFFECT));
+        }
+        if kw.eq_ignore_ascii_case("oneof") || kw.eq_ignore_ascii_case("probabilistic") {
+            return Err(self.unsupported(format!("non-deterministic effect `{kw}`"), ONE_OUTCOME));
         }
         Ok(Effect::Add(self.atom_body(span)?))
     }

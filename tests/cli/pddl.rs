@@ -1,5 +1,6 @@
 //! `roblm check`: the summary line and exit code 0 on good input, `error: FILE:LINE:COL:
-//! message` on stderr and exit code 2 on bad input.
+//! message` on stderr and exit code 2 on bad input, 3 on a construct that is read but not
+//! planned with.
 
 use crate::common;
 
@@ -77,6 +78,38 @@ fn semantic_errors_exit_2_with_file_line_col() {
         "{}",
         stderr(&o)
     );
+}
+
+#[test]
+fn unsupported_constructs_exit_3_with_file_line_col() {
+    let d = common::data("pddl/numeric_condition_domain.pddl");
+    let p = common::data("pddl/numeric_condition_problem.pddl");
+    let expected = format!(
+        "error: {}:9:46: numeric comparison `>=` is not supported: ",
+        d.display()
+    );
+    let plan = std::env::temp_dir().join(format!("roblm-numeric-{}.plan", std::process::id()));
+    std::fs::write(&plan, "(drive base crater)\n").unwrap();
+    let runs = [
+        check(&[&d]),
+        check(&[&d, &p]),
+        Command::new(env!("CARGO_BIN_EXE_roblm"))
+            .arg("solve")
+            .args([&d, &p])
+            .output()
+            .unwrap(),
+        Command::new(env!("CARGO_BIN_EXE_roblm"))
+            .arg("validate")
+            .args([&d, &p, &plan])
+            .output()
+            .unwrap(),
+    ];
+    std::fs::remove_file(&plan).unwrap();
+    for o in runs {
+        assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+        assert_eq!(stdout(&o), "");
+        assert!(stderr(&o).starts_with(&expected), "{}", stderr(&o));
+    }
 }
 
 #[test]

@@ -214,6 +214,108 @@ fn unknown_requirements_are_their_own_error() {
 }
 
 #[test]
+fn unsupported_constructs_are_named_at_their_keyword() {
+    let action = |pre: &str, eff: &str| {
+        format!("(define (domain d)\n (:action a :parameters (?x)\n  :precondition {pre}\n  :effect {eff}))")
+    };
+    // (text, line, the keyword the error points at, the construct it names)
+    let cases = [
+        (
+            action("(and (q ?x) (>= (fuel) 1))", "(q ?x)"),
+            3,
+            ">=",
+            "numeric comparison `>=`",
+        ),
+        (
+            action("(< (fuel) (cap ?x))", "(q ?x)"),
+            3,
+            "<",
+            "numeric comparison `<`",
+        ),
+        (
+            action("(= (fuel) 2)", "(q ?x)"),
+            3,
+            "=",
+            "numeric comparison `=`",
+        ),
+        (
+            action("(q ?x)", "(and (q ?x) (assign (fuel) 0))"),
+            4,
+            "assign",
+            "numeric assignment `assign`",
+        ),
+        (
+            action("(q ?x)", "(scale-down (fuel) 2)"),
+            4,
+            "scale-down",
+            "numeric assignment `scale-down`",
+        ),
+        (
+            action("(q ?x)", "(oneof (q ?x) (not (q ?x)))"),
+            4,
+            "oneof",
+            "non-deterministic effect `oneof`",
+        ),
+        (
+            action("(preference p (q ?x))", "(q ?x)"),
+            3,
+            "preference",
+            "`preference`",
+        ),
+        (
+            "(define (domain d)\n (:durative-action a :parameters ()))".to_string(),
+            2,
+            ":durative-action",
+            "`:durative-action`",
+        ),
+        (
+            "(define (domain d)\n (:requirements :strips :non-deterministic))".to_string(),
+            2,
+            ":non-deterministic",
+            "requirement `:non-deterministic`",
+        ),
+    ];
+    for (text, line, keyword, what) in cases {
+        let line_text = text.lines().nth(line as usize - 1).unwrap();
+        let col = line_text.find(keyword).unwrap() as u32 + 1;
+        let err = pddl::parse_domain(&text, "d.pddl").unwrap_err();
+        match &err {
+            Error::Unsupported { at, construct, .. } => {
+                assert_eq!(
+                    (at.line, at.col, construct.as_str()),
+                    (line, col, what),
+                    "{err}"
+                )
+            }
+            other => panic!("not an unsupported construct: {other}"),
+        }
+        let text = err.to_string();
+        assert!(
+            text.starts_with(&format!("d.pddl:{line}:{col}: {what} is not supported: ")),
+            "{text}"
+        );
+        // The line follows with a caret under the keyword.
+        assert_eq!(text.lines().count(), 3, "{text}");
+    }
+    // A goal is a condition like any other; equality of terms and numbers in the init stay.
+    let goal = pddl::parse_problem(
+        "(define (problem p) (:domain d) (:objects a b) (:init (= (fuel) 3))\n (:goal (and (not (= a b)) (> (fuel) 1))))",
+        "p.pddl",
+    )
+    .unwrap_err();
+    assert_eq!(goal.location().line, 2);
+    assert!(
+        goal.message().starts_with("numeric comparison `>`"),
+        "{goal}"
+    );
+    pddl::parse_problem(
+        "(define (problem p) (:domain d) (:objects a b) (:init (= (fuel) 3)) (:goal (not (= a b))))",
+        "p.pddl",
+    )
+    .unwrap();
+}
+
+#[test]
 fn deep_nesting_is_an_error_not_a_crash() {
     let depth = 100_000;
     let text = format!(

@@ -36,7 +36,7 @@ pub fn run_check(args: CheckArgs) -> u8 {
         }
         Err(e) => {
             eprintln!("error: {e}");
-            exit::BAD_INPUT
+            exit::of_pddl_error(&e)
         }
     }
 }
@@ -89,7 +89,7 @@ pub fn run_validate(args: ValidateArgs) -> u8 {
 }
 
 fn validate(args: &ValidateArgs) -> Result<validate::Report, (u8, String)> {
-    let bad = |e: pddl::Error| (exit::BAD_INPUT, e.to_string());
+    let bad = exit::pddl_failure;
     let domain_file = args.domain.display().to_string();
     let problem_file = args.problem.display().to_string();
     let domain = pddl::parse_domain_file(&args.domain).map_err(bad)?;

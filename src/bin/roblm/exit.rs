@@ -33,6 +33,20 @@ pub fn of_solver_error(e: &roblm::solver::Error) -> u8 {
     }
 }
 
+/// The exit code of a PDDL front-end error: unsupported 3 (a construct read but not
+/// planned with, such as a numeric comparison), bad input 2 otherwise.
+pub fn of_pddl_error(e: &roblm::pddl::Error) -> u8 {
+    match e {
+        roblm::pddl::Error::Unsupported { .. } => UNSUPPORTED,
+        _ => BAD_INPUT,
+    }
+}
+
+/// A PDDL front-end error with its exit code.
+pub fn pddl_failure(e: roblm::pddl::Error) -> Failure {
+    (of_pddl_error(&e), e.to_string())
+}
+
 /// The text appended to `roblm --help`.
 pub const HELP: &str = "\
 Exit codes:

@@ -234,8 +234,8 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
         .goal
         .clone()
         .ok_or_else(|| bad("--problem needs --goal TEXT".into()))?;
-    let domain = roblm::pddl::parse_domain_file(d).map_err(|e| bad(e.to_string()))?;
-    let problem = roblm::pddl::parse_problem_file(p).map_err(|e| bad(e.to_string()))?;
+    let domain = roblm::pddl::parse_domain_file(d).map_err(exit::pddl_failure)?;
+    let problem = roblm::pddl::parse_problem_file(p).map_err(exit::pddl_failure)?;
     let scene = match &args.scene {
         Some(s) => Some(Scene::from_json_file(s).map_err(|e| bad(e.to_string()))?),
         None => scene_from_problem(&problem, Knowledge::builtin(), &p.display().to_string()).ok(),

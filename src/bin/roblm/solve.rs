@@ -147,12 +147,12 @@ fn run_inner(args: &SolveArgs) -> Result<u8, (u8, String)> {
     let domain_file = args.domain.display().to_string();
     let problem_file = args.problem.display().to_string();
     let domain = parse_domain(&read(&args.domain).map_err(bad)?, &domain_file)
-        .map_err(|e| bad(e.to_string()))?;
+        .map_err(exit::pddl_failure)?;
     let problem = parse_problem(&read(&args.problem).map_err(bad)?, &problem_file)
-        .map_err(|e| bad(e.to_string()))?;
+        .map_err(exit::pddl_failure)?;
     // The checks of `roblm check`, so that no solver gets what it refuses.
     let warnings = check_problem_in(&domain, &domain_file, &problem, &problem_file)
-        .map_err(|e| bad(e.to_string()))?;
+        .map_err(exit::pddl_failure)?;
     for w in &warnings {
         eprintln!("warning: {w}");
     }

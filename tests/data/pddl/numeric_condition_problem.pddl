@@ -1,0 +1,5 @@
+(define (problem two-stops)
+  (:domain fuelled-rover)
+  (:objects base crater)
+  (:init (at base) (road base crater) (= (fuel) 3))
+  (:goal (at crater)))
