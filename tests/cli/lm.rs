@@ -528,6 +528,34 @@ fn plan_with_the_goal_reader() {
     );
 }
 
+/// A goal the scene cannot hold (two eggs, one in the kitchen) refuses every candidate
+/// for the same reason: one line says so for all of them, and the request is not
+/// achieved (exit 1, the reason on stderr).
+#[cfg(feature = "lm")]
+#[test]
+fn candidates_refused_alike_share_one_line() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = roblm()
+        .args(["plan", "--model"])
+        .arg(root.join("models/gpt2-graph"))
+        .arg("--scene")
+        .arg(root.join("domains/household/scenes/kitchen.json"))
+        .args(["--goal", "put two eggs in the fridge"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let refusals: Vec<&str> = text.lines().filter(|l| l.contains(" failed: ")).collect();
+    assert_eq!(refusals.len(), 1, "{text}");
+    assert!(
+        refusals[0]
+            .starts_with("proposals 0-7 failed: goal refused: no instances of this scene satisfy"),
+        "{text}"
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("not achieved: goal refused:"), "{err}");
+}
+
 /// `scripts/paper.sh --quick` runs every experiment of the paper on one trajectory per
 /// split and writes the tables and figures.
 #[cfg(feature = "lm")]

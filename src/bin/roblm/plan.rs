@@ -362,22 +362,40 @@ fn text(report: &PlanReport, mode: ContextMode) -> String {
             .as_ref()
             .map_or("-".to_string(), |g| g.to_string())
     );
+    // Consecutive candidates refused for the same reason share one line ("proposals 0-7
+    // failed: goal refused: ..."): the reason is the goal's, not the candidate's.
+    let mut refused: Option<(usize, usize, String)> = None;
+    let flush = |out: &mut String, refused: &mut Option<(usize, usize, String)>| {
+        if let Some((first, last, why)) = refused.take() {
+            let _ = if first == last {
+                writeln!(out, "proposal {first} failed: {why}")
+            } else {
+                writeln!(out, "proposals {first}-{last} failed: {why}")
+            };
+        }
+    };
     for a in &report.attempts {
         if let Some(f) = &a.failure {
-            let _ = writeln!(
-                out,
-                "proposal {} failed: {}",
-                a.index,
-                f.describe(&a.proposal.subgoals)
-            );
-        } else if let Some(d) = a.detour {
-            let _ = writeln!(
-                out,
-                "proposal {} reached the goal with {d} detour step(s)",
-                a.index
-            );
+            let why = f.describe(&a.proposal.subgoals);
+            match &mut refused {
+                Some((_, last, same)) if *same == why && *last + 1 == a.index => *last = a.index,
+                _ => {
+                    flush(&mut out, &mut refused);
+                    refused = Some((a.index, a.index, why));
+                }
+            }
+        } else {
+            flush(&mut out, &mut refused);
+            if let Some(d) = a.detour {
+                let _ = writeln!(
+                    out,
+                    "proposal {} reached the goal with {d} detour step(s)",
+                    a.index
+                );
+            }
         }
     }
+    flush(&mut out, &mut refused);
     let _ = writeln!(out, "subgoals:");
     for (i, s) in report.subgoals.iter().enumerate() {
         let _ = writeln!(out, "  {i}. {s}");
