@@ -458,20 +458,23 @@ fn mentions(
         // A word the table links to a type but that stands before a type's own name is
         // an adjective: "an empty box", "the pink arm chair", "the black desk"; so is
         // a descriptive word anywhere ("the bowl full of water").
-        let noun = (1..=MAX_PHRASE.min(ws.len() - i - 1))
-            .rev()
-            .find_map(|m| direct(&ws[i + 1..i + 1 + m], names).map(|t| (m, t)));
-        let descriptive = DESCRIPTIVE_WORDS.contains(&ws[i].as_str());
-        let adjective = hit.as_ref().is_some_and(|(n, _)| {
-            *n == 1 && direct(&ws[i..i + 1], names).is_none() && (descriptive || noun.is_some())
-        });
+        // Only a single word the table links to a type can be one; the noun after it is
+        // looked up only then.
+        let table_word = matches!(&hit, Some((1, _))) && direct(&ws[i..i + 1], names).is_none();
+        let descriptive = table_word && DESCRIPTIVE_WORDS.contains(&ws[i].as_str());
+        let noun = if table_word && !descriptive {
+            (1..=MAX_PHRASE.min(ws.len() - i - 1))
+                .rev()
+                .find_map(|m| direct(&ws[i + 1..i + 1 + m], names).map(|t| (m, t)))
+        } else {
+            None
+        };
+        let adjective = descriptive || noun.is_some();
         // Unless the scene has nothing of the noun's type and something the word stands
         // for: then the two name that ("a tea pot" by a watering can and no pot, "the
         // coffee cup" by a mug and no cup).
         let present = |t: &str| in_scene.contains_key(&t.to_ascii_lowercase());
-        if let (true, false, Some((_, types)), Some((m, noun_type))) =
-            (adjective, descriptive, &hit, noun)
-        {
+        if let (Some((m, noun_type)), Some((_, types))) = (noun, &hit) {
             if !present(noun_type) && types.iter().any(|t| present(t)) {
                 out.push(Mention {
                     phrase: ws[i..i + 1 + m].join(" "),

@@ -90,22 +90,17 @@ impl<'a> Parser<'a> {
 
     /// An error at the next token, the keyword of a construct read but not planned with.
     pub(crate) fn unsupported(&self, construct: impl Into<String>, reason: &'static str) -> Error {
-        let span = self.span();
+        let (span, source_line) = self.here();
         Error::Unsupported {
             at: Location::new(self.file, span),
             construct: construct.into(),
             reason,
-            source_line: self.index.line_text(span.line).to_string(),
+            source_line,
         }
     }
 
     pub(crate) fn error_found(&self, expected: impl Into<String>, found: String) -> Error {
-        let span = self.span();
-        let source_line = if self.at_end() {
-            String::new()
-        } else {
-            self.index.line_text(span.line).to_string()
-        };
+        let (span, source_line) = self.here();
         Error::Parse {
             file: self.file.to_string(),
             line: span.line,
@@ -114,6 +109,17 @@ impl<'a> Parser<'a> {
             found,
             source_line,
         }
+    }
+
+    /// The next token's span and the text of its line (empty at the end of the input).
+    fn here(&self) -> (Span, String) {
+        let span = self.span();
+        let source_line = if self.at_end() {
+            String::new()
+        } else {
+            self.index.line_text(span.line).to_string()
+        };
+        (span, source_line)
     }
 
     pub(crate) fn is_open(&self) -> bool {
