@@ -76,6 +76,7 @@ pub fn problem(
     Problem {
         name: Name::new(name),
         domain: Name::new("put_task"),
+        domain_span: Span::default(),
         requirements: Vec::new(),
         objects,
         init,

@@ -361,6 +361,8 @@ pub struct Problem {
     pub name: Name,
     /// `(:domain name)`.
     pub domain: Name,
+    /// Where the domain's name is written (synthetic when built in code).
+    pub domain_span: Span,
     /// Requirement flags of the problem, if any.
     pub requirements: Vec<Name>,
     /// Objects.

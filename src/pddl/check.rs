@@ -110,11 +110,7 @@ pub fn check_problem_in(
     let mut warnings = Vec::new();
     if problem.domain != domain.name {
         warnings.push(Warning {
-            at: Location {
-                file: problem_file.to_string(),
-                line: 0,
-                col: 0,
-            },
+            at: Location::new(problem_file, problem.domain_span),
             kind: WarningKind::DomainNameMismatch,
             message: format!(
                 "the problem is for domain `{}`, checked against `{}`",

@@ -55,6 +55,7 @@ fn section(p: &mut Parser<'_>, pr: &mut Problem) -> PResult<bool> {
     match kw.as_str() {
         ":domain" => {
             p.keyword(":domain")?;
+            pr.domain_span = p.span();
             pr.domain = p.name("the domain's name")?;
         }
         ":requirements" => {

@@ -166,3 +166,23 @@ fn alfred_domains_check_alone_and_with_their_problem() {
     let e = check::check_problem(&ext, &p).unwrap_err();
     assert!(matches!(e, Error::UndeclaredObject { .. }), "{e}");
 }
+
+#[test]
+fn a_problem_for_another_domain_is_a_warning_at_its_name() {
+    let d =
+        pddl::parse_domain("(define (domain child-snack) (:predicates (p)))", "d.pddl").unwrap();
+    let p = pddl::parse_problem(
+        "(define (problem p)\n  (:domain childsnack) (:goal (p)))",
+        "p.pddl",
+    )
+    .unwrap();
+    let warnings = check::check_problem_in(&d, "d.pddl", &p, "p.pddl").unwrap();
+    assert_eq!(warnings.len(), 1);
+    assert_eq!(warnings[0].kind, WarningKind::DomainNameMismatch);
+    assert_eq!(
+        (warnings[0].at.line, warnings[0].at.col),
+        (2, 12),
+        "{}",
+        warnings[0].at
+    );
+}

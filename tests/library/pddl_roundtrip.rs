@@ -261,6 +261,7 @@ fn problem() -> impl Strategy<Value = Problem> {
             |(name, domain, requirements, objects, init, goal, metric)| Problem {
                 name,
                 domain,
+                domain_span: Default::default(),
                 requirements,
                 objects,
                 init,
