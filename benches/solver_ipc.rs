@@ -1,5 +1,5 @@
 //! The native solver against Fast Downward on the IPC tasks of `../shared/benchmarks/ipc`
-//! (or another set of `../shared/benchmarks`, `--set ipc-more`).
+//! (or another set of `../shared/benchmarks`, `--set ipc-more`, or any folder of tasks).
 //!
 //! For every task: the native solver (parse, ground, and by default the satisficing
 //! portfolio of `roblm solve`, `Portfolio::satisficing()`: three lazy greedy searches
@@ -14,7 +14,9 @@
 //! cargo bench --bench solver_ipc -- --time-limit 20 --optimal
 //! ```
 //!
-//! Options: `--set NAME` (`ipc`, the default, or `ipc-more`), `--per-domain N` (the first
+//! Options: `--set NAME` (`ipc`, the default, or `ipc-more`; an absolute path names any
+//! folder with a `tasks.tsv` of `domain`, `domain_file` and `problem_file` columns, the
+//! files relative to it), `--per-domain N` (the first
 //! N tasks of each domain), `--time-limit SECS` (default 20), `--native-search SPEC` (an
 //! FD-style search string for the native side, or `portfolio`, the default; `lama-like`
 //! is `SearchConfig::lama_like()`), `--filter TEXT` (domains containing it),
@@ -299,8 +301,13 @@ fn main() {
     for r in &rows {
         by_domain.entry(&r.domain).or_default().push(r);
     }
+    let set_name = if Path::new(&set).is_absolute() {
+        set.clone()
+    } else {
+        format!("benchmarks/{set}")
+    };
     println!(
-        "\nIPC tasks of benchmarks/{set}, time limit {} s; native = `{native_spec}` (in process); \
+        "\nIPC tasks of {set_name}, time limit {} s; native = `{native_spec}` (in process); \
          FD = Fast Downward --alias lama-first (translate + search, one process per task)\n",
         limit.as_secs_f64()
     );
