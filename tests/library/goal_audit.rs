@@ -1,14 +1,16 @@
-//! `docs/eval/goal-audit-valid-seen.tsv`, the `valid_seen` goal misses read by hand
+//! `docs/eval/goal-audit-valid-seen.tsv` and `goal-audit-held-out.tsv`, the goal misses
+//! of `valid_seen` and of held-out `train` trajectories read by hand
 //! (docs/evaluation.md): every row's class is one of the five, and (with `../shared`)
-//! every row names a real trajectory, one of its annotations' sentences, and the task
-//! goal the library reads from that trajectory's label, so the audit cannot drift from
-//! the data it classes.
+//! every row names a real trajectory of its split (held out by training, for the
+//! second), one of its annotations' sentences, and the task goal the library reads from
+//! that trajectory's label, so the audits cannot drift from the data they class.
 
 use crate::common;
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+use roblm::alfred::dataset::is_held_out;
 use roblm::alfred::goal::dataset_goal;
 use roblm::alfred::Trajectory;
 
@@ -22,9 +24,13 @@ struct Row {
     class: String,
 }
 
-fn rows() -> Vec<Row> {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("docs/eval/goal-audit-valid-seen.tsv");
+/// The audit of `valid_seen`.
+const VALID_SEEN: &str = "docs/eval/goal-audit-valid-seen.tsv";
+/// The audit of the held-out `train` trajectories.
+const HELD_OUT: &str = "docs/eval/goal-audit-held-out.tsv";
+
+fn rows(file: &str) -> Vec<Row> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(file);
     let text = std::fs::read_to_string(&path).expect("the audit is in the repository");
     let mut lines = text
         .lines()
@@ -50,47 +56,54 @@ fn rows() -> Vec<Row> {
 
 #[test]
 fn every_audited_miss_has_a_class_and_appears_once() {
-    let rows = rows();
-    assert!(rows.len() >= 190, "{} rows", rows.len());
-    let mut seen = BTreeMap::new();
-    for row in &rows {
-        assert!(
-            CLASSES.contains(&row.class.as_str()),
-            "line {}: class {:?}",
-            row.line,
-            row.class
-        );
-        let key = (row.trajectory.clone(), row.sentence.clone());
-        if let Some(first) = seen.insert(key, row.line) {
-            panic!("line {} repeats line {first}", row.line);
+    for (file, at_least) in [(VALID_SEEN, 190), (HELD_OUT, 170)] {
+        let rows = rows(file);
+        assert!(rows.len() >= at_least, "{file}: {} rows", rows.len());
+        let mut seen = BTreeMap::new();
+        for row in &rows {
+            assert!(
+                CLASSES.contains(&row.class.as_str()),
+                "{file}:{}: class {:?}",
+                row.line,
+                row.class
+            );
+            let key = (row.trajectory.clone(), row.sentence.clone());
+            if let Some(first) = seen.insert(key, row.line) {
+                panic!("{file}:{} repeats line {first}", row.line);
+            }
         }
     }
 }
 
 #[test]
-fn every_audited_miss_is_a_valid_seen_request_with_its_label() {
+fn every_audited_miss_is_a_request_of_its_split_with_its_label() {
     let Some(shared) = common::shared_dir() else {
         return;
     };
-    let split = shared.join("alfred/json_2.1.0/valid_seen");
-    for row in rows() {
-        let file = split.join(&row.trajectory).join("traj_data.json");
-        let trajectory = Trajectory::load(&file)
-            .unwrap_or_else(|e| panic!("line {}: {}: {e}", row.line, file.display()));
-        assert!(
-            trajectory
-                .requests()
-                .iter()
-                .any(|(sentence, _)| *sentence == row.sentence),
-            "line {}: {:?} is no annotation of {}",
-            row.line,
-            row.sentence,
-            row.trajectory
-        );
-        let task = trajectory
-            .dataset_task()
-            .unwrap_or_else(|| panic!("line {}: {} has no label", row.line, row.trajectory));
-        let goal = dataset_goal(&task).unwrap_or_else(|e| panic!("line {}: {e}", row.line));
-        assert_eq!(goal.to_string(), row.label, "line {}", row.line);
+    for (file, split) in [(VALID_SEEN, "valid_seen"), (HELD_OUT, "train")] {
+        let split = shared.join("alfred/json_2.1.0").join(split);
+        for row in rows(file) {
+            let at = format!("{file}:{}", row.line);
+            let path = split.join(&row.trajectory).join("traj_data.json");
+            let trajectory =
+                Trajectory::load(&path).unwrap_or_else(|e| panic!("{at}: {}: {e}", path.display()));
+            if file == HELD_OUT {
+                assert!(is_held_out(&path), "{at}: {} is trained on", row.trajectory);
+            }
+            assert!(
+                trajectory
+                    .requests()
+                    .iter()
+                    .any(|(sentence, _)| *sentence == row.sentence),
+                "{at}: {:?} is no annotation of {}",
+                row.sentence,
+                row.trajectory
+            );
+            let task = trajectory
+                .dataset_task()
+                .unwrap_or_else(|| panic!("{at}: {} has no label", row.trajectory));
+            let goal = dataset_goal(&task).unwrap_or_else(|e| panic!("{at}: {e}"));
+            assert_eq!(goal.to_string(), row.label, "{at}");
+        }
     }
 }
