@@ -14,13 +14,19 @@ portfolio is also checked against Fast Downward's coverage per domain in that ru
 "parity scale" is how much slower every time may be (in steps of 0.05, up to 2.5)
 before some domain falls below Fast Downward's count.
 
+A search's times may come from several sets, NAME=A.tsv,B.tsv (the same sets, in the
+same order, for every name): their domains are then told apart by the set's position
+(`1:flashfill-sat18-adl`), totals are printed per set, and --fd-log does not apply.
+
 Usage:
   python3 scripts/portfolio_replay.py [--limit 20] [--fd-log BENCH.err]
-      NAME=TIMES.tsv ... (--portfolio a,b,c:1,8,2 ... | --search [--first NAME] [--top N])
+      NAME=TIMES.tsv[,TIMES.tsv...] ... (--portfolio a,b,c:1,8,2 ... |
+      --search [--first NAME] [--top N] [--not-below a,b,c:1,8,2])
 
---search tries every order of two to four of the searches and weights 1 to 8, keeps
-those at or above Fast Downward in every domain (all, without --fd-log), and ranks them
-by parity scale, then by tasks solved.
+--search tries every order of two to four of the searches and weights 1 to 8 (1, 2, 4
+or 8 for four), keeps those at or above Fast Downward in every domain (all, without
+--fd-log) and, with --not-below, those at or above that portfolio in every domain, and
+ranks them by parity scale, then by tasks solved.
 """
 
 import argparse
@@ -30,13 +36,44 @@ import math
 import sys
 
 
-def read_times(path):
+def read_times(path, prefix=""):
     times = {}
     with open(path) as f:
         for line in f:
             domain, problem, outcome, _expanded, secs = line.rstrip("\n").split("\t")
-            times[(domain, problem)] = (outcome, float(secs))
+            times[(prefix + domain, problem)] = (outcome, float(secs))
     return times
+
+
+def read_sets(paths):
+    """One search's times from one file, or from several sets (domains prefixed `i:`)."""
+    files = paths.split(",")
+    if len(files) == 1:
+        return read_times(files[0])
+    times = {}
+    for i, path in enumerate(files, 1):
+        times.update(read_times(path, f"{i}:"))
+    return times
+
+
+def parse_portfolio(spec, times):
+    order, _, weights = spec.partition(":")
+    order = order.split(",")
+    weights = [int(w) for w in weights.split(",")]
+    if len(order) != len(weights) or any(n not in times for n in order):
+        sys.exit(f"{spec}: expected NAMES:WEIGHTS of the searches given")
+    return order, weights
+
+
+def per_set(per):
+    """Tasks solved per set (`1:`, `2:`... prefixes), or None for one set."""
+    sets = collections.Counter()
+    for domain, n in per.items():
+        head, sep, _ = domain.partition(":")
+        if not sep or not head.isdigit():
+            return None
+        sets[head] += n
+    return dict(sorted(sets.items()))
 
 
 def read_fd(path):
@@ -90,6 +127,8 @@ def describe(times, tasks, fd, order, weights, limit):
     per = coverage(times, tasks, order, weights, limit)
     slower = {s: sum(coverage(times, tasks, order, weights, limit, s).values()) for s in (1.3, 2.0)}
     text = f"{','.join(order)}:{','.join(map(str, weights))}  solved {sum(per.values())}"
+    if per_set(per):
+        text += f" {per_set(per)}"
     text += f"  (1.3x slower: {slower[1.3]}, 2x: {slower[2.0]})"
     if fd:
         below = [d for d, n in fd.items() if per[d] < n]
@@ -107,25 +146,29 @@ def main():
     ap.add_argument("--search", action="store_true")
     ap.add_argument("--first")
     ap.add_argument("--top", type=int, default=15)
+    ap.add_argument("--not-below")
     args = ap.parse_args()
     times = {}
     for spec in args.times:
         name, _, path = spec.partition("=")
         if not path:
             sys.exit(f"{spec}: expected NAME=FILE")
-        times[name] = read_times(path)
+        times[name] = read_sets(path)
+    counts = {len(spec.partition("=")[2].split(",")) for spec in args.times}
+    if len(counts) > 1:
+        sys.exit("every NAME needs the same number of sets (TIMES.tsv files)")
     names = list(times)
     tasks = sorted(set.intersection(*(set(t) for t in times.values())))
     fd = read_fd(args.fd_log) if args.fd_log else {}
     print(f"{len(tasks)} tasks timed by every search")
     for name in names:
         print(f"  {name} alone: {sum(1 for t in tasks if times[name][t][0] == 'solved')}")
+    floor = {}
+    if args.not_below:
+        order, weights = parse_portfolio(args.not_below, times)
+        floor = coverage(times, tasks, order, weights, args.limit)
     for spec in args.portfolio:
-        order, _, weights = spec.partition(":")
-        order = order.split(",")
-        weights = [int(w) for w in weights.split(",")]
-        if len(order) != len(weights) or any(n not in times for n in order):
-            sys.exit(f"{spec}: expected NAMES:WEIGHTS of the searches given")
+        order, weights = parse_portfolio(spec, times)
         text, per = describe(times, tasks, fd, order, weights, args.limit)
         print(text)
         print("  " + ", ".join(f"{d} {per[d]}" + (f"/{fd[d]}" if d in fd else "")
@@ -136,17 +179,21 @@ def main():
             for order in itertools.permutations(names, n):
                 if args.first and order[0] != args.first:
                     continue
-                for weights in itertools.product(range(1, 9), repeat=n):
+                steps = range(1, 9) if n < 4 else (1, 2, 4, 8)
+                for weights in itertools.product(steps, repeat=n):
                     if math.gcd(*weights) > 1:
                         continue
                     per = coverage(times, tasks, order, weights, args.limit)
                     if any(per[d] < c for d, c in fd.items()):
                         continue
+                    if any(per[d] < c for d, c in floor.items()):
+                        continue
                     scale = parity_scale(times, tasks, fd, order, weights, args.limit) if fd else 0
-                    ranked.append((scale, sum(per.values()), order, weights))
+                    ranked.append((scale, sum(per.values()), order, weights, per_set(per)))
         ranked.sort(key=lambda r: (-r[0], -r[1]))
-        for scale, solved, order, weights in ranked[: args.top]:
-            print(f"parity scale {scale}  solved {solved}  {','.join(order)}:{','.join(map(str, weights))}")
+        for scale, solved, order, weights, sets in ranked[: args.top]:
+            by_set = f" {sets}" if sets else ""
+            print(f"parity scale {scale}  solved {solved}{by_set}  {','.join(order)}:{','.join(map(str, weights))}")
 
 
 if __name__ == "__main__":

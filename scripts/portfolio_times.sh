@@ -5,12 +5,16 @@
 #
 #   bash scripts/portfolio_times.sh ipc-more 20 'lazy_greedy([ff()], preferred=[ff()])' > ff.tsv
 #
-# Arguments: the set (a folder of ../shared/benchmarks with a tasks.tsv), the time limit
+# Arguments: the set (a folder of ../shared/benchmarks with a tasks.tsv, or an absolute
+# path to any folder with one), the time limit
 # in seconds, the search string of `roblm solve --search`. Uses target/release/roblm
 # (`cargo build --release`), or the binary in $ROBLM.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-set_dir="$root/../shared/benchmarks/$1"
+case "$1" in
+    /*) set_dir="$1" ;;
+    *) set_dir="$root/../shared/benchmarks/$1" ;;
+esac
 limit="$2"
 spec="$3"
 roblm="${ROBLM:-$root/target/release/roblm}"
