@@ -157,6 +157,8 @@ def main():
     counts = {len(spec.partition("=")[2].split(",")) for spec in args.times}
     if len(counts) > 1:
         sys.exit("every NAME needs the same number of sets (TIMES.tsv files)")
+    if args.fd_log and counts != {1}:
+        sys.exit("--fd-log compares one set; give one TIMES.tsv per NAME with it")
     names = list(times)
     tasks = sorted(set.intersection(*(set(t) for t in times.values())))
     fd = read_fd(args.fd_log) if args.fd_log else {}
