@@ -41,10 +41,11 @@ else
     . scripts/env.sh
     cargo build --release --features lm --bins
     context=()
-    # The shipped goal reader (heads on the all-MiniLM-L6-v2 sentence encoder, which
-    # set-up unpacks into target/) re-ranks the model's candidates.
+    # The goal reader the model folder names (the shipped models: models/goal-reader,
+    # heads on the all-MiniLM-L6-v2 sentence encoder, which set-up unpacks into
+    # target/) re-ranks the model's candidates.
     encoder="$(bash scripts/setup_sentence_encoder.sh)"
-    reader=(--goal-reader models/goal-reader --sentence-encoder "$encoder")
+    reader=(--sentence-encoder "$encoder")
 fi
 roblm=./target/release/roblm
 echo "== roblm plan in $scene: \"$request\" with $model"

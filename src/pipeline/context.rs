@@ -5,7 +5,7 @@
 //! and [`ModelContext`], the mode and style a trained model was trained with.
 
 use std::collections::BTreeSet;
-use std::path::Path;
+use std::path::{Component, Path, PathBuf};
 
 use crate::graph2nl::describe::describe_targets;
 use crate::graph2nl::target::find_mentions;
@@ -262,12 +262,23 @@ pub const MODEL_CONTEXT_FILE: &str = "roblm.json";
 /// The context a trained model reads: its mode and the [`ContextSource`] that wrote its
 /// training contexts, as `roblm train` records them in the model folder's `roblm.json`
 /// (other fields of that file are ignored here). Planning with the model should use both.
+/// The file may also name the goal reader the model plans with
+/// ([`goal_reader_in`](Self::goal_reader_in)), which `roblm plan` and `roblm eval` load
+/// unless told otherwise.
 ///
 /// ```
 /// use roblm::pipeline::{ContextMode, ModelContext};
+/// use std::path::Path;
 /// let m: ModelContext = serde_json::from_str(r#"{"context": "graph"}"#).unwrap();
 /// assert_eq!(m.context, ContextMode::Graph);
 /// assert_eq!(m.context_source, roblm::pipeline::ContextSource::default());
+/// assert_eq!(m.goal_reader_in(Path::new("models/gpt2-graph")), None);
+/// let m: ModelContext =
+///     serde_json::from_str(r#"{"context": "graph", "goal_reader": "../goal-reader"}"#).unwrap();
+/// assert_eq!(
+///     m.goal_reader_in(Path::new("models/gpt2-graph")),
+///     Some(Path::new("models/goal-reader").to_path_buf())
+/// );
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub struct ModelContext {
@@ -276,6 +287,11 @@ pub struct ModelContext {
     /// How their context text was written.
     #[serde(default)]
     pub context_source: ContextSource,
+    /// The goal reader (a folder with `goal-reader.json`) that re-ranks this model's
+    /// candidates when it plans, as written in the file: a path relative to the model
+    /// folder, or absolute. `roblm train` writes none; a model's maker adds it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal_reader: Option<PathBuf>,
 }
 
 impl ModelContext {
@@ -283,6 +299,15 @@ impl ModelContext {
     /// its context mode.
     pub fn source(&self) -> ContextSource {
         self.context_source.clone().with_mode(self.context)
+    }
+
+    /// Where the goal reader named for a model in `dir` is: a relative path is taken
+    /// from `dir`, with `dir/../x` written `x` (so reports name `models/goal-reader`,
+    /// not `models/gpt2-graph/../goal-reader`). `None` when the file names none.
+    pub fn goal_reader_in(&self, dir: &Path) -> Option<PathBuf> {
+        self.goal_reader
+            .as_deref()
+            .map(|reader| folded(&dir.join(reader)))
     }
 
     /// Reads `dir/roblm.json`; `Ok(None)` when the folder has none.
@@ -300,6 +325,26 @@ impl ModelContext {
             .map(Some)
             .map_err(|e| bad(e.to_string()))
     }
+}
+
+/// `path` with `.` dropped and each `name/..` pair removed, without asking the file
+/// system (a link's `..` is not followed): the path as a reader would write it.
+fn folded(path: &Path) -> PathBuf {
+    let mut out: Vec<Component> = Vec::new();
+    for part in path.components() {
+        match part {
+            Component::CurDir => {}
+            Component::ParentDir if matches!(out.last(), Some(Component::Normal(_))) => {
+                out.pop();
+            }
+            Component::ParentDir if matches!(out.last(), Some(Component::RootDir)) => {}
+            other => out.push(other),
+        }
+    }
+    if out.is_empty() {
+        return PathBuf::from(".");
+    }
+    out.iter().collect()
 }
 
 #[cfg(test)]
@@ -477,5 +522,35 @@ mod tests {
         .unwrap_or_else(|e| panic!("{e}"));
         assert!(!m.context_source.placement && !m.context_source.tools);
         assert!(m.context_source.condensed);
+        assert_eq!(m.goal_reader, None);
+    }
+
+    #[test]
+    fn a_named_goal_reader_is_found_from_the_model_folder() {
+        let named = |reader: &str, dir: &str| {
+            let m = ModelContext {
+                goal_reader: Some(PathBuf::from(reader)),
+                ..Default::default()
+            };
+            m.goal_reader_in(Path::new(dir))
+        };
+        let p = |s: &str| Some(PathBuf::from(s));
+        assert_eq!(
+            named("../goal-reader", "models/gpt2-graph"),
+            p("models/goal-reader")
+        );
+        assert_eq!(
+            named("../goal-reader", "./models/gpt2-graph/"),
+            p("models/goal-reader")
+        );
+        assert_eq!(named("reader", "/opt/m"), p("/opt/m/reader"));
+        assert_eq!(named("/srv/reader", "models/m"), p("/srv/reader"));
+        assert_eq!(named("../../r", "m"), p("../r"));
+        assert_eq!(named("../r", "/m"), p("/r"));
+        assert_eq!(named("../../r", "/m"), p("/r"));
+        assert_eq!(named("..", "m"), p("."));
+        // Written back only when named: files without one stay as they were.
+        let text = serde_json::to_string(&ModelContext::default()).unwrap_or_default();
+        assert!(!text.contains("goal_reader"), "{text}");
     }
 }

@@ -9,6 +9,32 @@ fn roblm() -> Command {
     Command::new(env!("CARGO_BIN_EXE_roblm"))
 }
 
+/// The sentence encoder of the shipped models' goal reader, which `roblm plan` and
+/// `roblm eval` load by default from `target/sentence-encoder` (the tests run from the
+/// repository root); `None` (skip) without it, a failure under CI.
+#[cfg(feature = "lm")]
+fn shipped_encoder() -> Option<std::path::PathBuf> {
+    common::sentence_encoder(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/sentence-encoder"),
+    )
+}
+
+/// `roblm plan --json` with `model` in the hand-written kitchen for "Put a washed apple
+/// on the table.", with `extra` options.
+#[cfg(feature = "lm")]
+fn plan_the_washed_apple(model: &std::path::Path, extra: &[&str]) -> std::process::Output {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    roblm()
+        .args(["plan", "--json", "--model"])
+        .arg(model)
+        .arg("--scene")
+        .arg(root.join("domains/household/scenes/kitchen.json"))
+        .args(["--goal", "Put a washed apple on the table."])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
 #[cfg(not(feature = "lm"))]
 #[test]
 fn without_the_feature_lm_commands_exit_3() {
@@ -416,6 +442,9 @@ fn plan_and_eval_agree(extra: &[&str]) {
     let Some(shared) = common::shared_dir() else {
         return;
     };
+    if shipped_encoder().is_none() {
+        return;
+    }
     let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/gpt2-graph");
     let layouts = shared.join("alfred/layouts");
     let dir = std::env::temp_dir().join(format!(
@@ -453,6 +482,11 @@ fn plan_and_eval_agree(extra: &[&str]) {
         !extra.is_empty(),
         "{report}"
     );
+    // The model folders name their goal reader: both commands load it by default.
+    assert!(
+        report.contains("re-ranked by goal reader") && report.contains("goal-reader (weight 1)"),
+        "{report}"
+    );
     let text = std::fs::read_to_string(&samples).unwrap();
     let line: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
     let out = roblm()
@@ -470,6 +504,8 @@ fn plan_and_eval_agree(extra: &[&str]) {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["read_goal"], line["read_goal"], "{line}");
     assert_eq!(v["achieved"], line["planned"], "{line}");
+    let reader = v["goal_reader"].as_str().unwrap_or_default();
+    assert!(reader.ends_with("models/goal-reader"), "{v}");
     if line["path"]
         .as_str()
         .is_some_and(|p| p.starts_with("proposal"))
@@ -561,19 +597,14 @@ fn plan_with_the_goal_reader() {
 #[cfg(feature = "lm")]
 #[test]
 fn plan_with_a_goal_model() {
+    if shipped_encoder().is_none() {
+        return;
+    }
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let plan = |goal_model: &std::path::Path, extra: &[&str]| {
-        roblm()
-            .args(["plan", "--json", "--model"])
-            .arg(root.join("models/gpt2-graph"))
-            .arg("--goal-model")
-            .arg(goal_model)
-            .arg("--scene")
-            .arg(root.join("domains/household/scenes/kitchen.json"))
-            .args(["--goal", "Put a washed apple on the table."])
-            .args(extra)
-            .output()
-            .unwrap()
+        let goal_model = goal_model.to_str().unwrap();
+        let args = [&["--goal-model", goal_model][..], extra].concat();
+        plan_the_washed_apple(&root.join("models/gpt2-graph"), &args)
     };
     let out = plan(&root.join("models/gpt2-scene"), &[]);
     common::assert_success(&out);
@@ -598,12 +629,12 @@ fn plan_with_a_goal_model() {
 #[cfg(feature = "lm")]
 #[test]
 fn a_model_cut_short_plans_with_a_warning() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let dir = tempfile::tempdir().unwrap();
-    for file in std::fs::read_dir(root.join("models/gpt2-graph")).unwrap() {
-        let file = file.unwrap().path();
-        std::fs::copy(&file, dir.path().join(file.file_name().unwrap())).unwrap();
+    if shipped_encoder().is_none() {
+        return;
     }
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    // Its reader named by an absolute path, as a model kept elsewhere would name it.
+    let dir = copy_of_the_graph_model(Some(&root.join("models/goal-reader")));
     let path = dir.path().join("training.json");
     let mut record: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
@@ -625,12 +656,98 @@ fn a_model_cut_short_plans_with_a_warning() {
     );
 }
 
+/// A copy of `models/gpt2-graph` in a temporary folder, its `roblm.json` naming
+/// `reader` as its goal reader (an absolute path), or naming none.
+#[cfg(feature = "lm")]
+fn copy_of_the_graph_model(reader: Option<&std::path::Path>) -> tempfile::TempDir {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    for file in std::fs::read_dir(root.join("models/gpt2-graph")).unwrap() {
+        let file = file.unwrap().path();
+        std::fs::copy(&file, dir.path().join(file.file_name().unwrap())).unwrap();
+    }
+    let path = dir.path().join("roblm.json");
+    let mut card: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    match reader {
+        Some(r) => card["goal_reader"] = serde_json::json!(r),
+        None => {
+            card.as_object_mut().unwrap().remove("goal_reader");
+        }
+    }
+    std::fs::write(&path, card.to_string()).unwrap();
+    dir
+}
+
+/// The shipped models name `models/goal-reader` in their `roblm.json`: `roblm plan`
+/// loads it unless `--goal-reader none`, the same reader as naming it on the command
+/// line; its missing encoder, or a reader the file names that is not there, is a clear
+/// error (exit 2) that names the file and the way out.
+#[cfg(feature = "lm")]
+#[test]
+fn the_model_folder_names_its_goal_reader() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let plan = plan_the_washed_apple;
+    let shipped = root.join("models/gpt2-graph");
+    let no_encoder = ["--sentence-encoder", "/nonexistent/encoder"];
+    let out = plan(&shipped, &no_encoder);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--sentence-encoder /nonexistent/encoder")
+            && err.contains("models/gpt2-graph/roblm.json")
+            && err.contains("`--goal-reader none`"),
+        "{err}"
+    );
+    // Without the reader the encoder is not needed.
+    let out = plan(
+        &shipped,
+        &[&["--goal-reader", "none"], &no_encoder[..]].concat(),
+    );
+    common::assert_success(&out);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["goal_reader"], serde_json::Value::Null, "{v}");
+    // A model that names no reader plans without one, encoder or not.
+    let bare = copy_of_the_graph_model(None);
+    let out = plan(bare.path(), &no_encoder);
+    common::assert_success(&out);
+    let alone: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(alone["goal_reader"], serde_json::Value::Null, "{alone}");
+    assert_eq!(alone["read_goal"], v["read_goal"]);
+
+    if shipped_encoder().is_none() {
+        return;
+    }
+    let missing = copy_of_the_graph_model(Some(std::path::Path::new("/nonexistent/reader")));
+    let out = plan(missing.path(), &[]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("goal reader /nonexistent/reader (named by") && err.contains("roblm.json"),
+        "{err}"
+    );
+    let out = plan(&shipped, &[]);
+    common::assert_success(&out);
+    let auto: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let named = root.join("models/goal-reader");
+    let out = plan(&shipped, &["--goal-reader", named.to_str().unwrap()]);
+    common::assert_success(&out);
+    let explicit: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(auto["goal_reader"], explicit["goal_reader"], "{auto}");
+    assert_eq!(auto["read_goal"], explicit["read_goal"]);
+    assert_eq!(auto["subgoals"], explicit["subgoals"]);
+    assert_eq!(auto["achieved"], true, "{auto}");
+}
+
 /// A goal the scene cannot hold (two eggs, one in the kitchen) refuses every candidate
 /// for the same reason: one line says so for all of them, and the request is not
 /// achieved (exit 1, the reason on stderr).
 #[cfg(feature = "lm")]
 #[test]
 fn candidates_refused_alike_share_one_line() {
+    if shipped_encoder().is_none() {
+        return;
+    }
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let out = roblm()
         .args(["plan", "--model"])

@@ -24,6 +24,26 @@ pub fn shared_dir() -> Option<PathBuf> {
     None
 }
 
+/// The sentence encoder folder `dir` (all-MiniLM-L6-v2, which
+/// `bash scripts/setup_sentence_encoder.sh` unpacks into `target/sentence-encoder`) when
+/// it holds the weights; `None` (and prints that the test is skipped) when not. Under CI
+/// a missing encoder fails the test instead.
+pub fn sentence_encoder(dir: PathBuf) -> Option<PathBuf> {
+    if dir.join("model.safetensors").is_file() {
+        return Some(dir);
+    }
+    assert!(
+        std::env::var_os("CI").is_none(),
+        "no sentence encoder in {} under CI (scripts/setup_sentence_encoder.sh)",
+        dir.display()
+    );
+    eprintln!(
+        "skipped: no sentence encoder in {} (run scripts/setup_sentence_encoder.sh)",
+        dir.display()
+    );
+    None
+}
+
 /// Path of a file in `tests/data/`.
 pub fn data(path: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

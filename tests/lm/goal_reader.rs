@@ -22,19 +22,7 @@ fn encoder_dir() -> Option<PathBuf> {
         .unwrap_or_else(|| {
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/sentence-encoder")
         });
-    if dir.join("model.safetensors").is_file() {
-        return Some(dir);
-    }
-    assert!(
-        std::env::var_os("CI").is_none(),
-        "no sentence encoder in {} under CI (scripts/setup_sentence_encoder.sh)",
-        dir.display()
-    );
-    eprintln!(
-        "skipped: no sentence encoder in {} (run scripts/setup_sentence_encoder.sh)",
-        dir.display()
-    );
-    None
+    common::sentence_encoder(dir)
 }
 
 fn goal(text: &str) -> Goal {

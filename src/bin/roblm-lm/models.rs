@@ -59,29 +59,28 @@ pub fn load_model(
     Ok(Box::new(proposer))
 }
 
-/// `proposer` re-ranked by the goal reader `--goal-reader` names, if any.
+/// `proposer` re-ranked by the chosen goal reader (`--goal-reader`, or the model's own),
+/// if any.
 pub fn with_goal_reader(
     proposer: Box<dyn SubgoalProposer>,
+    chosen: Option<&crate::decode::ChosenReader>,
     reader: &crate::decode::GoalReaderArgs,
 ) -> Result<Box<dyn SubgoalProposer>, Failure> {
-    let Some(dir) = &reader.goal_reader else {
+    let Some(chosen) = chosen else {
         return Ok(proposer);
     };
     let encoder = roblm::lm::SentenceEncoder::load(&reader.sentence_encoder).map_err(|e| {
         (
             exit::BAD_INPUT,
             format!(
-                "--sentence-encoder {}: {e} (bash scripts/setup_sentence_encoder.sh unpacks one)",
-                reader.sentence_encoder.display()
+                "--sentence-encoder {}: {e} (bash scripts/setup_sentence_encoder.sh unpacks one), for {}",
+                reader.sentence_encoder.display(),
+                chosen.named_by
             ),
         )
     })?;
-    let heads = roblm::lm::EncoderGoalReader::load(dir, encoder).map_err(|e| {
-        (
-            exit::BAD_INPUT,
-            format!("--goal-reader {}: {e}", dir.display()),
-        )
-    })?;
+    let heads = roblm::lm::EncoderGoalReader::load(&chosen.dir, encoder)
+        .map_err(|e| (exit::BAD_INPUT, format!("{}: {e}", chosen.named_by)))?;
     Ok(Box::new(roblm::subgoal::RerankedProposer::new(
         proposer,
         Box::new(heads),

@@ -235,6 +235,7 @@ fn train(args: TrainArgs) -> Result<(), Failure> {
     let card = ModelContext {
         context: mode,
         context_source: source,
+        goal_reader: None,
     };
     let mut info = match serde_json::to_value(&card) {
         Ok(serde_json::Value::Object(m)) => m,

@@ -28,9 +28,11 @@ pub struct Decode {
 pub struct GoalReaderArgs {
     /// Re-rank the candidates with this goal reader (a folder with goal-reader.json and
     /// heads.safetensors, e.g. `models/goal-reader`): each score plus the reader's
-    /// log-probability of its goal. Needs `--sentence-encoder`.
-    #[arg(long, value_name = "DIR")]
-    pub goal_reader: Option<std::path::PathBuf>,
+    /// log-probability of its goal. Needs `--sentence-encoder`. `auto`: the reader the
+    /// model's `roblm.json` names (`goal_reader`; the shipped models name
+    /// `models/goal-reader`), none if it names none; `none`: no reader.
+    #[arg(long, value_name = "DIR|auto|none", default_value = "auto", value_parser = reader_choice)]
+    pub goal_reader: GoalReaderChoice,
     /// The sentence encoder the goal reader was trained on (a Hugging Face BERT folder;
     /// `bash scripts/setup_sentence_encoder.sh` unpacks all-MiniLM-L6-v2 there).
     #[arg(long, value_name = "DIR", default_value = "target/sentence-encoder")]
@@ -79,10 +81,71 @@ pub struct Sampling {
     pub seed: u64,
 }
 
+/// `--goal-reader`'s value.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum GoalReaderChoice {
+    /// The reader the model folder names, if any.
+    Auto,
+    /// No reader.
+    Off,
+    /// This reader folder.
+    Dir(std::path::PathBuf),
+}
+
+/// Parses `--goal-reader`: `auto`, `none` or a folder.
+fn reader_choice(s: &str) -> Result<GoalReaderChoice, String> {
+    match s {
+        "" => Err("a goal reader folder, `auto` or `none`".into()),
+        "auto" => Ok(GoalReaderChoice::Auto),
+        "none" => Ok(GoalReaderChoice::Off),
+        dir => Ok(GoalReaderChoice::Dir(dir.into())),
+    }
+}
+
+/// The goal reader a planning command loads, and where it was named.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ChosenReader {
+    /// The reader's folder.
+    pub dir: std::path::PathBuf,
+    /// How errors name it: `--goal-reader DIR`, or the model file that names it.
+    pub named_by: String,
+}
+
 impl GoalReaderArgs {
-    /// Whether a goal reader or a goal model is named (both need the `lm` binary).
+    /// Whether a goal reader or a goal model is named on the command line (both need
+    /// the `lm` binary; a model folder's own reader needs it through the model).
     pub fn needs_model(&self) -> bool {
-        self.goal_reader.is_some() || self.goal_model.is_some()
+        matches!(self.goal_reader, GoalReaderChoice::Dir(_)) || self.goal_model.is_some()
+    }
+
+    /// The goal reader that re-ranks `model`'s candidates (`model`: `--goal-model`'s
+    /// folder when one is named, else `--model`'s, or `rules`): the one named on the
+    /// command line, else, for `auto`, the one `model`'s `roblm.json` names.
+    pub fn reader_for(&self, model: &str) -> Result<Option<ChosenReader>, crate::exit::Failure> {
+        match &self.goal_reader {
+            GoalReaderChoice::Off => Ok(None),
+            GoalReaderChoice::Dir(dir) => Ok(Some(ChosenReader {
+                dir: dir.clone(),
+                named_by: format!("--goal-reader {}", dir.display()),
+            })),
+            GoalReaderChoice::Auto if model == "rules" => Ok(None),
+            GoalReaderChoice::Auto => {
+                let dir = std::path::Path::new(model);
+                let card = roblm::pipeline::ModelContext::load(dir)
+                    .map_err(|e| (crate::exit::BAD_INPUT, e.to_string()))?;
+                Ok(card.and_then(|c| c.goal_reader_in(dir)).map(|reader| {
+                    let file = dir.join(roblm::pipeline::context::MODEL_CONTEXT_FILE);
+                    ChosenReader {
+                        named_by: format!(
+                            "goal reader {} (named by {}; `--goal-reader none` plans without it)",
+                            reader.display(),
+                            file.display()
+                        ),
+                        dir: reader,
+                    }
+                }))
+            }
+        }
     }
 }
 

@@ -364,10 +364,10 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
             args.goal_reader.goal_model_plans
         );
     }
-    if let Some(dir) = &args.goal_reader.goal_reader {
+    if let Some(chosen) = crate::setup::chosen_reader(model, &args.goal_reader)? {
         let reranked = format!(
             "re-ranked by goal reader {} (weight {})",
-            dir.display(),
+            chosen.dir.display(),
             args.goal_reader.goal_reader_weight
         );
         report.decoding = if report.decoding.is_empty() {

@@ -83,15 +83,16 @@ pub fn load_model(
 /// The proposer as it is; a goal reader needs roblm built with `--features lm`.
 pub fn with_goal_reader(
     proposer: Box<dyn SubgoalProposer>,
-    reader: &crate::decode::GoalReaderArgs,
+    chosen: Option<&crate::decode::ChosenReader>,
+    _reader: &crate::decode::GoalReaderArgs,
 ) -> Result<Box<dyn SubgoalProposer>, Failure> {
-    match &reader.goal_reader {
+    match chosen {
         None => Ok(proposer),
-        Some(dir) => Err((
+        Some(chosen) => Err((
             exit::UNSUPPORTED,
             format!(
-                "--goal-reader {}: goal readers need roblm built with `--features lm`",
-                dir.display()
+                "{}: goal readers need roblm built with `--features lm`",
+                chosen.named_by
             ),
         )),
     }

@@ -318,14 +318,22 @@ fn finish(
     actions: impl Fn() -> Vec<serde_json::Value>,
     extra: serde_json::Value,
 ) -> Result<u8, Failure> {
+    // Which reader re-ranked the candidates (it loaded, so it resolves again).
+    let reader = crate::setup::chosen_reader(&args.model, &args.goal_reader)
+        .ok()
+        .flatten()
+        .map(|r| r.dir.display().to_string());
     if args.json {
         let mut out = robot_json(report, actions());
-        if let (Some(o), serde_json::Value::Object(e)) = (out.as_object_mut(), extra) {
-            o.extend(e);
+        if let Some(o) = out.as_object_mut() {
+            if let serde_json::Value::Object(e) = extra {
+                o.extend(e);
+            }
+            o.insert("goal_reader".into(), json!(reader));
         }
         println!("{out}");
     } else {
-        print!("{}", text(report, mode));
+        print!("{}", text(report, mode, reader.as_deref()));
     }
     if report.achieved() {
         Ok(exit::SUCCESS)
@@ -338,10 +346,13 @@ fn finish(
     }
 }
 
-fn text(report: &PlanReport, mode: ContextMode) -> String {
+fn text(report: &PlanReport, mode: ContextMode, reader: Option<&str>) -> String {
     use std::fmt::Write as _;
     let mut out = String::new();
     let _ = writeln!(out, "request: {}", report.sentence);
+    if let Some(reader) = reader {
+        let _ = writeln!(out, "candidates re-ranked by goal reader {reader}");
+    }
     let _ = writeln!(
         out,
         "context ({mode}): {}",

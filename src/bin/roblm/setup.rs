@@ -44,7 +44,7 @@ impl From<SelectionChoice> for Selection {
     }
 }
 
-pub use crate::decode::{Decode, GoalReaderArgs, Sampling};
+pub use crate::decode::{ChosenReader, Decode, GoalReaderArgs, Sampling};
 pub use crate::exit::Failure;
 
 /// The proposer named by `--model`: `rules`, or a model folder (feature `lm`) decoding
@@ -57,17 +57,31 @@ pub fn load_proposer(
     reader: &GoalReaderArgs,
 ) -> Result<Box<dyn SubgoalProposer>, Failure> {
     let proposer = load_base_proposer("--model", model, decode)?;
+    let chosen = chosen_reader(model, reader)?;
     let Some(goal_model) = &reader.goal_model else {
-        return crate::models::with_goal_reader(proposer, reader);
+        return crate::models::with_goal_reader(proposer, chosen.as_ref(), reader);
     };
     let goal_model = goal_model.to_string_lossy();
     let goals = load_base_proposer("--goal-model", &goal_model, decode)?;
-    let goals = crate::models::with_goal_reader(goals, reader)?;
+    let goals = crate::models::with_goal_reader(goals, chosen.as_ref(), reader)?;
     Ok(Box::new(
         GoalFirstProposer::new(goals, proposer)
             .with_goals(reader.goal_model_goals)
             .with_plans_per_goal(reader.goal_model_plans),
     ))
+}
+
+/// The goal reader of a planning command (`--goal-reader`, by default the one the
+/// model's `roblm.json` names): it re-ranks `--goal-model`'s candidates when one is
+/// named, else `model`'s, so `auto` asks that model.
+pub fn chosen_reader(
+    model: &str,
+    reader: &GoalReaderArgs,
+) -> Result<Option<ChosenReader>, Failure> {
+    match &reader.goal_model {
+        Some(goal_model) => reader.reader_for(&goal_model.to_string_lossy()),
+        None => reader.reader_for(model),
+    }
 }
 
 /// The context source the worlds of `plan` and `eval` write with: `model`'s style in
