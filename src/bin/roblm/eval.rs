@@ -288,10 +288,11 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         |n| n.max(1) as usize,
     );
+    let reader = crate::setup::chosen_reader(model, &args.goal_reader)?;
     let mut planners = (0..jobs)
         .map(|_| {
             Ok(Planner::from_boxes(
-                load_proposer(model, decode, &args.goal_reader)?,
+                load_proposer(model, decode, &args.goal_reader, reader.as_ref())?,
                 make_solver(args.solver)?,
             )
             .with_options(
@@ -364,7 +365,7 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
             args.goal_reader.goal_model_plans
         );
     }
-    if let Some(chosen) = crate::setup::chosen_reader(model, &args.goal_reader)? {
+    if let Some(chosen) = &reader {
         let reranked = format!(
             "re-ranked by goal reader {} (weight {})",
             chosen.dir.display(),

@@ -17,8 +17,8 @@ use serde_json::json;
 
 use crate::exit;
 use crate::setup::{
-    context_mode, load_proposer, make_solver, planning_context, Decode, Failure, SelectionChoice,
-    SolverChoice,
+    context_mode, load_proposer, make_solver, planning_context, ChosenReader, Decode, Failure,
+    SelectionChoice, SolverChoice,
 };
 
 /// Plan a household request end to end.
@@ -126,18 +126,24 @@ fn run_inner(args: &PlanArgs) -> Result<u8, Failure> {
         return Err(bad("--goal is empty".into()));
     }
     let mode = context_mode(args.context.as_deref(), &args.model)?;
+    let reader = crate::setup::chosen_reader(&args.model, &args.goal_reader)?;
+    let reader = reader.as_ref();
     if args.traj.is_some() {
-        return run_traj(args, mode);
+        return run_traj(args, mode, reader);
     }
     if args.problem.is_none() && args.scene.is_some() {
-        return run_scene(args, mode);
+        return run_scene(args, mode, reader);
     }
-    run_problem(args, mode)
+    run_problem(args, mode, reader)
 }
 
 /// `--scene S.json` alone: the robot's own scene in the household domain; `--json`
 /// names every step's arguments as the scene does.
-fn run_scene(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
+fn run_scene(
+    args: &PlanArgs,
+    mode: ContextMode,
+    reader: Option<&ChosenReader>,
+) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
     let Some(path) = &args.scene else {
         return Err(bad("give --scene S.json".into()));
@@ -152,9 +158,10 @@ fn run_scene(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     let world = SceneWorld::from_json_file(path)
         .map_err(|e| bad(e.to_string()))?
         .with_context(planning_context(&args.model, mode, &args.goal_reader)?);
-    let report = plan_in(&world, args, goal, None)?;
+    let report = plan_in(&world, args, reader, goal, None)?;
     finish(
         args,
+        reader,
         &report,
         mode,
         || world.scene_steps(&report.steps),
@@ -164,7 +171,11 @@ fn run_scene(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
 
 /// `--traj T --layouts L`: the rebuilt ALFRED world; `--task-goal` gives the planner its
 /// task goal (an oracle).
-fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
+fn run_traj(
+    args: &PlanArgs,
+    mode: ContextMode,
+    reader: Option<&ChosenReader>,
+) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
     let (Some(traj), Some(layouts)) = (&args.traj, &args.layouts) else {
         return Err(bad("--traj needs --layouts DIR".into()));
@@ -201,13 +212,14 @@ fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
     } else {
         None
     };
-    let report = plan_in(&world, args, goal, required)?;
+    let report = plan_in(&world, args, reader, goal, required)?;
     let extra = json!({
         "floor_plan": world.episode().world().floor_plan,
         "locations": world.locations_json(&report.steps),
     });
     finish(
         args,
+        reader,
         &report,
         mode,
         || {
@@ -223,7 +235,11 @@ fn run_traj(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
 
 /// `--domain D --problem P [--scene S.json]`; `--task-goal` gives the planner the
 /// problem's own goal.
-fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
+fn run_problem(
+    args: &PlanArgs,
+    mode: ContextMode,
+    reader: Option<&ChosenReader>,
+) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
     let (Some(d), Some(p)) = (&args.domain, &args.problem) else {
         return Err(bad(
@@ -244,7 +260,7 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
         .map_err(|e| bad(e.to_string()))?
         .with_context(planning_context(&args.model, mode, &args.goal_reader)?);
     let required = args.task_goal.then(|| world.problem_goal().clone());
-    let report = plan_in(&world, args, goal, required)?;
+    let report = plan_in(&world, args, reader, goal, required)?;
     let actions = || {
         report
             .steps
@@ -270,12 +286,13 @@ fn run_problem(args: &PlanArgs, mode: ContextMode) -> Result<u8, Failure> {
         }
     }
     let extra = json!({ "locations": locations });
-    finish(args, &report, mode, actions, extra)
+    finish(args, reader, &report, mode, actions, extra)
 }
 
 fn plan_in<W: World>(
     world: &W,
     args: &PlanArgs,
+    reader: Option<&ChosenReader>,
     sentence: String,
     required: Option<roblm::pddl::ast::Condition>,
 ) -> Result<PlanReport, Failure> {
@@ -290,6 +307,7 @@ fn plan_in<W: World>(
             backend: args.lm_backend,
         },
         &args.goal_reader,
+        reader,
     )?;
     let solver = make_solver(args.solver)?;
     let planner = Planner::from_boxes(proposer, solver).with_options(
@@ -313,16 +331,14 @@ fn plan_in<W: World>(
 
 fn finish(
     args: &PlanArgs,
+    reader: Option<&ChosenReader>,
     report: &PlanReport,
     mode: ContextMode,
     actions: impl Fn() -> Vec<serde_json::Value>,
     extra: serde_json::Value,
 ) -> Result<u8, Failure> {
-    // Which reader re-ranked the candidates (it loaded, so it resolves again).
-    let reader = crate::setup::chosen_reader(&args.model, &args.goal_reader)
-        .ok()
-        .flatten()
-        .map(|r| r.dir.display().to_string());
+    // Which reader re-ranked the candidates.
+    let reader = reader.map(|r| r.dir.display().to_string());
     if args.json {
         let mut out = robot_json(report, actions());
         if let Some(o) = out.as_object_mut() {

@@ -48,22 +48,22 @@ pub use crate::decode::{ChosenReader, Decode, GoalReaderArgs, Sampling};
 pub use crate::exit::Failure;
 
 /// The proposer named by `--model`: `rules`, or a model folder (feature `lm`) decoding
-/// as `decode` says; re-ranked by `--goal-reader` when one is named. With
-/// `--goal-model`, that model (re-ranked by the goal reader) reads the goal and
-/// `--model` writes the subgoals for it.
+/// as `decode` says; re-ranked by `chosen`, the goal reader [`chosen_reader`] found,
+/// if any. With `--goal-model`, that model (re-ranked by the goal reader) reads the
+/// goal and `--model` writes the subgoals for it.
 pub fn load_proposer(
     model: &str,
     decode: Decode,
     reader: &GoalReaderArgs,
+    chosen: Option<&ChosenReader>,
 ) -> Result<Box<dyn SubgoalProposer>, Failure> {
     let proposer = load_base_proposer("--model", model, decode)?;
-    let chosen = chosen_reader(model, reader)?;
     let Some(goal_model) = &reader.goal_model else {
-        return crate::models::with_goal_reader(proposer, chosen.as_ref(), reader);
+        return crate::models::with_goal_reader(proposer, chosen, reader);
     };
     let goal_model = goal_model.to_string_lossy();
     let goals = load_base_proposer("--goal-model", &goal_model, decode)?;
-    let goals = crate::models::with_goal_reader(goals, chosen.as_ref(), reader)?;
+    let goals = crate::models::with_goal_reader(goals, chosen, reader)?;
     Ok(Box::new(
         GoalFirstProposer::new(goals, proposer)
             .with_goals(reader.goal_model_goals)
