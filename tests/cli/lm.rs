@@ -111,6 +111,42 @@ fn model_commands_need_roblm_lm_beside_roblm() {
     );
 }
 
+/// A `roblm-lm` beside `roblm` that is itself a `roblm` (a copy, or a link) would be
+/// handed the command again and again, replacing itself for ever: it says what it is
+/// instead (exit 3), within seconds.
+#[cfg(feature = "lm")]
+#[test]
+fn a_roblm_named_roblm_lm_is_not_handed_the_command_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let roblm = dir.path().join("roblm");
+    std::fs::copy(env!("CARGO_BIN_EXE_roblm"), &roblm).unwrap();
+    std::fs::copy(env!("CARGO_BIN_EXE_roblm"), dir.path().join("roblm-lm")).unwrap();
+    let mut child = Command::new(&roblm)
+        .args(["lm", "logits", "--model"])
+        .arg(common::data("lm/tiny-gpt2"))
+        .args(["--text", "put"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed() > std::time::Duration::from_secs(60) {
+            child.kill().unwrap();
+            panic!("roblm handed the command to itself without end");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("is not the language model binary") && err.contains("--features lm --bins"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+}
+
 #[cfg(feature = "lm")]
 #[test]
 fn logits_prints_hugging_face_numbers() {

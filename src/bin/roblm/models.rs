@@ -22,21 +22,41 @@ const WITHOUT_LM: &str = "roblm was built without the lm feature (rebuild with `
 /// The binary that runs model commands, beside this one.
 const LM_BINARY: &str = "roblm-lm";
 
+/// Set in the environment of the binary a command is handed to: a `roblm-lm` that is
+/// itself a `roblm` (a copy, a link, a build without the language model under that
+/// name) would hand the command on again, replacing itself for ever.
+const HANDED_OVER: &str = "ROBLM_HANDED_OVER";
+
 /// Hands a command that needs a model (`needs_model`) to `roblm-lm` (in an `lm` build);
 /// `None` when this binary runs it. Returns only when the hand-over failed, with the exit code.
 pub fn hand_over(needs_model: bool) -> Option<u8> {
     if !cfg!(feature = "lm") || !needs_model {
         return None;
     }
-    let lm = match std::env::current_exe() {
-        Ok(me) => me.with_file_name(format!("{LM_BINARY}{}", std::env::consts::EXE_SUFFIX)),
+    if let Some(from) = std::env::var_os(HANDED_OVER) {
+        eprintln!(
+            "error: this command needs the language model, and {} was handed it by {} \
+             but is not the language model binary (a copy or link of roblm?); build it \
+             with `cargo build --features lm --bins`",
+            std::env::current_exe()
+                .map(|p| p.display().to_string())
+                .unwrap_or_else(|_| LM_BINARY.to_string()),
+            Path::new(&from).display()
+        );
+        return Some(exit::UNSUPPORTED);
+    }
+    let me = match std::env::current_exe() {
+        Ok(me) => me,
         Err(e) => {
             eprintln!("error: cannot find this binary's folder to start {LM_BINARY}: {e}");
             return Some(exit::UNSUPPORTED);
         }
     };
+    let lm = me.with_file_name(format!("{LM_BINARY}{}", std::env::consts::EXE_SUFFIX));
     let mut child = std::process::Command::new(&lm);
-    child.args(std::env::args_os().skip(1));
+    child
+        .args(std::env::args_os().skip(1))
+        .env(HANDED_OVER, &me);
     let failure = run_in_place(child);
     eprintln!(
         "error: this command needs the language model binary {} ({failure}); build it \
