@@ -3,7 +3,10 @@
 //! sub-plans one validated plan, printed as robot actions (AI2-THOR ids and poses).
 //!
 //! Built with `--features lm`, it uses a shipped GPT-2 model (`models/gpt2-graph`, else
-//! `models/gpt2-none`); otherwise, or when no model is there, the rule-based proposer.
+//! `models/gpt2-none`) as `roblm plan` does by default, re-ranked by the goal reader the
+//! model folder names (`lm::ModelFolder`; the reader's sentence encoder is set up by
+//! `bash scripts/setup_sentence_encoder.sh`, and without it the model plans alone);
+//! otherwise, or when no model is there, the rule-based proposer.
 //!
 //! ```sh
 //! cargo run --example plan_end_to_end ["REQUEST"]
@@ -23,40 +26,50 @@ use roblm::SubgoalProposer;
 const KITCHEN: &str = "domains/household/scenes/demo/pick_clean_then_place_in_recep-Apple-None-DiningTable-90/trial_demo_kitchen/traj_data.json";
 const LAYOUTS: &str = "domains/household/scenes/layouts";
 
-/// The context a model folder was trained with, as `roblm train` records it.
+/// A shipped GPT-2 model as `roblm plan` uses it by default (re-ranked by the goal
+/// reader its `roblm.json` names) and the context it reads, when this build has the
+/// language model.
 #[cfg(feature = "lm")]
-fn trained_context(dir: &Path) -> ContextMode {
-    let read = |file: &str| -> Option<ContextMode> {
-        let text = std::fs::read_to_string(dir.join(file)).ok()?;
-        let v: serde_json::Value = serde_json::from_str(&text).ok()?;
-        v.get("context")?.as_str()?.parse().ok()
-    };
-    read("roblm.json")
-        .or_else(|| read("training.json"))
-        .unwrap_or_default()
-}
-
-/// A shipped GPT-2 model and its context, when this build has the language model.
-#[cfg(feature = "lm")]
-fn proposer(root: &Path) -> (Box<dyn SubgoalProposer>, ContextMode) {
-    use roblm::lm::{Gpt2Proposer, ProposerOptions};
+fn proposer(root: &Path) -> (Box<dyn SubgoalProposer>, ContextSource) {
+    use roblm::lm::{Gpt2Proposer, ModelFolder};
+    let encoder = root.join("target/sentence-encoder");
     for name in ["gpt2-graph", "gpt2-none"] {
         let dir = root.join("models").join(name);
         if !dir.join("model.safetensors").is_file() {
             continue;
         }
-        match Gpt2Proposer::load(&dir, ProposerOptions::default()) {
-            Ok(p) => return (Box::new(p), trained_context(&dir)),
+        let folder = match ModelFolder::open(&dir) {
+            Ok(folder) => folder,
+            Err(e) => {
+                eprintln!("{e}");
+                continue;
+            }
+        };
+        match folder.proposer(ModelFolder::planning_options(), &encoder) {
+            Ok(p) => return (p, folder.context()),
+            Err(e) => eprintln!(
+                "{e}\n(bash scripts/setup_sentence_encoder.sh sets up the encoder); \
+                 planning without the goal reader"
+            ),
+        }
+        match Gpt2Proposer::load(&dir, ModelFolder::planning_options()) {
+            Ok(p) => return (Box::new(p), folder.context()),
             Err(e) => eprintln!("{}: {e}", dir.display()),
         }
     }
     eprintln!("no shipped model could be loaded; using the rule-based proposer");
-    (Box::new(RuleProposer::new()), ContextMode::Graph)
+    (
+        Box::new(RuleProposer::new()),
+        ContextSource::default().with_mode(ContextMode::Graph),
+    )
 }
 
 #[cfg(not(feature = "lm"))]
-fn proposer(_: &Path) -> (Box<dyn SubgoalProposer>, ContextMode) {
-    (Box::new(RuleProposer::new()), ContextMode::Graph)
+fn proposer(_: &Path) -> (Box<dyn SubgoalProposer>, ContextSource) {
+    (
+        Box::new(RuleProposer::new()),
+        ContextSource::default().with_mode(ContextMode::Graph),
+    )
 }
 
 fn main() -> ExitCode {
@@ -73,13 +86,13 @@ fn main() -> ExitCode {
     };
     let (proposer, context) = proposer(root);
     let world = match AlfredWorld::new(world) {
-        Ok(w) => w.with_context(ContextSource::default().with_mode(context)),
+        Ok(w) => w.with_context(context.clone()),
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
         }
     };
-    println!("proposer: {}, context: {context}", proposer.name());
+    println!("proposer: {}, context: {}", proposer.name(), context.mode);
     let planner = Planner::from_boxes(
         proposer,
         Box::new(NativeSolver::new(SearchConfig::default())),

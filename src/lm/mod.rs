@@ -18,6 +18,8 @@
 //!   all-MiniLM-L6-v2), and [`EncoderGoalReader`] ([`goal_reader`]): heads on it that
 //!   read a request's goal a second way, to re-rank the proposer's candidates
 //!   ([`RerankedProposer`](crate::subgoal::RerankedProposer)).
+//! - [`ModelFolder`] ([`folder`]): a model folder as the planner uses it by default, the
+//!   proposer re-ranked by the goal reader its `roblm.json` names, and its context.
 //!
 //! ```no_run
 //! use roblm::lm::{Gpt2Proposer, ProposerOptions};
@@ -39,6 +41,7 @@ use std::path::Path;
 pub mod config;
 pub mod cpu;
 pub mod encoder;
+pub mod folder;
 pub mod generate;
 pub mod goal_reader;
 pub mod model;
@@ -51,6 +54,7 @@ pub mod train;
 pub use config::Gpt2Config;
 pub use cpu::{CpuCache, CpuGpt2};
 pub use encoder::SentenceEncoder;
+pub use folder::ModelFolder;
 pub use generate::{Decoder, Decoding, GenerateOptions, Generated, Generator};
 pub use goal_reader::{
     alfred_goal_examples, train_goal_reader, EncoderGoalReader, GoalReaderOptions,

@@ -259,6 +259,9 @@ pub fn keep_paths_through(text: &str, place: &str) -> String {
 /// The file of a model folder recording its [`ModelContext`] (written by `roblm train`).
 pub const MODEL_CONTEXT_FILE: &str = "roblm.json";
 
+/// The file of a model folder recording how it was trained (written by `roblm train`).
+const TRAINING_RECORD_FILE: &str = "training.json";
+
 /// The context a trained model reads: its mode and the [`ContextSource`] that wrote its
 /// training contexts, as `roblm train` records them in the model folder's `roblm.json`
 /// (other fields of that file are ignored here). Planning with the model should use both.
@@ -308,6 +311,25 @@ impl ModelContext {
         self.goal_reader
             .as_deref()
             .map(|reader| folded(&dir.join(reader)))
+    }
+
+    /// What the model folder `dir` records: its `roblm.json`; for a folder without one,
+    /// the context mode its `training.json` names (folders trained before `roblm.json`
+    /// was written), else the default (no context). `training.json` only informs, so one
+    /// that cannot be read is left out; a `roblm.json` that cannot be read is an error.
+    pub fn of_folder(dir: &Path) -> Result<Self, Error> {
+        if let Some(recorded) = Self::load(dir)? {
+            return Ok(recorded);
+        }
+        let context = std::fs::read_to_string(dir.join(TRAINING_RECORD_FILE))
+            .ok()
+            .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok())
+            .and_then(|record| record.get("context")?.as_str()?.parse().ok())
+            .unwrap_or_default();
+        Ok(ModelContext {
+            context,
+            ..ModelContext::default()
+        })
     }
 
     /// Reads `dir/roblm.json`; `Ok(None)` when the folder has none.
@@ -552,5 +574,35 @@ mod tests {
         // Written back only when named: files without one stay as they were.
         let text = serde_json::to_string(&ModelContext::default()).unwrap_or_default();
         assert!(!text.contains("goal_reader"), "{text}");
+    }
+
+    #[test]
+    fn a_folder_without_roblm_json_reads_its_training_record() {
+        let dir = tempfile::tempdir().unwrap();
+        assert_eq!(
+            ModelContext::of_folder(dir.path()).unwrap(),
+            ModelContext::default()
+        );
+        let training = dir.path().join(TRAINING_RECORD_FILE);
+        std::fs::write(&training, r#"{"context": "scene", "epochs": 2}"#).unwrap();
+        assert_eq!(
+            ModelContext::of_folder(dir.path()).unwrap().context,
+            ContextMode::Scene
+        );
+        // Only informs: an unreadable record is left out.
+        std::fs::write(&training, "{").unwrap();
+        assert_eq!(
+            ModelContext::of_folder(dir.path()).unwrap(),
+            ModelContext::default()
+        );
+        // roblm.json wins, and one that cannot be read is an error naming it.
+        let card = dir.path().join(MODEL_CONTEXT_FILE);
+        std::fs::write(&card, r#"{"context": "graph", "goal_reader": "../r"}"#).unwrap();
+        let m = ModelContext::of_folder(dir.path()).unwrap();
+        assert_eq!(m.context, ContextMode::Graph);
+        assert_eq!(m.goal_reader, Some(PathBuf::from("../r")));
+        std::fs::write(&card, r#"{"context": "sideways"}"#).unwrap();
+        let e = ModelContext::of_folder(dir.path()).unwrap_err().to_string();
+        assert!(e.contains("roblm.json") && e.contains("sideways"), "{e}");
     }
 }

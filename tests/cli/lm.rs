@@ -890,3 +890,70 @@ fn train_goal_reader_refuses_a_bad_time_limit_first() {
         assert!(!std::path::Path::new("no-such-out").exists());
     }
 }
+
+/// `lm::ModelFolder` gives a program the planner `roblm plan` runs by default: the
+/// model re-ranked by the goal reader its folder names (other scores than the model
+/// alone), in the context it records, so the two plan the same request alike.
+#[cfg(feature = "lm")]
+#[test]
+fn the_library_plans_what_roblm_plan_plans() {
+    use roblm::lm::{Gpt2Proposer, ModelFolder};
+    use roblm::pipeline::{ContextMode, PlanRequest, Planner, SceneWorld};
+    let Some(encoder) = shipped_encoder() else {
+        return;
+    };
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let shipped = root.join("models/gpt2-graph");
+    let folder = ModelFolder::open(&shipped).unwrap();
+    assert_eq!(folder.goal_reader(), Some(root.join("models/goal-reader")));
+    assert_eq!(folder.context().mode, ContextMode::Graph);
+    let world = SceneWorld::from_json_file(root.join("domains/household/scenes/kitchen.json"))
+        .unwrap()
+        .with_context(folder.context());
+    let request = PlanRequest::new("Put a washed apple on the table.");
+    let plan = |proposer: Box<dyn roblm::SubgoalProposer>| {
+        let solver = roblm::solver::NativeSolver::new(roblm::search::SearchConfig::default());
+        Planner::from_boxes(proposer, Box::new(solver))
+            .plan(&world, &request)
+            .unwrap()
+    };
+    let options = ModelFolder::planning_options();
+    let read = plan(folder.proposer(options.clone(), &encoder).unwrap());
+    let alone = plan(Box::new(
+        Gpt2Proposer::load(&shipped, options.clone()).unwrap(),
+    ));
+    let scores = |r: &roblm::pipeline::PlanReport| -> Vec<f64> {
+        r.proposals.iter().map(|p| p.score).collect()
+    };
+    assert_eq!(read.proposals.len(), 8);
+    assert_ne!(scores(&read), scores(&alone), "the reader re-ranks");
+
+    let out = plan_the_washed_apple(&shipped, &[]);
+    common::assert_success(&out);
+    let cli: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let lib = read.to_json();
+    for field in ["read_goal", "subgoals", "context", "cost", "path"] {
+        assert_eq!(cli[field], lib[field], "{field}: {cli} against {lib}");
+    }
+    assert!(read.achieved());
+
+    // A named reader needs its encoder: the error names the folder's roblm.json.
+    let e = folder
+        .proposer(options.clone(), "/nonexistent/encoder")
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("gpt2-graph/roblm.json") && e.contains("goal reader"),
+        "{e}"
+    );
+    // A folder that names none never opens one.
+    let bare = copy_of_the_graph_model(None);
+    let bare = ModelFolder::open(bare.path()).unwrap();
+    assert_eq!(bare.goal_reader(), None);
+    assert!(bare.proposer(options, "/nonexistent/encoder").is_ok());
+    let e = ModelFolder::open("/nonexistent/model")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("/nonexistent/model"), "{e}");
+}

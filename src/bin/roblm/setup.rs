@@ -122,12 +122,9 @@ fn load_base_proposer(
 /// The context a model folder was trained with (its `roblm.json`, else `training.json`'s
 /// `context`), if recorded.
 pub fn model_context(model: &str) -> Option<ContextMode> {
-    if let Ok(Some(m)) = ModelContext::load(Path::new(model)) {
-        return Some(m.context);
-    }
-    let text = std::fs::read_to_string(Path::new(model).join("training.json")).ok()?;
-    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
-    v.get("context")?.as_str()?.parse().ok()
+    ModelContext::of_folder(Path::new(model))
+        .ok()
+        .map(|m| m.context)
 }
 
 /// `--context`, else the model's, else none.
