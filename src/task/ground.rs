@@ -101,6 +101,9 @@ pub(crate) struct Core {
     pub changed: OnceLock<Vec<u64>>,
     /// Operators that may make each literal true (`task::mutex`), computed on first use.
     pub makers: OnceLock<Vec<Vec<OpId>>>,
+    /// What modules above this one derive from the grounding alone, computed once and
+    /// shared by every view (see [`Task::shared_by_views`]).
+    pub derived: std::sync::Mutex<Vec<(&'static str, Arc<dyn std::any::Any + Send + Sync>)>>,
 }
 
 /// What the grounding says of a ground atom before any search.
@@ -212,6 +215,55 @@ impl Task {
     /// The ground operators, by id.
     pub fn operators(&self) -> &[Operator] {
         &self.core.operators
+    }
+
+    /// Whether other views of this task's grounding exist now (clones, other goals or
+    /// initial states): what is derived from the grounding for one may serve another.
+    pub(crate) fn shares_grounding(&self) -> bool {
+        Arc::strong_count(&self.core) > 1
+    }
+
+    /// The core's own axioms (every view's, without this view's goal helpers).
+    pub(crate) fn core_axioms(&self) -> &[Axiom] {
+        &self.core.axioms
+    }
+
+    /// The core's own facts (every view's, without this view's goal helpers).
+    pub(crate) fn num_core_facts(&self) -> usize {
+        self.core.facts.len()
+    }
+
+    /// Whether some operator adds or deletes `fact` (a core fact).
+    pub(crate) fn changed_by_operators(&self, fact: FactId) -> bool {
+        fact.index() < self.core.facts.len() && state::get(self.core.changed(), fact)
+    }
+
+    /// The value `build` makes from this task's grounding under `key`, built on first
+    /// use and shared by every view of the grounding (another goal or initial state):
+    /// `build` must read only what all views share (operators, core facts and axioms).
+    /// A value of another type under the same key is built again and not kept.
+    pub(crate) fn shared_by_views<T: std::any::Any + Send + Sync>(
+        &self,
+        key: &'static str,
+        build: impl FnOnce() -> T,
+    ) -> Arc<T> {
+        // Poisoned only by a panic in another thread's `build`: the slots are still whole.
+        fn lock<U>(m: &std::sync::Mutex<U>) -> std::sync::MutexGuard<'_, U> {
+            m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+        }
+        let found = lock(&self.core.derived)
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, v)| v.clone());
+        if let Some(v) = found.and_then(|v| v.downcast::<T>().ok()) {
+            return v;
+        }
+        let value = Arc::new(build());
+        let mut slots = lock(&self.core.derived);
+        if !slots.iter().any(|(k, _)| *k == key) {
+            slots.push((key, value.clone()));
+        }
+        value
     }
 
     /// One operator.

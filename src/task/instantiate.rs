@@ -303,5 +303,6 @@ pub(crate) fn instantiate(norm: Normalized, meter: &Meter) -> Result<Core, Error
         init,
         changed: std::sync::OnceLock::new(),
         makers: std::sync::OnceLock::new(),
+        derived: std::sync::Mutex::new(Vec::new()),
     })
 }

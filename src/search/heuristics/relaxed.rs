@@ -11,7 +11,7 @@
 use super::bucket_queue::BucketQueue;
 use super::CostType;
 use crate::task::cost::capped_add;
-use crate::task::{FactId, Literal, State, Task};
+use crate::task::{Axiom, FactId, Literal, State, Task};
 
 /// Marks a relaxed operator that stands for an axiom.
 pub const AXIOM: u32 = u32::MAX;
@@ -26,7 +26,7 @@ pub enum Combine {
 }
 
 /// One relaxed operator.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RelaxedOp {
     /// Start of its preconditions in the pool.
     pub pre_start: u32,
@@ -97,50 +97,42 @@ fn prop(task: &Task, l: Literal) -> Option<u32> {
     }
 }
 
-impl<'t> Relaxed<'t> {
-    /// Compiles `task` under `cost_type`.
-    pub fn new(task: &'t Task, cost_type: CostType) -> Self {
-        let nprops = task.num_facts() * 2;
-        let mut neg_used = vec![false; task.num_facts()];
-        let mut mark = |l: &Literal| {
-            if !l.is_positive() {
-                neg_used[l.fact().index()] = true;
-            }
-        };
-        for o in task.operators() {
-            o.pre.iter().for_each(&mut mark);
-            for c in &o.cond {
-                c.cond.iter().for_each(&mut mark);
-            }
-        }
-        for a in task.axioms() {
-            a.body.iter().for_each(&mut mark);
-        }
-        task.goal().iter().for_each(&mut mark);
+/// Relaxed operators in pools: each operator's preconditions and effects, and the
+/// operators without preconditions.
+#[derive(Debug, Clone, Default)]
+struct RelaxedOps {
+    ops: Vec<RelaxedOp>,
+    pre: Vec<u32>,
+    eff: Vec<u32>,
+    free: Vec<u32>,
+}
 
-        let mut r = Relaxed {
-            task,
-            ops: Vec::new(),
-            pre: Vec::new(),
-            eff: Vec::new(),
-            pre_of_start: Vec::new(),
-            pre_of: Vec::new(),
-            goal: Vec::new(),
-            goal_count: vec![0; nprops],
-            free: Vec::new(),
-            neg_used,
-            cost: vec![u64::MAX; nprops],
-            supporter: vec![u32::MAX; nprops],
-            progress: Vec::new(),
-            progress_start: Vec::new(),
-            queue: BucketQueue::new(),
-            done: Vec::new(),
-        };
-        // Scratch lists reused for every operator (building one is a few pushes, not
-        // allocations: a search builds this once per goal over the whole grounding).
+impl RelaxedOps {
+    fn push(&mut self, pre: &[u32], eff: &[u32], cost: u64, op: u32) {
+        let id = self.ops.len() as u32;
+        if pre.is_empty() {
+            self.free.push(id);
+        }
+        self.ops.push(RelaxedOp {
+            pre_start: self.pre.len() as u32,
+            pre_len: pre.len() as u32,
+            eff_start: self.eff.len() as u32,
+            eff_len: eff.len() as u32,
+            cost,
+            op,
+        });
+        self.pre.extend_from_slice(pre);
+        self.eff.extend_from_slice(eff);
+    }
+
+    /// The relaxed operators of `task`'s ground operators: one per operator with
+    /// unconditional effects, one per conditional effect, deletes kept where `neg_used`.
+    fn add_operators(&mut self, task: &Task, cost_type: CostType, neg_used: &[bool]) {
         let cond_count: usize = task.operators().iter().map(|o| o.cond.len()).sum();
-        r.ops
-            .reserve(task.operators().len() + cond_count + task.axioms().count());
+        self.ops
+            .reserve(task.operators().len() + cond_count + task.num_axioms());
+        // Scratch lists reused for every operator (building one is a few pushes, not
+        // allocations).
         let mut effs: Vec<u32> = Vec::new();
         let mut pre: Vec<u32> = Vec::new();
         let mut with_cond: Vec<u32> = Vec::new();
@@ -150,19 +142,19 @@ impl<'t> Relaxed<'t> {
             effs.extend(
                 o.del
                     .iter()
-                    .filter(|f| r.neg_used[f.index()])
+                    .filter(|f| neg_used[f.index()])
                     .map(|f| 2 * f.0 + 1),
             );
             pre.clear();
             pre.extend(o.pre.iter().filter_map(|&l| prop(task, l)));
             let cost = cost_type.adjust(o.cost);
             if !effs.is_empty() {
-                r.push_op(&pre, &effs, cost, i as u32);
+                self.push(&pre, &effs, cost, i as u32);
             }
             for c in &o.cond {
                 let eff = if c.add {
                     2 * c.fact.0
-                } else if r.neg_used[c.fact.index()] {
+                } else if neg_used[c.fact.index()] {
                     2 * c.fact.0 + 1
                 } else {
                     continue;
@@ -172,14 +164,158 @@ impl<'t> Relaxed<'t> {
                 with_cond.extend(c.cond.iter().filter_map(|&l| prop(task, l)));
                 with_cond.sort_unstable();
                 with_cond.dedup();
-                r.push_op(&with_cond, &[eff], cost, i as u32);
+                self.push(&with_cond, &[eff], cost, i as u32);
             }
         }
-        for a in task.axioms() {
+    }
+
+    /// One zero-cost relaxed operator per axiom.
+    fn add_axioms<'a>(&mut self, task: &Task, axioms: impl Iterator<Item = &'a Axiom>) {
+        let mut pre: Vec<u32> = Vec::new();
+        for a in axioms {
             pre.clear();
             pre.extend(a.body.iter().filter_map(|&l| prop(task, l)));
-            r.push_op(&pre, &[2 * a.head.0], 0, AXIOM);
+            self.push(&pre, &[2 * a.head.0], 0, AXIOM);
         }
+    }
+}
+
+/// Marks in `neg_used` the facts of `literals`' negative literals; true when one of
+/// them was not marked yet and some operator changes its fact (so the operators'
+/// relaxed deletes differ from those of the unmarked set).
+fn mark_negatives<'a>(
+    task: &Task,
+    literals: impl Iterator<Item = &'a Literal>,
+    neg_used: &mut [bool],
+) -> bool {
+    let mut fresh = false;
+    for l in literals {
+        if !l.is_positive() && !neg_used[l.fact().index()] {
+            neg_used[l.fact().index()] = true;
+            fresh |= task.changed_by_operators(l.fact());
+        }
+    }
+    fresh
+}
+
+/// What every view of one grounding shares under one cost type: the negative literals
+/// its operators and own axioms use, and their relaxed operators (built once per
+/// grounding: a chain of subgoals searches many views of one grounding, and building
+/// these walks every ground operator).
+#[derive(Debug)]
+struct SharedRelaxation {
+    neg_used: Vec<bool>,
+    ops: RelaxedOps,
+}
+
+impl SharedRelaxation {
+    fn of(task: &Task, cost_type: CostType) -> Self {
+        let mut neg_used = vec![false; task.num_core_facts()];
+        for o in task.operators() {
+            mark_negatives(task, o.pre.iter(), &mut neg_used);
+            for c in &o.cond {
+                mark_negatives(task, c.cond.iter(), &mut neg_used);
+            }
+        }
+        let axioms = task.core_axioms();
+        mark_negatives(task, axioms.iter().flat_map(|a| &a.body), &mut neg_used);
+        let mut ops = RelaxedOps::default();
+        ops.add_operators(task, cost_type, &neg_used);
+        ops.add_axioms(task, axioms.iter());
+        SharedRelaxation { neg_used, ops }
+    }
+
+    /// The key a task's views share it under.
+    fn key(cost_type: CostType) -> &'static str {
+        match cost_type {
+            CostType::Normal => "relaxation/normal",
+            CostType::One => "relaxation/one",
+            CostType::PlusOne => "relaxation/plus-one",
+        }
+    }
+}
+
+impl<'t> Relaxed<'t> {
+    /// Compiles `task` under `cost_type`. When other views of its grounding exist (a
+    /// chain of subgoals searches many), the relaxed operators of the grounding are
+    /// built on the first and shared by the others; this view adds its goal
+    /// helpers' axioms, and builds every operator again only when its goal or helpers
+    /// use a negative literal that the grounding's own do not and an operator can make
+    /// true (the relaxed deletes differ then). Either way the result is the same as
+    /// building it all for this view.
+    pub fn new(task: &'t Task, cost_type: CostType) -> Self {
+        if !task.shares_grounding() {
+            // No other view to share with (a task searched on its own): nothing kept.
+            return Self::built_alone(task, cost_type);
+        }
+        let shared = task.shared_by_views(SharedRelaxation::key(cost_type), || {
+            SharedRelaxation::of(task, cost_type)
+        });
+        let mut neg_used = shared.neg_used.clone();
+        neg_used.resize(task.num_facts(), false);
+        let helpers = || task.axioms().skip(task.core_axioms().len());
+        let fresh = mark_negatives(
+            task,
+            helpers().flat_map(|a| &a.body).chain(task.goal()),
+            &mut neg_used,
+        );
+        let mut ops = if fresh {
+            let mut ops = RelaxedOps::default();
+            ops.add_operators(task, cost_type, &neg_used);
+            ops.add_axioms(task, task.core_axioms().iter());
+            ops
+        } else {
+            shared.ops.clone()
+        };
+        ops.add_axioms(task, helpers());
+        Self::from_ops(task, ops, neg_used)
+    }
+
+    /// The relaxation built for `task` alone: every negative literal its operators,
+    /// axioms and goal use, every operator and axiom compiled for it.
+    fn built_alone(task: &'t Task, cost_type: CostType) -> Self {
+        let mut neg_used = vec![false; task.num_facts()];
+        for o in task.operators() {
+            mark_negatives(task, o.pre.iter(), &mut neg_used);
+            for c in &o.cond {
+                mark_negatives(task, c.cond.iter(), &mut neg_used);
+            }
+        }
+        mark_negatives(task, task.axioms().flat_map(|a| &a.body), &mut neg_used);
+        mark_negatives(task, task.goal().iter(), &mut neg_used);
+        let mut ops = RelaxedOps::default();
+        ops.add_operators(task, cost_type, &neg_used);
+        ops.add_axioms(task, task.axioms());
+        Self::from_ops(task, ops, neg_used)
+    }
+
+    /// The relaxation of `task` with relaxed operators `ops`.
+    fn from_ops(task: &'t Task, ops: RelaxedOps, neg_used: Vec<bool>) -> Self {
+        let nprops = task.num_facts() * 2;
+        let RelaxedOps {
+            ops,
+            pre,
+            eff,
+            free,
+        } = ops;
+        let mut r = Relaxed {
+            task,
+            ops,
+            pre,
+            eff,
+            pre_of_start: Vec::new(),
+            pre_of: Vec::new(),
+            goal: Vec::new(),
+            goal_count: vec![0; nprops],
+            free,
+            neg_used,
+            cost: vec![u64::MAX; nprops],
+            supporter: vec![u32::MAX; nprops],
+            progress: Vec::new(),
+            progress_start: Vec::new(),
+            queue: BucketQueue::new(),
+            done: Vec::new(),
+        };
         r.goal = task.goal().iter().filter_map(|&l| prop(task, l)).collect();
         for &g in &r.goal {
             r.goal_count[g as usize] += 1;
@@ -212,23 +348,6 @@ impl<'t> Relaxed<'t> {
             .collect();
         r.progress = r.progress_start.clone();
         r
-    }
-
-    fn push_op(&mut self, pre: &[u32], eff: &[u32], cost: u64, op: u32) {
-        let id = self.ops.len() as u32;
-        if pre.is_empty() {
-            self.free.push(id);
-        }
-        self.ops.push(RelaxedOp {
-            pre_start: self.pre.len() as u32,
-            pre_len: pre.len() as u32,
-            eff_start: self.eff.len() as u32,
-            eff_len: eff.len() as u32,
-            cost,
-            op,
-        });
-        self.pre.extend_from_slice(pre);
-        self.eff.extend_from_slice(eff);
     }
 
     /// Preconditions of relaxed operator `i`.
@@ -444,5 +563,82 @@ mod tests {
         // n3 is three moves away, costlier than every goal: never reached.
         let far = task.fact_of("at", &["n3"]).unwrap();
         assert_eq!(relaxed.cost[2 * far.0 as usize], u64::MAX);
+    }
+
+    fn assert_same(a: &Relaxed, b: &Relaxed, what: &str) {
+        assert_eq!(a.ops, b.ops, "{what}: ops");
+        assert_eq!(a.pre, b.pre, "{what}: pre");
+        assert_eq!(a.eff, b.eff, "{what}: eff");
+        assert_eq!(a.pre_of_start, b.pre_of_start, "{what}: pre_of_start");
+        assert_eq!(a.pre_of, b.pre_of, "{what}: pre_of");
+        assert_eq!(a.goal, b.goal, "{what}: goal");
+        assert_eq!(a.goal_count, b.goal_count, "{what}: goal_count");
+        assert_eq!(a.free, b.free, "{what}: free");
+        assert_eq!(a.neg_used, b.neg_used, "{what}: neg_used");
+    }
+
+    /// Views of one grounding share its relaxed operators, and each gets what building
+    /// it alone gives: with goals over positive literals, over a negative literal the
+    /// operators use too, over one only the goal uses (an operator deletes it: built
+    /// again), with disjunctive goals whose helper axioms the view adds, under every
+    /// cost type, whichever view comes first.
+    #[test]
+    fn views_share_the_relaxed_operators_and_get_what_they_would_alone() {
+        let domain = "(define (domain lamps) (:requirements :adl :derived-predicates)
+          (:predicates (at ?r) (link ?a ?b) (lit ?l) (in ?l ?r) (broken ?l) (dark ?r)
+             (seen ?r))
+          (:derived (dark ?r) (forall (?l) (or (not (in ?l ?r)) (not (lit ?l)))))
+          (:action go :parameters (?a ?b) :precondition (and (at ?a) (link ?a ?b))
+             :effect (and (at ?b) (not (at ?a)) (when (dark ?b) (seen ?b))))
+          (:action switch :parameters (?l ?r)
+             :precondition (and (at ?r) (in ?l ?r) (not (broken ?l)))
+             :effect (and (when (lit ?l) (not (lit ?l))) (when (not (lit ?l)) (lit ?l))))
+          (:action smash :parameters (?l ?r) :precondition (and (at ?r) (in ?l ?r))
+             :effect (and (broken ?l) (not (lit ?l)))))";
+        let problem = "(define (problem p) (:domain lamps) (:objects r1 r2 r3 l1 l2 l3)
+          (:init (at r1) (link r1 r2) (link r2 r1) (link r2 r3) (link r3 r2)
+             (in l1 r1) (in l2 r2) (in l3 r3) (lit l1))
+          (:goal (lit l2)))";
+        let goals = [
+            "(and (lit l2) (lit l3))",
+            "(not (lit l1))",
+            "(and (seen r3) (not (at r1)))",
+            "(or (broken l2) (and (lit l3) (not (lit l1))))",
+            "(exists (?l) (and (broken ?l) (not (at r2))))",
+        ];
+        let goal_of = |text: &str| {
+            crate::pddl::parse_problem(
+                &format!("(define (problem q) (:domain lamps) (:objects) (:init) (:goal {text}))"),
+                "q.pddl",
+            )
+            .unwrap()
+            .goal
+        };
+        for cost_type in [CostType::Normal, CostType::One, CostType::PlusOne] {
+            for first in 0..goals.len() {
+                let task = crate::task::ground_texts(domain, problem);
+                let mut order: Vec<usize> = (0..goals.len()).collect();
+                order.rotate_left(first);
+                for &g in &order {
+                    let view = task.with_goal(&goal_of(goals[g])).unwrap();
+                    let shared = Relaxed::new(&view, cost_type);
+                    let alone = Relaxed::built_alone(&view, cost_type);
+                    assert_same(&shared, &alone, goals[g]);
+                    let s0 = view.initial_state().words().to_vec();
+                    let (mut a, mut b) = (shared, alone);
+                    assert_eq!(
+                        a.explore(&s0, Combine::Sum),
+                        b.explore(&s0, Combine::Sum),
+                        "{}",
+                        goals[g]
+                    );
+                    assert_eq!(a.cost, b.cost, "{}", goals[g]);
+                    assert_eq!(a.supporter, b.supporter, "{}", goals[g]);
+                }
+                let own = Relaxed::new(&task, cost_type);
+                let alone = Relaxed::built_alone(&task, cost_type);
+                assert_same(&own, &alone, "the task's own goal");
+            }
+        }
     }
 }
