@@ -9,7 +9,8 @@ use common::shared;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 use roblm::alfred::{Episode, Library, Trajectory};
-use roblm::search::{Budget, SearchConfig};
+use roblm::search::heuristics::relaxed::Relaxed;
+use roblm::search::{Budget, CostType, SearchConfig};
 
 const TRAJECTORIES: [&str; 3] = [
     "valid_seen/pick_heat_then_place_in_recep-Apple-None-DiningTable-26/trial_T20190907_060234_011675/traj_data.json",
@@ -63,6 +64,19 @@ fn bench(c: &mut Criterion) {
             b.iter(|| episode.compile_goal(&dataset).expect("compiles"))
         });
         let goal = episode.compile_goal(&dataset).expect("compiles");
+        // h^FF's relaxation of a goal view, its grounding's relaxed operators shared with
+        // the other views, against the same task grounded on its own (built whole).
+        let view = episode.goal_view(&goal).expect("a goal view");
+        let _ = Relaxed::new(&view, CostType::Normal);
+        c.bench_function(&format!("relaxation_of_a_view/{name}"), |b| {
+            b.iter(|| Relaxed::new(&view, CostType::Normal).ops.len())
+        });
+        let w = episode.world();
+        let problem = roblm::alfred::problem::problem(w, &w.initial_state(), goal.clone(), "bench");
+        let alone = roblm::task::Task::ground(episode.domain(), &problem).expect("grounds");
+        c.bench_function(&format!("relaxation_alone/{name}"), |b| {
+            b.iter(|| Relaxed::new(&alone, CostType::Normal).ops.len())
+        });
         c.bench_function(&format!("solve_task_goal/{name}"), |b| {
             b.iter(|| {
                 let view = episode.goal_view(&goal).expect("a goal view");

@@ -112,11 +112,29 @@ impl ModelFolder {
             message: format!("its goal reader {}: {e}", reader.display()),
         };
         let encoder = SentenceEncoder::load(encoder.as_ref()).map_err(named)?;
-        let heads = EncoderGoalReader::load(&reader, encoder).map_err(named)?;
-        Ok(Box::new(RerankedProposer::new(
-            model,
-            Box::new(heads),
+        reranked_by_reader(
+            Box::new(model),
+            &reader,
+            encoder,
             DEFAULT_GOAL_READER_WEIGHT,
-        )))
+        )
+        .map_err(named)
     }
+}
+
+/// `proposer`'s candidates re-ranked by the goal reader in `reader` (its heads, on
+/// `encoder`'s embeddings), its log-probability weighted by `weight`: what the
+/// planning commands and [`ModelFolder::proposer`] compose.
+pub fn reranked_by_reader(
+    proposer: Box<dyn SubgoalProposer>,
+    reader: &Path,
+    encoder: SentenceEncoder,
+    weight: f64,
+) -> Result<Box<dyn SubgoalProposer>, Error> {
+    let heads = EncoderGoalReader::load(reader, encoder)?;
+    Ok(Box::new(RerankedProposer::new(
+        proposer,
+        Box::new(heads),
+        weight,
+    )))
 }

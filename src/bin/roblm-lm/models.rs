@@ -79,13 +79,8 @@ pub fn with_goal_reader(
             ),
         )
     })?;
-    let heads = roblm::lm::EncoderGoalReader::load(&chosen.dir, encoder)
-        .map_err(|e| (exit::BAD_INPUT, format!("{}: {e}", chosen.named_by)))?;
-    Ok(Box::new(roblm::subgoal::RerankedProposer::new(
-        proposer,
-        Box::new(heads),
-        reader.goal_reader_weight,
-    )))
+    roblm::lm::folder::reranked_by_reader(proposer, &chosen.dir, encoder, reader.goal_reader_weight)
+        .map_err(|e| (exit::BAD_INPUT, format!("{}: {e}", chosen.named_by)))
 }
 
 /// `roblm lm`.

@@ -198,6 +198,17 @@ fn mark_negatives<'a>(
     fresh
 }
 
+/// Marks in `neg_used` the negative literals of the operators' preconditions and
+/// effect conditions.
+fn mark_operator_negatives(task: &Task, neg_used: &mut [bool]) {
+    for o in task.operators() {
+        mark_negatives(task, o.pre.iter(), neg_used);
+        for c in &o.cond {
+            mark_negatives(task, c.cond.iter(), neg_used);
+        }
+    }
+}
+
 /// What every view of one grounding shares under one cost type: the negative literals
 /// its operators and own axioms use, and their relaxed operators (built once per
 /// grounding: a chain of subgoals searches many views of one grounding, and building
@@ -211,12 +222,7 @@ struct SharedRelaxation {
 impl SharedRelaxation {
     fn of(task: &Task, cost_type: CostType) -> Self {
         let mut neg_used = vec![false; task.num_core_facts()];
-        for o in task.operators() {
-            mark_negatives(task, o.pre.iter(), &mut neg_used);
-            for c in &o.cond {
-                mark_negatives(task, c.cond.iter(), &mut neg_used);
-            }
-        }
+        mark_operator_negatives(task, &mut neg_used);
         let axioms = task.core_axioms();
         mark_negatives(task, axioms.iter().flat_map(|a| &a.body), &mut neg_used);
         let mut ops = RelaxedOps::default();
@@ -275,12 +281,7 @@ impl<'t> Relaxed<'t> {
     /// axioms and goal use, every operator and axiom compiled for it.
     fn built_alone(task: &'t Task, cost_type: CostType) -> Self {
         let mut neg_used = vec![false; task.num_facts()];
-        for o in task.operators() {
-            mark_negatives(task, o.pre.iter(), &mut neg_used);
-            for c in &o.cond {
-                mark_negatives(task, c.cond.iter(), &mut neg_used);
-            }
-        }
+        mark_operator_negatives(task, &mut neg_used);
         mark_negatives(task, task.axioms().flat_map(|a| &a.body), &mut neg_used);
         mark_negatives(task, task.goal().iter(), &mut neg_used);
         let mut ops = RelaxedOps::default();
