@@ -3,9 +3,9 @@
 //! sub-plans one validated plan, printed as robot actions (AI2-THOR ids and poses).
 //!
 //! Built with `--features lm`, it uses a shipped GPT-2 model (`models/gpt2-graph`, else
-//! `models/gpt2-none`) as `roblm plan` does by default, re-ranked by the goal reader the
-//! model folder names (`lm::ModelFolder`; the reader's sentence encoder is set up by
-//! `bash scripts/setup_sentence_encoder.sh`, and without it the model plans alone);
+//! `models/gpt2-none`) as `roblm plan` does by default, with the goal model and the goal
+//! reader the model folder names (`lm::ModelFolder`; the reader's sentence encoder is set
+//! up by `bash scripts/setup_sentence_encoder.sh`, and without it the model plans alone);
 //! otherwise, or when no model is there, the rule-based proposer.
 //!
 //! ```sh
@@ -26,9 +26,9 @@ use roblm::SubgoalProposer;
 const KITCHEN: &str = "domains/household/scenes/demo/pick_clean_then_place_in_recep-Apple-None-DiningTable-90/trial_demo_kitchen/traj_data.json";
 const LAYOUTS: &str = "domains/household/scenes/layouts";
 
-/// A shipped GPT-2 model as `roblm plan` uses it by default (re-ranked by the goal
-/// reader its `roblm.json` names) and the context it reads, when this build has the
-/// language model.
+/// A shipped GPT-2 model as `roblm plan` uses it by default (with the goal model and the
+/// goal reader its `roblm.json` names) and the contexts they read, when this build has
+/// the language model.
 #[cfg(feature = "lm")]
 fn proposer(root: &Path) -> (Box<dyn SubgoalProposer>, ContextSource) {
     use roblm::lm::{Gpt2Proposer, ModelFolder};
@@ -49,11 +49,12 @@ fn proposer(root: &Path) -> (Box<dyn SubgoalProposer>, ContextSource) {
             Ok(p) => return (p, folder.context()),
             Err(e) => eprintln!(
                 "{e}\n(bash scripts/setup_sentence_encoder.sh sets up the encoder); \
-                 planning without the goal reader"
+                 planning with the model alone"
             ),
         }
         match Gpt2Proposer::load(&dir, ModelFolder::planning_options()) {
-            Ok(p) => return (Box::new(p), folder.context()),
+            // Its own context alone: no goal model reads another.
+            Ok(p) => return (Box::new(p), folder.recorded().source()),
             Err(e) => eprintln!("{}: {e}", dir.display()),
         }
     }

@@ -113,9 +113,9 @@ eval_run() {
         return 0
     fi
     echo "paper.sh: $name ($model)" >&2
-    # The paper's pipeline: no goal reader, whatever the model folder names.
+    # The paper's pipeline: one model, no goal reader, whatever the model folder names.
     "$ROBLM" eval --model "$model" "${split_args[@]}" --layouts "$alfred/layouts" \
-        --goal-reader none --quiet --out "$file" "$@" >/dev/null
+        --goal-model none --goal-reader none --quiet --out "$file" "$@" >/dev/null
 }
 
 # context_runs DIR EXPERIMENT LABEL:MODEL...: one greedy run per model, numbered in

@@ -266,7 +266,8 @@ const TRAINING_RECORD_FILE: &str = "training.json";
 /// training contexts, as `roblm train` records them in the model folder's `roblm.json`
 /// (other fields of that file are ignored here). Planning with the model should use both.
 /// The file may also name the goal reader the model plans with
-/// ([`goal_reader_in`](Self::goal_reader_in)), which `roblm plan` and `roblm eval` load
+/// ([`goal_reader_in`](Self::goal_reader_in)) and a model that reads the goal for it
+/// ([`goal_model_in`](Self::goal_model_in)), which `roblm plan` and `roblm eval` load
 /// unless told otherwise.
 ///
 /// ```
@@ -295,6 +296,14 @@ pub struct ModelContext {
     /// folder, or absolute. `roblm train` writes none; a model's maker adds it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub goal_reader: Option<PathBuf>,
+    /// A model folder whose GPT-2 reads the request's goal for this model, which then
+    /// writes the subgoals for the goals read
+    /// ([`GoalFirstProposer`](crate::subgoal::GoalFirstProposer)), as written in the
+    /// file (relative to the model folder, or absolute). The goal model's own goal
+    /// reader re-ranks its goals; its own goal model is not followed. `roblm train`
+    /// writes none; a model's maker adds it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal_model: Option<PathBuf>,
 }
 
 impl ModelContext {
@@ -311,6 +320,15 @@ impl ModelContext {
         self.goal_reader
             .as_deref()
             .map(|reader| folded(&dir.join(reader)))
+    }
+
+    /// Where the goal model named for a model in `dir` is, found as
+    /// [`goal_reader_in`](Self::goal_reader_in) finds the reader. `None` when the file
+    /// names none.
+    pub fn goal_model_in(&self, dir: &Path) -> Option<PathBuf> {
+        self.goal_model
+            .as_deref()
+            .map(|model| folded(&dir.join(model)))
     }
 
     /// What the model folder `dir` records: its `roblm.json`; for a folder without one,
@@ -545,6 +563,7 @@ mod tests {
         assert!(!m.context_source.placement && !m.context_source.tools);
         assert!(m.context_source.condensed);
         assert_eq!(m.goal_reader, None);
+        assert_eq!(m.goal_model, None);
     }
 
     #[test]
@@ -574,6 +593,11 @@ mod tests {
         // Written back only when named: files without one stay as they were.
         let text = serde_json::to_string(&ModelContext::default()).unwrap_or_default();
         assert!(!text.contains("goal_reader"), "{text}");
+        assert!(!text.contains("goal_model"), "{text}");
+        let m: ModelContext = serde_json::from_str(r#"{"context": "graph", "goal_model": "../s"}"#)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(m.goal_model_in(Path::new("models/g")), p("models/s"));
+        assert_eq!(m.goal_reader_in(Path::new("models/g")), None);
     }
 
     #[test]

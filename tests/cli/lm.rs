@@ -457,20 +457,20 @@ fn train_with_the_graph_context_records_how_prompts_are_written() {
 }
 
 /// With the shipped graph model, `roblm plan`'s defaults plan a `valid_seen` sample as
-/// `roblm eval`'s do: the same goal read, the same subgoals.
+/// `roblm eval`'s do: the same goal read (by the scene model its folder names), the
+/// same subgoals.
 #[cfg(feature = "lm")]
 #[test]
 fn plan_and_eval_agree_with_the_shipped_model() {
     plan_and_eval_agree(&[]);
 }
 
-/// The same with the shipped scene model reading the goal for the graph model
-/// (`--goal-model`): both commands read the same goal and return the same plan.
+/// The same with the graph model reading the goal itself (`--goal-model none`): both
+/// commands read the same goal and return the same plan.
 #[cfg(feature = "lm")]
 #[test]
-fn plan_and_eval_agree_with_a_goal_model() {
-    let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/gpt2-scene");
-    plan_and_eval_agree(&["--goal-model", scene.to_str().unwrap()]);
+fn plan_and_eval_agree_without_the_goal_model() {
+    plan_and_eval_agree(&["--goal-model", "none"]);
 }
 
 #[cfg(feature = "lm")]
@@ -514,8 +514,8 @@ fn plan_and_eval_agree(extra: &[&str]) {
     common::assert_success(&out);
     let report = String::from_utf8_lossy(&out.stdout);
     assert_eq!(
-        report.contains("goals read by"),
-        !extra.is_empty(),
+        report.contains("models/gpt2-scene (2 goals, 4 plans each)"),
+        !extra.contains(&"none"),
         "{report}"
     );
     // The model folders name their goal reader: both commands load it by default.
@@ -693,9 +693,19 @@ fn a_model_cut_short_plans_with_a_warning() {
 }
 
 /// A copy of `models/gpt2-graph` in a temporary folder, its `roblm.json` naming
-/// `reader` as its goal reader (an absolute path), or naming none.
+/// `reader` as its goal reader (an absolute path), or naming none, and no goal model.
 #[cfg(feature = "lm")]
 fn copy_of_the_graph_model(reader: Option<&std::path::Path>) -> tempfile::TempDir {
+    copy_of_the_graph_model_with(reader, None)
+}
+
+/// As [`copy_of_the_graph_model`], its `roblm.json` naming `goal_model` as its goal
+/// model when given.
+#[cfg(feature = "lm")]
+fn copy_of_the_graph_model_with(
+    reader: Option<&std::path::Path>,
+    goal_model: Option<&std::path::Path>,
+) -> tempfile::TempDir {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = tempfile::tempdir().unwrap();
     for file in std::fs::read_dir(root.join("models/gpt2-graph")).unwrap() {
@@ -705,10 +715,12 @@ fn copy_of_the_graph_model(reader: Option<&std::path::Path>) -> tempfile::TempDi
     let path = dir.path().join("roblm.json");
     let mut card: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    match reader {
-        Some(r) => card["goal_reader"] = serde_json::json!(r),
-        None => {
-            card.as_object_mut().unwrap().remove("goal_reader");
+    for (field, named) in [("goal_reader", reader), ("goal_model", goal_model)] {
+        match named {
+            Some(r) => card[field] = serde_json::json!(r),
+            None => {
+                card.as_object_mut().unwrap().remove(field);
+            }
         }
     }
     std::fs::write(&path, card.to_string()).unwrap();
@@ -717,7 +729,8 @@ fn copy_of_the_graph_model(reader: Option<&std::path::Path>) -> tempfile::TempDi
 
 /// The shipped models name `models/goal-reader` in their `roblm.json`: `roblm plan`
 /// loads it unless `--goal-reader none`, the same reader as naming it on the command
-/// line; its missing encoder, or a reader the file names that is not there, is a clear
+/// line (it re-ranks the goal model's candidates, so the goal model's file names it);
+/// its missing encoder, or a reader the file names that is not there, is a clear
 /// error (exit 2) that names the file and the way out.
 #[cfg(feature = "lm")]
 #[test]
@@ -731,14 +744,18 @@ fn the_model_folder_names_its_goal_reader() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         err.contains("--sentence-encoder /nonexistent/encoder")
-            && err.contains("models/gpt2-graph/roblm.json")
+            && err.contains("models/gpt2-scene/roblm.json")
             && err.contains("`--goal-reader none`"),
         "{err}"
     );
     // Without the reader the encoder is not needed.
     let out = plan(
         &shipped,
-        &[&["--goal-reader", "none"], &no_encoder[..]].concat(),
+        &[
+            &["--goal-reader", "none", "--goal-model", "none"],
+            &no_encoder[..],
+        ]
+        .concat(),
     );
     common::assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -775,6 +792,83 @@ fn the_model_folder_names_its_goal_reader() {
     assert_eq!(auto["achieved"], true, "{auto}");
 }
 
+/// The shipped graph model names `models/gpt2-scene` as its goal model: `roblm plan`
+/// has it read the goals unless `--goal-model none`, as naming it on the command line
+/// does, and says so (`goal_model` in `--json`); a goal model the file names that is
+/// not there is a clear error (exit 2) naming the file and the way out.
+#[cfg(feature = "lm")]
+#[test]
+fn the_model_folder_names_its_goal_model() {
+    if shipped_encoder().is_none() {
+        return;
+    }
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let shipped = root.join("models/gpt2-graph");
+    let scene = root.join("models/gpt2-scene");
+    let json = |out: std::process::Output| -> serde_json::Value {
+        common::assert_success(&out);
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let auto = json(plan_the_washed_apple(&shipped, &[]));
+    let explicit = json(plan_the_washed_apple(
+        &shipped,
+        &["--goal-model", scene.to_str().unwrap()],
+    ));
+    let alone = json(plan_the_washed_apple(&shipped, &["--goal-model", "none"]));
+    let named = auto["goal_model"].as_str().unwrap_or_default();
+    assert!(named.ends_with("models/gpt2-scene"), "{auto}");
+    assert_eq!(alone["goal_model"], serde_json::Value::Null, "{alone}");
+    for field in ["read_goal", "subgoals", "goal_reader"] {
+        assert_eq!(
+            auto[field], explicit[field],
+            "{field}: {auto} against {explicit}"
+        );
+    }
+    assert_eq!(auto["achieved"], true, "{auto}");
+    assert_eq!(alone["achieved"], true, "{alone}");
+    // The proposals are the goal model's goals with the graph model's plans: their
+    // scores are not the graph model's alone, and the text says who read the goals.
+    let text = |extra: &[&str]| {
+        let out = roblm()
+            .args(["plan", "--model"])
+            .arg(&shipped)
+            .arg("--scene")
+            .arg(root.join("domains/household/scenes/kitchen.json"))
+            .args(["--goal", "Put a washed apple on the table."])
+            .args(extra)
+            .output()
+            .unwrap();
+        common::assert_success(&out);
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let scored = |t: &str| -> Vec<String> {
+        t.lines()
+            .filter(|l| l.starts_with("proposal "))
+            .map(String::from)
+            .collect()
+    };
+    let (auto_text, alone_text) = (text(&[]), text(&["--goal-model", "none"]));
+    assert!(
+        auto_text.contains("goals read by ") && auto_text.contains("models/gpt2-scene"),
+        "{auto_text}"
+    );
+    assert!(!alone_text.contains("goals read by"), "{alone_text}");
+    assert_ne!(scored(&auto_text), scored(&alone_text), "{auto_text}");
+
+    let missing =
+        copy_of_the_graph_model_with(None, Some(std::path::Path::new("/nonexistent/goal-model")));
+    let out = plan_the_washed_apple(missing.path(), &[]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("roblm.json's goal_model /nonexistent/goal-model")
+            && err.contains("`--goal-model none`"),
+        "{err}"
+    );
+    let out = plan_the_washed_apple(missing.path(), &["--goal-model", "none"]);
+    common::assert_success(&out);
+}
+
 /// A goal the scene cannot hold (two eggs, one in the kitchen) refuses every candidate
 /// for the same reason: one line says so for all of them, and the request is not
 /// achieved (exit 1, the reason on stderr).
@@ -797,11 +891,13 @@ fn candidates_refused_alike_share_one_line() {
     let text = String::from_utf8_lossy(&out.stdout);
     let refusals: Vec<&str> = text.lines().filter(|l| l.contains(" failed: ")).collect();
     assert_eq!(refusals.len(), 1, "{text}");
-    assert!(
-        refusals[0]
-            .starts_with("proposals 0-7 failed: goal refused: no instances of this scene satisfy"),
-        "{text}"
+    let proposals = text.lines().filter(|l| l.starts_with("proposal ")).count();
+    assert!(proposals > 1, "{text}");
+    let all = format!(
+        "proposals 0-{} failed: goal refused: no instances of this scene satisfy",
+        proposals - 1
     );
+    assert!(refusals[0].starts_with(&all), "{text}");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("not achieved: goal refused:"), "{err}");
 }
@@ -906,7 +1002,12 @@ fn the_library_plans_what_roblm_plan_plans() {
     let shipped = root.join("models/gpt2-graph");
     let folder = ModelFolder::open(&shipped).unwrap();
     assert_eq!(folder.goal_reader(), Some(root.join("models/goal-reader")));
+    assert_eq!(
+        folder.goal_model(),
+        Some(root.join("models/gpt2-scene").as_path())
+    );
     assert_eq!(folder.context().mode, ContextMode::Graph);
+    assert_eq!(folder.context().goal_mode, Some(ContextMode::Scene));
     let world = SceneWorld::from_json_file(root.join("domains/household/scenes/kitchen.json"))
         .unwrap()
         .with_context(folder.context());
@@ -925,8 +1026,12 @@ fn the_library_plans_what_roblm_plan_plans() {
     let scores = |r: &roblm::pipeline::PlanReport| -> Vec<f64> {
         r.proposals.iter().map(|p| p.score).collect()
     };
-    assert_eq!(read.proposals.len(), 8);
-    assert_ne!(scores(&read), scores(&alone), "the reader re-ranks");
+    assert!(!read.proposals.is_empty() && read.proposals.len() <= 8);
+    assert_ne!(
+        scores(&read),
+        scores(&alone),
+        "the goal model and the reader rank"
+    );
 
     let out = plan_the_washed_apple(&shipped, &[]);
     common::assert_success(&out);
@@ -944,14 +1049,28 @@ fn the_library_plans_what_roblm_plan_plans() {
         .unwrap()
         .to_string();
     assert!(
-        e.contains("gpt2-graph/roblm.json") && e.contains("goal reader"),
+        e.contains("gpt2-graph/roblm.json")
+            && e.contains("goal model")
+            && e.contains("gpt2-scene/roblm.json")
+            && e.contains("goal reader"),
         "{e}"
     );
     // A folder that names none never opens one.
     let bare = copy_of_the_graph_model(None);
     let bare = ModelFolder::open(bare.path()).unwrap();
     assert_eq!(bare.goal_reader(), None);
-    assert!(bare.proposer(options, "/nonexistent/encoder").is_ok());
+    assert_eq!(bare.goal_model(), None);
+    assert_eq!(bare.context().goal_mode, None);
+    assert!(bare
+        .proposer(options.clone(), "/nonexistent/encoder")
+        .is_ok());
+    // A goal model named but not there is an error at open, naming the file.
+    let missing = copy_of_the_graph_model_with(None, Some(std::path::Path::new("/nonexistent/g")));
+    let e = ModelFolder::open(missing.path()).unwrap_err().to_string();
+    assert!(
+        e.contains("roblm.json") && e.contains("goal model /nonexistent/g"),
+        "{e}"
+    );
     let e = ModelFolder::open("/nonexistent/model")
         .unwrap_err()
         .to_string();

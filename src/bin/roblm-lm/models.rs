@@ -63,7 +63,7 @@ pub fn load_model(
 /// if any.
 pub fn with_goal_reader(
     proposer: Box<dyn SubgoalProposer>,
-    chosen: Option<&crate::decode::ChosenReader>,
+    chosen: Option<&crate::decode::ChosenFolder>,
     reader: &crate::decode::GoalReaderArgs,
 ) -> Result<Box<dyn SubgoalProposer>, Failure> {
     let Some(chosen) = chosen else {

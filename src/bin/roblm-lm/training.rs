@@ -236,6 +236,7 @@ fn train(args: TrainArgs) -> Result<(), Failure> {
         context: mode,
         context_source: source,
         goal_reader: None,
+        goal_model: None,
     };
     let mut info = match serde_json::to_value(&card) {
         Ok(serde_json::Value::Object(m)) => m,

@@ -31,8 +31,8 @@ pub struct GoalReaderArgs {
     /// log-probability of its goal. Needs `--sentence-encoder`. `auto`: the reader the
     /// model's `roblm.json` names (`goal_reader`; the shipped models name
     /// `models/goal-reader`), none if it names none; `none`: no reader.
-    #[arg(long, value_name = "DIR|auto|none", default_value = "auto", value_parser = reader_choice)]
-    pub goal_reader: GoalReaderChoice,
+    #[arg(long, value_name = "DIR|auto|none", default_value = "auto", value_parser = folder_choice)]
+    pub goal_reader: FolderChoice,
     /// The sentence encoder the goal reader was trained on (a Hugging Face BERT folder;
     /// `bash scripts/setup_sentence_encoder.sh` unpacks all-MiniLM-L6-v2 there).
     #[arg(long, value_name = "DIR", default_value = "target/sentence-encoder")]
@@ -43,9 +43,12 @@ pub struct GoalReaderArgs {
     /// Read the goal with this model folder's GPT-2 (one trained with `--goals`, on the
     /// context its `roblm.json` records, e.g. `scene`) and write the subgoals with
     /// `--model` for the goals it reads, each given to it. `--goal-reader` then
-    /// re-ranks this model's candidates.
-    #[arg(long, value_name = "DIR")]
-    pub goal_model: Option<std::path::PathBuf>,
+    /// re-ranks this model's candidates (`auto`: the reader its `roblm.json` names).
+    /// `auto`: the goal model `--model`'s `roblm.json` names (`goal_model`; the shipped
+    /// `models/gpt2-graph` names `models/gpt2-scene`), none if it names none; `none`:
+    /// `--model` reads the goal itself.
+    #[arg(long, value_name = "DIR|auto|none", default_value = "auto", value_parser = folder_choice)]
+    pub goal_model: FolderChoice,
     /// With `--goal-model`: how many of its best distinct goals get subgoals.
     #[arg(long, value_name = "N", default_value_t = roblm::subgoal::goal_first::DEFAULT_GOALS,
           value_parser = crate::args::positive)]
@@ -81,31 +84,31 @@ pub struct Sampling {
     pub seed: u64,
 }
 
-/// `--goal-reader`'s value.
+/// `--goal-reader`'s or `--goal-model`'s value.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum GoalReaderChoice {
-    /// The reader the model folder names, if any.
+pub enum FolderChoice {
+    /// The one the model folder names, if any.
     Auto,
-    /// No reader.
+    /// None.
     Off,
-    /// This reader folder.
+    /// This folder.
     Dir(std::path::PathBuf),
 }
 
-/// Parses `--goal-reader`: `auto`, `none` or a folder.
-fn reader_choice(s: &str) -> Result<GoalReaderChoice, String> {
+/// Parses `--goal-reader` and `--goal-model`: `auto`, `none` or a folder.
+fn folder_choice(s: &str) -> Result<FolderChoice, String> {
     match s {
-        "" => Err("a goal reader folder, `auto` or `none`".into()),
-        "auto" => Ok(GoalReaderChoice::Auto),
-        "none" => Ok(GoalReaderChoice::Off),
-        dir => Ok(GoalReaderChoice::Dir(dir.into())),
+        "" => Err("a folder, `auto` or `none`".into()),
+        "auto" => Ok(FolderChoice::Auto),
+        "none" => Ok(FolderChoice::Off),
+        dir => Ok(FolderChoice::Dir(dir.into())),
     }
 }
 
-/// The goal reader a planning command loads, and where it was named.
+/// The goal reader or goal model a planning command loads, and where it was named.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ChosenReader {
-    /// The reader's folder.
+pub struct ChosenFolder {
+    /// The reader's or model's folder.
     pub dir: std::path::PathBuf,
     /// How errors name it: `--goal-reader DIR`, or the model file that names it.
     pub named_by: String,
@@ -115,38 +118,78 @@ impl GoalReaderArgs {
     /// Whether a goal reader or a goal model is named on the command line (both need
     /// the `lm` binary; a model folder's own reader needs it through the model).
     pub fn needs_model(&self) -> bool {
-        matches!(self.goal_reader, GoalReaderChoice::Dir(_)) || self.goal_model.is_some()
+        matches!(self.goal_reader, FolderChoice::Dir(_))
+            || matches!(self.goal_model, FolderChoice::Dir(_))
+    }
+
+    /// The goal model that reads the goal for `model` (`--model`'s folder, or `rules`):
+    /// the one named on the command line, else, for `auto`, the one `model`'s
+    /// `roblm.json` names.
+    pub fn goal_model_for(
+        &self,
+        model: &str,
+    ) -> Result<Option<ChosenFolder>, crate::exit::Failure> {
+        match &self.goal_model {
+            FolderChoice::Off => Ok(None),
+            FolderChoice::Dir(dir) => Ok(Some(ChosenFolder {
+                dir: dir.clone(),
+                named_by: "--goal-model".into(),
+            })),
+            FolderChoice::Auto => {
+                Ok(
+                    named_in_model_file(model, |card, dir| card.goal_model_in(dir))?.map(
+                        |(dir, file)| ChosenFolder {
+                            named_by: format!("{}'s goal_model", file.display()),
+                            dir,
+                        },
+                    ),
+                )
+            }
+        }
     }
 
     /// The goal reader that re-ranks `model`'s candidates (`model`: `--goal-model`'s
     /// folder when one is named, else `--model`'s, or `rules`): the one named on the
     /// command line, else, for `auto`, the one `model`'s `roblm.json` names.
-    pub fn reader_for(&self, model: &str) -> Result<Option<ChosenReader>, crate::exit::Failure> {
+    pub fn reader_for(&self, model: &str) -> Result<Option<ChosenFolder>, crate::exit::Failure> {
         match &self.goal_reader {
-            GoalReaderChoice::Off => Ok(None),
-            GoalReaderChoice::Dir(dir) => Ok(Some(ChosenReader {
+            FolderChoice::Off => Ok(None),
+            FolderChoice::Dir(dir) => Ok(Some(ChosenFolder {
                 dir: dir.clone(),
                 named_by: format!("--goal-reader {}", dir.display()),
             })),
-            GoalReaderChoice::Auto if model == "rules" => Ok(None),
-            GoalReaderChoice::Auto => {
-                let dir = std::path::Path::new(model);
-                let card = roblm::pipeline::ModelContext::load(dir)
-                    .map_err(|e| (crate::exit::BAD_INPUT, e.to_string()))?;
-                Ok(card.and_then(|c| c.goal_reader_in(dir)).map(|reader| {
-                    let file = dir.join(roblm::pipeline::context::MODEL_CONTEXT_FILE);
-                    ChosenReader {
-                        named_by: format!(
-                            "goal reader {} (named by {}; `--goal-reader none` plans without it)",
-                            reader.display(),
-                            file.display()
-                        ),
-                        dir: reader,
-                    }
-                }))
+            FolderChoice::Auto => {
+                Ok(
+                    named_in_model_file(model, |card, dir| card.goal_reader_in(dir))?.map(
+                        |(reader, file)| ChosenFolder {
+                            named_by: format!(
+                    "goal reader {} (named by {}; `--goal-reader none` plans without it)",
+                    reader.display(),
+                    file.display()
+                ),
+                            dir: reader,
+                        },
+                    ),
+                )
             }
         }
     }
+}
+
+/// The folder `pick` finds in `model`'s `roblm.json`, and that file's path; `None` for
+/// `rules`, a folder without the file, or a file that names none.
+fn named_in_model_file(
+    model: &str,
+    pick: impl Fn(&roblm::pipeline::ModelContext, &std::path::Path) -> Option<std::path::PathBuf>,
+) -> Result<Option<(std::path::PathBuf, std::path::PathBuf)>, crate::exit::Failure> {
+    if model == "rules" {
+        return Ok(None);
+    }
+    let dir = std::path::Path::new(model);
+    let card = roblm::pipeline::ModelContext::load(dir)
+        .map_err(|e| (crate::exit::BAD_INPUT, e.to_string()))?;
+    let file = dir.join(roblm::pipeline::context::MODEL_CONTEXT_FILE);
+    Ok(card.and_then(|c| pick(&c, dir)).map(|named| (named, file)))
 }
 
 impl Decode {

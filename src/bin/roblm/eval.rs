@@ -356,11 +356,11 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
     if model != "rules" {
         report.decoding = decode.describe();
     }
-    if let Some(dir) = &args.goal_reader.goal_model {
+    if let Some(goal_model) = args.goal_reader.goal_model_for(model)? {
         report.decoding = format!(
             "{}, goals read by {} ({} goals, {} plans each)",
             report.decoding,
-            dir.display(),
+            goal_model.dir.display(),
             args.goal_reader.goal_model_goals,
             args.goal_reader.goal_model_plans
         );

@@ -103,7 +103,7 @@ pub fn load_model(
 /// The proposer as it is; a goal reader needs roblm built with `--features lm`.
 pub fn with_goal_reader(
     proposer: Box<dyn SubgoalProposer>,
-    chosen: Option<&crate::decode::ChosenReader>,
+    chosen: Option<&crate::decode::ChosenFolder>,
     _reader: &crate::decode::GoalReaderArgs,
 ) -> Result<Box<dyn SubgoalProposer>, Failure> {
     match chosen {

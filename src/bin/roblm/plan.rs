@@ -17,7 +17,7 @@ use serde_json::json;
 
 use crate::exit;
 use crate::setup::{
-    context_mode, load_proposer, make_solver, planning_context, ChosenReader, Decode, Failure,
+    context_mode, load_proposer, make_solver, planning_context, ChosenFolder, Decode, Failure,
     SelectionChoice, SolverChoice,
 };
 
@@ -142,7 +142,7 @@ fn run_inner(args: &PlanArgs) -> Result<u8, Failure> {
 fn run_scene(
     args: &PlanArgs,
     mode: ContextMode,
-    reader: Option<&ChosenReader>,
+    reader: Option<&ChosenFolder>,
 ) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
     let Some(path) = &args.scene else {
@@ -174,7 +174,7 @@ fn run_scene(
 fn run_traj(
     args: &PlanArgs,
     mode: ContextMode,
-    reader: Option<&ChosenReader>,
+    reader: Option<&ChosenFolder>,
 ) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
     let (Some(traj), Some(layouts)) = (&args.traj, &args.layouts) else {
@@ -238,7 +238,7 @@ fn run_traj(
 fn run_problem(
     args: &PlanArgs,
     mode: ContextMode,
-    reader: Option<&ChosenReader>,
+    reader: Option<&ChosenFolder>,
 ) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
     let (Some(d), Some(p)) = (&args.domain, &args.problem) else {
@@ -292,7 +292,7 @@ fn run_problem(
 fn plan_in<W: World>(
     world: &W,
     args: &PlanArgs,
-    reader: Option<&ChosenReader>,
+    reader: Option<&ChosenFolder>,
     sentence: String,
     required: Option<roblm::pddl::ast::Condition>,
 ) -> Result<PlanReport, Failure> {
@@ -331,14 +331,18 @@ fn plan_in<W: World>(
 
 fn finish(
     args: &PlanArgs,
-    reader: Option<&ChosenReader>,
+    reader: Option<&ChosenFolder>,
     report: &PlanReport,
     mode: ContextMode,
     actions: impl Fn() -> Vec<serde_json::Value>,
     extra: serde_json::Value,
 ) -> Result<u8, Failure> {
-    // Which reader re-ranked the candidates.
+    // Which reader re-ranked the candidates, which model read the goals.
     let reader = reader.map(|r| r.dir.display().to_string());
+    let goal_model = args
+        .goal_reader
+        .goal_model_for(&args.model)?
+        .map(|m| m.dir.display().to_string());
     if args.json {
         let mut out = robot_json(report, actions());
         if let Some(o) = out.as_object_mut() {
@@ -346,10 +350,14 @@ fn finish(
                 o.extend(e);
             }
             o.insert("goal_reader".into(), json!(reader));
+            o.insert("goal_model".into(), json!(goal_model));
         }
         println!("{out}");
     } else {
-        print!("{}", text(report, mode, reader.as_deref()));
+        print!(
+            "{}",
+            text(report, mode, reader.as_deref(), goal_model.as_deref())
+        );
     }
     if report.achieved() {
         Ok(exit::SUCCESS)
@@ -362,10 +370,18 @@ fn finish(
     }
 }
 
-fn text(report: &PlanReport, mode: ContextMode, reader: Option<&str>) -> String {
+fn text(
+    report: &PlanReport,
+    mode: ContextMode,
+    reader: Option<&str>,
+    goal_model: Option<&str>,
+) -> String {
     use std::fmt::Write as _;
     let mut out = String::new();
     let _ = writeln!(out, "request: {}", report.sentence);
+    if let Some(goal_model) = goal_model {
+        let _ = writeln!(out, "goals read by {goal_model}");
+    }
     if let Some(reader) = reader {
         let _ = writeln!(out, "candidates re-ranked by goal reader {reader}");
     }

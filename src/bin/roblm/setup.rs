@@ -44,25 +44,39 @@ impl From<SelectionChoice> for Selection {
     }
 }
 
-pub use crate::decode::{ChosenReader, Decode, GoalReaderArgs, Sampling};
+pub use crate::decode::{ChosenFolder, Decode, GoalReaderArgs, Sampling};
 pub use crate::exit::Failure;
 
 /// The proposer named by `--model`: `rules`, or a model folder (feature `lm`) decoding
 /// as `decode` says; re-ranked by `chosen`, the goal reader [`chosen_reader`] found,
-/// if any. With `--goal-model`, that model (re-ranked by the goal reader) reads the
-/// goal and `--model` writes the subgoals for it.
+/// if any. With a goal model (`--goal-model`, by default the one `model`'s `roblm.json`
+/// names), that model (re-ranked by the goal reader) reads the goal and `--model` writes
+/// the subgoals for it.
 pub fn load_proposer(
     model: &str,
     decode: Decode,
     reader: &GoalReaderArgs,
-    chosen: Option<&ChosenReader>,
+    chosen: Option<&ChosenFolder>,
 ) -> Result<Box<dyn SubgoalProposer>, Failure> {
     let proposer = load_base_proposer("--model", model, decode)?;
-    let Some(goal_model) = &reader.goal_model else {
+    let Some(goal_model) = reader.goal_model_for(model)? else {
         return crate::models::with_goal_reader(proposer, chosen, reader);
     };
-    let goal_model = goal_model.to_string_lossy();
-    let goals = load_base_proposer("--goal-model", &goal_model, decode)?;
+    if !goal_model.dir.is_dir() {
+        return Err((
+            exit::BAD_INPUT,
+            format!(
+                "{} {}: no such folder (`--goal-model none` plans without a goal model)",
+                goal_model.named_by,
+                goal_model.dir.display()
+            ),
+        ));
+    }
+    let goals = load_base_proposer(
+        &goal_model.named_by,
+        &goal_model.dir.to_string_lossy(),
+        decode,
+    )?;
     let goals = crate::models::with_goal_reader(goals, chosen, reader)?;
     Ok(Box::new(
         GoalFirstProposer::new(goals, proposer)
@@ -77,9 +91,9 @@ pub fn load_proposer(
 pub fn chosen_reader(
     model: &str,
     reader: &GoalReaderArgs,
-) -> Result<Option<ChosenReader>, Failure> {
-    match &reader.goal_model {
-        Some(goal_model) => reader.reader_for(&goal_model.to_string_lossy()),
+) -> Result<Option<ChosenFolder>, Failure> {
+    match reader.goal_model_for(model)? {
+        Some(goal_model) => reader.reader_for(&goal_model.dir.to_string_lossy()),
         None => reader.reader_for(model),
     }
 }
@@ -92,10 +106,9 @@ pub fn planning_context(
     reader: &GoalReaderArgs,
 ) -> Result<ContextSource, Failure> {
     let source = context_source(model)?.with_mode(mode);
-    Ok(match &reader.goal_model {
-        Some(dir) => {
-            source.with_goal_mode(model_context(&dir.to_string_lossy()).unwrap_or_default())
-        }
+    Ok(match reader.goal_model_for(model)? {
+        Some(goal_model) => source
+            .with_goal_mode(model_context(&goal_model.dir.to_string_lossy()).unwrap_or_default()),
         None => source,
     })
 }
