@@ -288,11 +288,11 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         |n| n.max(1) as usize,
     );
-    let reader = crate::setup::chosen_reader(model, &args.goal_reader)?;
+    let chosen = crate::setup::chosen_models(model, &args.goal_reader)?;
     let mut planners = (0..jobs)
         .map(|_| {
             Ok(Planner::from_boxes(
-                load_proposer(model, decode, &args.goal_reader, reader.as_ref())?,
+                load_proposer(model, decode, &args.goal_reader, &chosen)?,
                 make_solver(args.solver)?,
             )
             .with_options(
@@ -314,7 +314,7 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
         sample_time: Some(args.time_limit),
         solve_time: Some(args.solve_time_limit),
         cancel: None,
-        context_source: planning_context(model, mode, &args.goal_reader)?,
+        context_source: planning_context(model, mode, &chosen)?,
     };
     // Earlier outputs go first: a run that fails leaves none that look like its own.
     for p in args.out.iter().chain(&args.samples).chain(&args.plot) {
@@ -356,7 +356,7 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
     if model != "rules" {
         report.decoding = decode.describe();
     }
-    if let Some(goal_model) = args.goal_reader.goal_model_for(model)? {
+    if let Some(goal_model) = &chosen.goal_model {
         report.decoding = format!(
             "{}, goals read by {} ({} goals, {} plans each)",
             report.decoding,
@@ -365,10 +365,10 @@ fn run_inner(args: &EvalArgs) -> Result<u8, Failure> {
             args.goal_reader.goal_model_plans
         );
     }
-    if let Some(chosen) = &reader {
+    if let Some(reader) = &chosen.reader {
         let reranked = format!(
             "re-ranked by goal reader {} (weight {})",
-            chosen.dir.display(),
+            reader.dir.display(),
             args.goal_reader.goal_reader_weight
         );
         report.decoding = if report.decoding.is_empty() {

@@ -17,7 +17,7 @@ use serde_json::json;
 
 use crate::exit;
 use crate::setup::{
-    context_mode, load_proposer, make_solver, planning_context, ChosenFolder, Decode, Failure,
+    context_mode, load_proposer, make_solver, planning_context, ChosenModels, Decode, Failure,
     SelectionChoice, SolverChoice,
 };
 
@@ -126,24 +126,19 @@ fn run_inner(args: &PlanArgs) -> Result<u8, Failure> {
         return Err(bad("--goal is empty".into()));
     }
     let mode = context_mode(args.context.as_deref(), &args.model)?;
-    let reader = crate::setup::chosen_reader(&args.model, &args.goal_reader)?;
-    let reader = reader.as_ref();
+    let chosen = crate::setup::chosen_models(&args.model, &args.goal_reader)?;
     if args.traj.is_some() {
-        return run_traj(args, mode, reader);
+        return run_traj(args, mode, &chosen);
     }
     if args.problem.is_none() && args.scene.is_some() {
-        return run_scene(args, mode, reader);
+        return run_scene(args, mode, &chosen);
     }
-    run_problem(args, mode, reader)
+    run_problem(args, mode, &chosen)
 }
 
 /// `--scene S.json` alone: the robot's own scene in the household domain; `--json`
 /// names every step's arguments as the scene does.
-fn run_scene(
-    args: &PlanArgs,
-    mode: ContextMode,
-    reader: Option<&ChosenFolder>,
-) -> Result<u8, Failure> {
+fn run_scene(args: &PlanArgs, mode: ContextMode, chosen: &ChosenModels) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
     let Some(path) = &args.scene else {
         return Err(bad("give --scene S.json".into()));
@@ -157,11 +152,11 @@ fn run_scene(
     }
     let world = SceneWorld::from_json_file(path)
         .map_err(|e| bad(e.to_string()))?
-        .with_context(planning_context(&args.model, mode, &args.goal_reader)?);
-    let report = plan_in(&world, args, reader, goal, None)?;
+        .with_context(planning_context(&args.model, mode, chosen)?);
+    let report = plan_in(&world, args, chosen, goal, None)?;
     finish(
         args,
-        reader,
+        chosen,
         &report,
         mode,
         || world.scene_steps(&report.steps),
@@ -171,11 +166,7 @@ fn run_scene(
 
 /// `--traj T --layouts L`: the rebuilt ALFRED world; `--task-goal` gives the planner its
 /// task goal (an oracle).
-fn run_traj(
-    args: &PlanArgs,
-    mode: ContextMode,
-    reader: Option<&ChosenFolder>,
-) -> Result<u8, Failure> {
+fn run_traj(args: &PlanArgs, mode: ContextMode, chosen: &ChosenModels) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
     let (Some(traj), Some(layouts)) = (&args.traj, &args.layouts) else {
         return Err(bad("--traj needs --layouts DIR".into()));
@@ -197,7 +188,7 @@ fn run_traj(
         .map_err(|e| bad(e.to_string()))?;
     let world = AlfredWorld::new(world)
         .map_err(|e| bad(e.to_string()))?
-        .with_context(planning_context(&args.model, mode, &args.goal_reader)?);
+        .with_context(planning_context(&args.model, mode, chosen)?);
     let required = if args.task_goal {
         match world.dataset_goal() {
             Some(Ok((_, c))) => Some(c),
@@ -212,14 +203,14 @@ fn run_traj(
     } else {
         None
     };
-    let report = plan_in(&world, args, reader, goal, required)?;
+    let report = plan_in(&world, args, chosen, goal, required)?;
     let extra = json!({
         "floor_plan": world.episode().world().floor_plan,
         "locations": world.locations_json(&report.steps),
     });
     finish(
         args,
-        reader,
+        chosen,
         &report,
         mode,
         || {
@@ -235,11 +226,7 @@ fn run_traj(
 
 /// `--domain D --problem P [--scene S.json]`; `--task-goal` gives the planner the
 /// problem's own goal.
-fn run_problem(
-    args: &PlanArgs,
-    mode: ContextMode,
-    reader: Option<&ChosenFolder>,
-) -> Result<u8, Failure> {
+fn run_problem(args: &PlanArgs, mode: ContextMode, chosen: &ChosenModels) -> Result<u8, Failure> {
     let bad = |m: String| (exit::BAD_INPUT, m);
     let (Some(d), Some(p)) = (&args.domain, &args.problem) else {
         return Err(bad(
@@ -258,9 +245,9 @@ fn run_problem(
     };
     let world = PddlWorld::new(domain, problem, scene)
         .map_err(|e| bad(e.to_string()))?
-        .with_context(planning_context(&args.model, mode, &args.goal_reader)?);
+        .with_context(planning_context(&args.model, mode, chosen)?);
     let required = args.task_goal.then(|| world.problem_goal().clone());
-    let report = plan_in(&world, args, reader, goal, required)?;
+    let report = plan_in(&world, args, chosen, goal, required)?;
     let actions = || {
         report
             .steps
@@ -286,13 +273,13 @@ fn run_problem(
         }
     }
     let extra = json!({ "locations": locations });
-    finish(args, reader, &report, mode, actions, extra)
+    finish(args, chosen, &report, mode, actions, extra)
 }
 
 fn plan_in<W: World>(
     world: &W,
     args: &PlanArgs,
-    reader: Option<&ChosenFolder>,
+    chosen: &ChosenModels,
     sentence: String,
     required: Option<roblm::pddl::ast::Condition>,
 ) -> Result<PlanReport, Failure> {
@@ -307,7 +294,7 @@ fn plan_in<W: World>(
             backend: args.lm_backend,
         },
         &args.goal_reader,
-        reader,
+        chosen,
     )?;
     let solver = make_solver(args.solver)?;
     let planner = Planner::from_boxes(proposer, solver).with_options(
@@ -331,18 +318,16 @@ fn plan_in<W: World>(
 
 fn finish(
     args: &PlanArgs,
-    reader: Option<&ChosenFolder>,
+    chosen: &ChosenModels,
     report: &PlanReport,
     mode: ContextMode,
     actions: impl Fn() -> Vec<serde_json::Value>,
     extra: serde_json::Value,
 ) -> Result<u8, Failure> {
     // Which reader re-ranked the candidates, which model read the goals.
-    let reader = reader.map(|r| r.dir.display().to_string());
-    let goal_model = args
-        .goal_reader
-        .goal_model_for(&args.model)?
-        .map(|m| m.dir.display().to_string());
+    let folder =
+        |f: &Option<crate::setup::ChosenFolder>| f.as_ref().map(|f| f.dir.display().to_string());
+    let (reader, goal_model) = (folder(&chosen.reader), folder(&chosen.goal_model));
     if args.json {
         let mut out = robot_json(report, actions());
         if let Some(o) = out.as_object_mut() {

@@ -47,20 +47,43 @@ impl From<SelectionChoice> for Selection {
 pub use crate::decode::{ChosenFolder, Decode, GoalReaderArgs, Sampling};
 pub use crate::exit::Failure;
 
+/// The goal model and the goal reader a planning command loads, resolved once from its
+/// options and the model folders' `roblm.json` ([`chosen_models`]).
+#[derive(Debug, Clone, Default)]
+pub struct ChosenModels {
+    /// The model that reads the goal for `--model` (`--goal-model`, by default the one
+    /// `--model`'s `roblm.json` names), if any.
+    pub goal_model: Option<ChosenFolder>,
+    /// The goal reader (`--goal-reader`, by default the one the goal model's
+    /// `roblm.json` names when there is a goal model, else `--model`'s): it re-ranks the
+    /// goal model's candidates, else `--model`'s.
+    pub reader: Option<ChosenFolder>,
+}
+
+/// The goal model and goal reader of a planning command with `--model model`.
+pub fn chosen_models(model: &str, args: &GoalReaderArgs) -> Result<ChosenModels, Failure> {
+    let goal_model = args.goal_model_for(model)?;
+    let reader = match &goal_model {
+        Some(goal_model) => args.reader_for(&goal_model.dir.to_string_lossy())?,
+        None => args.reader_for(model)?,
+    };
+    Ok(ChosenModels { goal_model, reader })
+}
+
 /// The proposer named by `--model`: `rules`, or a model folder (feature `lm`) decoding
-/// as `decode` says; re-ranked by `chosen`, the goal reader [`chosen_reader`] found,
-/// if any. With a goal model (`--goal-model`, by default the one `model`'s `roblm.json`
-/// names), that model (re-ranked by the goal reader) reads the goal and `--model` writes
-/// the subgoals for it.
+/// as `decode` says; re-ranked by `chosen`'s goal reader, if any. With `chosen`'s goal
+/// model, that model (re-ranked by the goal reader) reads the goal and `--model`
+/// writes the subgoals for it.
 pub fn load_proposer(
     model: &str,
     decode: Decode,
-    reader: &GoalReaderArgs,
-    chosen: Option<&ChosenFolder>,
+    args: &GoalReaderArgs,
+    chosen: &ChosenModels,
 ) -> Result<Box<dyn SubgoalProposer>, Failure> {
     let proposer = load_base_proposer("--model", model, decode)?;
-    let Some(goal_model) = reader.goal_model_for(model)? else {
-        return crate::models::with_goal_reader(proposer, chosen, reader);
+    let reader = chosen.reader.as_ref();
+    let Some(goal_model) = &chosen.goal_model else {
+        return crate::models::with_goal_reader(proposer, reader, args);
     };
     if !goal_model.dir.is_dir() {
         return Err((
@@ -77,36 +100,23 @@ pub fn load_proposer(
         &goal_model.dir.to_string_lossy(),
         decode,
     )?;
-    let goals = crate::models::with_goal_reader(goals, chosen, reader)?;
+    let goals = crate::models::with_goal_reader(goals, reader, args)?;
     Ok(Box::new(
         GoalFirstProposer::new(goals, proposer)
-            .with_goals(reader.goal_model_goals)
-            .with_plans_per_goal(reader.goal_model_plans),
+            .with_goals(args.goal_model_goals)
+            .with_plans_per_goal(args.goal_model_plans),
     ))
 }
 
-/// The goal reader of a planning command (`--goal-reader`, by default the one the
-/// model's `roblm.json` names): it re-ranks `--goal-model`'s candidates when one is
-/// named, else `model`'s, so `auto` asks that model.
-pub fn chosen_reader(
-    model: &str,
-    reader: &GoalReaderArgs,
-) -> Result<Option<ChosenFolder>, Failure> {
-    match reader.goal_model_for(model)? {
-        Some(goal_model) => reader.reader_for(&goal_model.dir.to_string_lossy()),
-        None => reader.reader_for(model),
-    }
-}
-
 /// The context source the worlds of `plan` and `eval` write with: `model`'s style in
-/// `mode`, and beside it the context `--goal-model` was trained on, when one is named.
+/// `mode`, and beside it the context `chosen`'s goal model was trained on, if any.
 pub fn planning_context(
     model: &str,
     mode: ContextMode,
-    reader: &GoalReaderArgs,
+    chosen: &ChosenModels,
 ) -> Result<ContextSource, Failure> {
     let source = context_source(model)?.with_mode(mode);
-    Ok(match reader.goal_model_for(model)? {
+    Ok(match &chosen.goal_model {
         Some(goal_model) => source
             .with_goal_mode(model_context(&goal_model.dir.to_string_lossy()).unwrap_or_default()),
         None => source,
