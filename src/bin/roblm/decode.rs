@@ -136,14 +136,11 @@ impl GoalReaderArgs {
                 named_by: "--goal-model".into(),
             })),
             FolderChoice::Auto => {
-                Ok(
-                    named_in_model_file(model, |card, dir| card.goal_model_in(dir))?.map(
-                        |(dir, file)| ChosenFolder {
-                            named_by: format!("{}'s goal_model", file.display()),
-                            dir,
-                        },
-                    ),
-                )
+                let named = named_in_model_file(model, |card, dir| card.goal_model_in(dir))?;
+                Ok(named.map(|(dir, file)| ChosenFolder {
+                    named_by: format!("{}'s goal_model", file.display()),
+                    dir,
+                }))
             }
         }
     }
@@ -159,18 +156,15 @@ impl GoalReaderArgs {
                 named_by: format!("--goal-reader {}", dir.display()),
             })),
             FolderChoice::Auto => {
-                Ok(
-                    named_in_model_file(model, |card, dir| card.goal_reader_in(dir))?.map(
-                        |(reader, file)| ChosenFolder {
-                            named_by: format!(
-                    "goal reader {} (named by {}; `--goal-reader none` plans without it)",
-                    reader.display(),
-                    file.display()
-                ),
-                            dir: reader,
-                        },
+                let named = named_in_model_file(model, |card, dir| card.goal_reader_in(dir))?;
+                Ok(named.map(|(dir, file)| ChosenFolder {
+                    named_by: format!(
+                        "goal reader {} (named by {}; `--goal-reader none` plans without it)",
+                        dir.display(),
+                        file.display()
                     ),
-                )
+                    dir,
+                }))
             }
         }
     }

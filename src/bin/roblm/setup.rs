@@ -80,24 +80,15 @@ pub fn load_proposer(
     args: &GoalReaderArgs,
     chosen: &ChosenModels,
 ) -> Result<Box<dyn SubgoalProposer>, Failure> {
-    let proposer = load_base_proposer("--model", model, decode)?;
+    let proposer = load_base_proposer("--model", model, "or use `rules`", decode)?;
     let reader = chosen.reader.as_ref();
     let Some(goal_model) = &chosen.goal_model else {
         return crate::models::with_goal_reader(proposer, reader, args);
     };
-    if !goal_model.dir.is_dir() {
-        return Err((
-            exit::BAD_INPUT,
-            format!(
-                "{} {}: no such folder (`--goal-model none` plans without a goal model)",
-                goal_model.named_by,
-                goal_model.dir.display()
-            ),
-        ));
-    }
     let goals = load_base_proposer(
         &goal_model.named_by,
         &goal_model.dir.to_string_lossy(),
+        "`--goal-model none` plans without a goal model",
         decode,
     )?;
     let goals = crate::models::with_goal_reader(goals, reader, args)?;
@@ -123,10 +114,12 @@ pub fn planning_context(
     })
 }
 
-/// The proposer `option` (`--model`, `--goal-model`) names; errors name the option.
+/// The proposer `option` (`--model`, a goal model) names; errors name the option, and a
+/// folder that is not there says `way_out`.
 fn load_base_proposer(
     option: &str,
     model: &str,
+    way_out: &str,
     decode: Decode,
 ) -> Result<Box<dyn SubgoalProposer>, Failure> {
     if model == "rules" {
@@ -136,7 +129,7 @@ fn load_base_proposer(
     if !dir.is_dir() {
         return Err((
             exit::BAD_INPUT,
-            format!("{option} {model}: no such folder (or use `rules`)"),
+            format!("{option} {model}: no such folder ({way_out})"),
         ));
     }
     crate::models::load_model(option, dir, decode)
