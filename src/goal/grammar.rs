@@ -5,7 +5,8 @@
 //! term (`apple`, `apple#2`) or a universal one (`*receptacle`) may have there.
 //! [`GoalGrammar`] checks text against it byte by byte, as constrained decoding needs:
 //! predicates and types of the vocabulary only, `type#k` only after `type#(k-1)` (so
-//! instances are numbered in order of appearance), no term twice in one literal, no
+//! instances are numbered in order of appearance, and never past the instances the
+//! world has: [`GoalVocabulary::limit_instances`]), no term twice in one literal, no
 //! literal twice. A [`GoalCursor`] holds the position after some text and is fed the
 //! next piece, as [`PrefixCursor`](crate::subgoal::PrefixCursor) is for plans.
 //!
@@ -72,6 +73,9 @@ pub struct LiteralForm {
 pub struct GoalVocabulary {
     /// Predicate spelling -> its form.
     pub forms: BTreeMap<String, LiteralForm>,
+    /// Type -> the most distinct instances of it a goal may name (`apple#2` needs two
+    /// apples); a type not listed may take up to [`MAX_INSTANCES`].
+    pub most_instances: BTreeMap<String, u32>,
 }
 
 impl GoalVocabulary {
@@ -102,6 +106,21 @@ impl GoalVocabulary {
             slot.every.extend(every);
         }
         self
+    }
+
+    /// Lets goals name at most `most` distinct instances of `type_name` (a world with one
+    /// apple cannot be asked for two). The first instance is never refused here: which
+    /// types a goal may name at all is the forms' business.
+    pub fn limit_instances(&mut self, type_name: &str, most: u32) -> &mut Self {
+        self.most_instances.insert(type_name.to_string(), most);
+        self
+    }
+
+    /// The most instances of `type_name` a goal may name.
+    fn most_instances(&self, type_name: &str) -> u32 {
+        self.most_instances
+            .get(type_name)
+            .map_or(MAX_INSTANCES, |&m| m.min(MAX_INSTANCES))
     }
 
     /// Whether some literal of `form` can be completed: every argument has a type.
@@ -169,6 +188,13 @@ impl GoalGrammar {
     /// twice in a literal, no literal twice, instances numbered in order).
     pub fn any() -> Self {
         GoalGrammar { vocabulary: None }
+    }
+
+    /// The most instances of `type_name` a goal may name.
+    fn most_instances(&self, type_name: &str) -> u32 {
+        self.vocabulary
+            .as_ref()
+            .map_or(MAX_INSTANCES, |v| v.most_instances(type_name))
     }
 
     /// The vocabulary (`None` for [`GoalGrammar::any`]).
@@ -358,15 +384,10 @@ impl GoalGrammar {
                 } else if !self.type_ok(c, slot, every, &c.buffer, true) {
                     return false;
                 } else if ch == '#' && !every {
-                    // Only a type named before can take another instance.
-                    let used = c.instances.get(&c.buffer).copied().unwrap_or(0);
-                    let here = c
-                        .terms
-                        .iter()
-                        .filter_map(|t| instance_of(t, &c.buffer))
-                        .max()
-                        .unwrap_or(0);
-                    if used.max(here) == 0 || used.max(here) >= MAX_INSTANCES {
+                    // Only a type named before can take another instance: one named
+                    // already (`apple#2` again) or the next, where the world has it.
+                    let named = named_instances(c, &c.buffer);
+                    if named == 0 || (named < 2 && self.most_instances(&c.buffer) < 2) {
                         return false;
                     }
                     c.term_type = c.buffer.clone();
@@ -387,15 +408,10 @@ impl GoalGrammar {
                 let Some(k) = ch.to_digit(10).filter(|k| (2..=MAX_INSTANCES).contains(k)) else {
                     return false;
                 };
-                // `type#k` only once `type#(k-1)` has been named.
-                let used = c.instances.get(&c.term_type).copied().unwrap_or(0);
-                let here = c
-                    .terms
-                    .iter()
-                    .filter_map(|t| instance_of(t, &c.term_type))
-                    .max()
-                    .unwrap_or(0);
-                if k > used.max(here) + 1 {
+                // `type#k` only once `type#(k-1)` has been named, and a new instance
+                // only where the world has that many.
+                let named = named_instances(c, &c.term_type);
+                if k > named + 1 || (k > named && k > self.most_instances(&c.term_type)) {
                     return false;
                 }
                 let term = format!("{}#{k}", c.term_type);
@@ -472,6 +488,18 @@ fn split_instance(term: &str) -> Option<(&str, u32)> {
         Some((t, k)) => Some((t, k.parse().ok()?)),
         None => Some((term, 1)),
     }
+}
+
+/// The highest instance of `ty` named so far: in completed literals or in this one.
+fn named_instances(c: &GoalCursor, ty: &str) -> u32 {
+    let used = c.instances.get(ty).copied().unwrap_or(0);
+    let here = c
+        .terms
+        .iter()
+        .filter_map(|t| instance_of(t, ty))
+        .max()
+        .unwrap_or(0);
+    used.max(here)
 }
 
 fn instance_of(term: &str, ty: &str) -> Option<u32> {
@@ -562,6 +590,39 @@ mod tests {
             PrefixState::Complete
         );
         assert_eq!(g.check(""), PrefixState::Partial);
+    }
+
+    #[test]
+    fn goals_name_no_more_instances_than_the_world_has() {
+        let mut g = grammar();
+        let Some(v) = g.vocabulary.as_mut() else {
+            panic!("the test grammar has a vocabulary");
+        };
+        v.limit_instances("apple", 1).limit_instances("mug", 2);
+        for bad in [
+            "isCool(apple) isCool(apple#",
+            "isCool(apple) isCool(apple#2)",
+            "inReceptacle(apple,mug) isCool(mug#2) isCool(mug#3",
+        ] {
+            assert_eq!(g.check(bad), PrefixState::Invalid, "{bad}");
+        }
+        // Named instances are named again, at the limit as below it.
+        for good in [
+            "inReceptacle(apple,mug) inReceptacle(mug#2,fridge)",
+            "inReceptacle(apple,mug) inReceptacle(mug#2,fridge) isCool(mug#2)",
+            "inReceptacle(apple,mug) isCool(mug) isCool(mug#2) inReceptacle(mug#2,fridge)",
+        ] {
+            assert_eq!(g.check(good), PrefixState::Complete, "{good}");
+        }
+        assert_eq!(
+            g.check("inReceptacle(apple,mug) isCool(mug#2) isCool(mug#"),
+            PrefixState::Partial
+        );
+        // The first instance of a type is the forms' business, whatever its limit.
+        if let Some(v) = g.vocabulary.as_mut() {
+            v.limit_instances("apple", 0);
+        }
+        assert_eq!(g.check("isCool(apple)"), PrefixState::Complete);
     }
 
     #[test]

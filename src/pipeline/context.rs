@@ -4,7 +4,7 @@
 //! refined by the user's first step instruction ([`ContextSource::refined_context`]);
 //! and [`ModelContext`], the mode and style a trained model was trained with.
 
-use std::collections::BTreeSet;
+use std::collections::BTreeMap;
 use std::path::{Component, Path, PathBuf};
 
 use crate::graph2nl::describe::describe_targets;
@@ -99,17 +99,17 @@ impl ContextSource {
         mode: ContextMode,
         target: Option<&str>,
     ) -> Result<GroundingContext, Refusal> {
-        let scene_types: Vec<String> = scene
-            .nodes
-            .iter()
-            .map(|n| n.type_name.to_ascii_lowercase())
-            .collect::<BTreeSet<_>>()
-            .into_iter()
-            .collect();
-        let goal_vocabulary = Some(crate::household::goal_vocabulary(
-            &scene_types,
-            Knowledge::builtin(),
-        ));
+        // Each type with how many instances of it the scene has: a goal names no more.
+        let mut counts: BTreeMap<String, u32> = BTreeMap::new();
+        for n in &scene.nodes {
+            *counts.entry(n.type_name.to_ascii_lowercase()).or_default() += 1;
+        }
+        let scene_types: Vec<String> = counts.keys().cloned().collect();
+        let mut vocabulary = crate::household::goal_vocabulary(&scene_types, Knowledge::builtin());
+        for (t, &n) in &counts {
+            vocabulary.limit_instances(t, n);
+        }
+        let goal_vocabulary = Some(vocabulary);
         let goal_mode = self.goal_mode.filter(|&m| m != mode);
         // One scene graph for both texts, built only when a text needs it.
         let graph = (mode != ContextMode::None
@@ -504,6 +504,25 @@ mod tests {
             .with_goal_mode(ContextMode::Scene)
             .context(&kitchen(), "dance", ContextMode::Graph, None)
             .is_err());
+    }
+
+    #[test]
+    fn goals_name_no_more_instances_than_the_scene_has() {
+        use crate::goal::GoalGrammar;
+        use crate::subgoal::PrefixState;
+        let mut scene = kitchen();
+        let mut second = scene.nodes[4].clone();
+        second.name = "mug_2".into();
+        scene.nodes.push(second);
+        let c = ContextSource::default()
+            .context(&scene, "chill the apple", ContextMode::Scene, None)
+            .unwrap();
+        let vocabulary = c.goal_vocabulary.unwrap();
+        assert_eq!(vocabulary.most_instances.get("apple"), Some(&1));
+        assert_eq!(vocabulary.most_instances.get("mug"), Some(&2));
+        let g = GoalGrammar::new(vocabulary);
+        assert_eq!(g.check("isCool(mug) isCool(mug#2)"), PrefixState::Complete);
+        assert_eq!(g.check("isCool(apple) isCool(apple#"), PrefixState::Invalid);
     }
 
     #[test]
