@@ -1,14 +1,16 @@
 //! How the planner writes the proposer's context for a scene: the Graph2NL text of the
 //! requested mode, with the target type found in the goal sentence or given (and, with
 //! [`ContextSource::tools`], the tools the target's subgoals need in hand), optionally
-//! refined by the user's first step instruction ([`ContextSource::refined_context`]);
-//! and [`ModelContext`], the mode and style a trained model was trained with.
+//! refined by the user's first step instruction ([`ContextSource::refined_context`]),
+//! and the text of a second mode the goal is read from ([`ContextSource::goal_mode`]),
+//! which stands alone where the sentence's target is missing; and [`ModelContext`], the
+//! mode and style a trained model was trained with.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Component, Path, PathBuf};
 
 use crate::graph2nl::describe::describe_targets;
-use crate::graph2nl::target::find_mentions;
+use crate::graph2nl::target::{find_mentions, words};
 use crate::graph2nl::{
     find_target, full_context, scene_context, DescribeOptions, Form, TargetMatch, TargetTable,
 };
@@ -91,7 +93,12 @@ impl ContextSource {
     /// The context of `mode` for `goal` in `scene`; `target` overrides the type found in
     /// the goal sentence. A refusal when the graph context has no target in the scene.
     /// With a [`goal_mode`](Self::goal_mode) other than `mode`, its text is the
-    /// context's [`goal_context`](GroundingContext::goal_context).
+    /// context's [`goal_context`](GroundingContext::goal_context), and a graph context
+    /// without its target is no refusal where the sentence names something else of the
+    /// scene ("a bowl on the table" where there is a vase and a table): the goal is then
+    /// read from the goal context, the text is empty (what a graph model is trained on
+    /// for such requests) and [`text_refused`](GroundingContext::text_refused) says why.
+    /// A sentence that names nothing of the scene is refused whatever the modes.
     pub fn context(
         &self,
         scene: &Scene,
@@ -122,17 +129,28 @@ impl ContextSource {
             };
             SceneGraph::build(scene, Knowledge::builtin(), &options)
         });
-        let (text, found) = self.mode_text(scene, graph.as_ref(), goal, mode, target)?;
         let goal_context = match goal_mode {
             Some(m) => Some(self.mode_text(scene, graph.as_ref(), goal, m, target)?.0),
             None => None,
         };
+        let (text, found, text_refused) =
+            match self.mode_text(scene, graph.as_ref(), goal, mode, target) {
+                Ok((text, found)) => (text, found, None),
+                Err(refusal)
+                    if goal_mode.is_some_and(|m| m != ContextMode::None)
+                        && names_some_type_of(scene, goal) =>
+                {
+                    (String::new(), None, Some(refusal.reason))
+                }
+                Err(refusal) => return Err(refusal),
+            };
         Ok(GroundingContext {
             text,
             target: found,
             scene_types,
             goal_vocabulary,
             goal_context,
+            text_refused,
         })
     }
 
@@ -203,11 +221,14 @@ impl ContextSource {
         target: Option<&str>,
     ) -> Result<GroundingContext, Refusal> {
         let mut out = match self.context(scene, goal, mode, target) {
-            Ok(c) => c,
-            Err(refusal) if mode == ContextMode::Graph && target.is_none() => self
-                .context(scene, instruction, mode, None)
-                .map_err(|_| refusal)?,
-            Err(refusal) => return Err(refusal),
+            Ok(c) if c.text_refused.is_none() => c,
+            first if mode == ContextMode::Graph && target.is_none() => {
+                match self.context(scene, instruction, mode, None) {
+                    Ok(c) if c.text_refused.is_none() => c,
+                    _ => first?,
+                }
+            }
+            first => first?,
         };
         if mode != ContextMode::Graph {
             return Ok(out);
@@ -228,6 +249,28 @@ impl ContextSource {
         }
         Ok(out)
     }
+}
+
+/// Whether `sentence` names some type of `scene` (a place, a tool, anything): a
+/// mention the target table resolves to a type there, or a word of four letters or
+/// more that ends a type's name there ("table" by a coffee table, "lamps" by a floor
+/// lamp).
+fn names_some_type_of(scene: &Scene, sentence: &str) -> bool {
+    let present: Vec<&str> = scene.nodes.iter().map(|n| n.type_name.as_str()).collect();
+    if !find_mentions(sentence, &present, TargetTable::builtin()).is_empty() {
+        return true;
+    }
+    let heads: BTreeSet<String> = present
+        .iter()
+        .filter_map(|t| {
+            let start = t.rfind(|c: char| c.is_ascii_uppercase()).unwrap_or(0);
+            let head = t[start..].to_ascii_lowercase();
+            (head.len() >= 4).then_some(head)
+        })
+        .collect();
+    words(sentence)
+        .iter()
+        .any(|w| heads.contains(w) || w.strip_suffix('s').is_some_and(|one| heads.contains(one)))
 }
 
 /// A graph context (`[Room=\n- path\n- path]`) kept to the paths that name `place`
@@ -504,6 +547,60 @@ mod tests {
             .with_goal_mode(ContextMode::Scene)
             .context(&kitchen(), "dance", ContextMode::Graph, None)
             .is_err());
+    }
+
+    #[test]
+    fn a_missing_target_leaves_the_goal_to_the_goal_context() {
+        let graph = ContextSource {
+            condensed: true,
+            ..ContextSource::default()
+        };
+        let goal = "put the bowl on the table";
+        // Without a goal mode the graph context's refusal is the request's.
+        let Err(refusal) = graph.context(&kitchen(), goal, ContextMode::Graph, None) else {
+            panic!("no bowl, yet a graph context");
+        };
+        assert_eq!(refusal.reason, "no bowl in this scene");
+        let both = graph.clone().with_goal_mode(ContextMode::Scene);
+        let c = both
+            .context(&kitchen(), goal, ContextMode::Graph, None)
+            .unwrap();
+        assert_eq!(c.text, "");
+        assert_eq!(c.target, None);
+        assert_eq!(c.text_refused.as_deref(), Some("no bowl in this scene"));
+        let scene = graph
+            .context(&kitchen(), goal, ContextMode::Scene, None)
+            .unwrap();
+        assert_eq!(c.goal_context.as_deref(), Some(scene.text.as_str()));
+        assert!(c.goal_vocabulary.is_some());
+        // "table" names the coffee table, which the target table does not link it to.
+        let mut coffee = kitchen();
+        coffee.nodes[1].type_name = "CoffeeTable".into();
+        let c = both
+            .context(&coffee, "place a bowl on a table", ContextMode::Graph, None)
+            .unwrap();
+        assert_eq!(c.text_refused.as_deref(), Some("no bowl in this scene"));
+        // A sentence naming nothing of the scene is refused all the same, and an
+        // instruction that names the target gives the graph context back.
+        assert!(both
+            .context(
+                &kitchen(),
+                "put the bowl on the sofa",
+                ContextMode::Graph,
+                None
+            )
+            .is_err());
+        let refined = both
+            .refined_context(
+                &kitchen(),
+                goal,
+                "pick up the mug",
+                ContextMode::Graph,
+                None,
+            )
+            .unwrap();
+        assert_eq!(refined.target.as_deref(), Some("mug"));
+        assert_eq!(refined.text_refused, None);
     }
 
     #[test]

@@ -268,7 +268,9 @@ pub struct PlanReport {
     pub path: PlanPath,
     /// The context text the proposer read.
     pub context: String,
-    /// Why the world wrote no context, when it refused one ("no sofa in this scene").
+    /// Why the world wrote no context, when it refused one ("no sofa in this scene"); a
+    /// request can still be planned for without it (with a given goal, or a goal
+    /// context the world wrote: [`GroundingContext::text_refused`](super::world::GroundingContext::text_refused)).
     pub context_refusal: Option<String>,
     /// The target type of the context, when one was determined.
     pub target: Option<String>,

@@ -87,6 +87,10 @@ pub struct GroundingContext {
     /// ([`GoalFirstProposer`](crate::subgoal::GoalFirstProposer)); `None` when none was
     /// asked for ([`ContextSource::goal_mode`](super::ContextSource::goal_mode)).
     pub goal_context: Option<String>,
+    /// Why [`text`](Self::text) is empty where its mode writes one, when the world
+    /// refused it but wrote the goal context ("no bowl in this scene": the graph
+    /// context's target is missing, the goal is read from the scene's types).
+    pub text_refused: Option<String>,
 }
 
 /// Why a world refused a subgoal, a context or a plan. An answer, not an error: the

@@ -661,6 +661,54 @@ fn plan_with_a_goal_model() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--goal-model-goals"));
 }
 
+/// A request whose object the scene lacks but that names something of it ("a vase on
+/// the table" in a kitchen without vases): the goal model reads the goal from the
+/// scene's types and the plan serves it, the refusal said; the graph model reading the
+/// goal itself needs its target and refuses; a request naming nothing of the scene is
+/// refused either way.
+#[cfg(feature = "lm")]
+#[test]
+fn a_missing_object_leaves_the_goal_to_the_goal_model() {
+    if shipped_encoder().is_none() {
+        return;
+    }
+    let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/gpt2-graph");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let plan = |goal: &str, extra: &[&str]| {
+        roblm()
+            .args(["plan", "--json", "--model"])
+            .arg(&model)
+            .arg("--scene")
+            .arg(root.join("domains/household/scenes/kitchen.json"))
+            .args(["--goal", goal])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let out = plan("Put a washed vase on the table.", &[]);
+    common::assert_success(&out);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["achieved"], true, "{v}");
+    assert_eq!(v["context"], "", "{v}");
+    assert_eq!(v["context_refusal"], "no vase in this scene", "{v}");
+    let read = v["read_goal"].as_str().unwrap_or_default();
+    assert!(read.contains("diningtable"), "{v}");
+
+    let out = plan("Put a washed vase on the table.", &["--goal-model", "none"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["achieved"], false, "{v}");
+    assert_eq!(v["context_refusal"], "no vase in this scene", "{v}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no vase in this scene"));
+
+    for extra in [&[][..], &["--goal-model", "none"][..]] {
+        let out = plan("Dance with a vase.", extra);
+        assert_eq!(out.status.code(), Some(1), "{extra:?}");
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["read_goal"], serde_json::Value::Null, "{v}");
+    }
+}
+
 /// A model whose training a limit cut short plans, and the command warns that it is one.
 #[cfg(feature = "lm")]
 #[test]
@@ -869,9 +917,10 @@ fn the_model_folder_names_its_goal_model() {
     common::assert_success(&out);
 }
 
-/// A goal the scene cannot hold (two eggs, one in the kitchen) refuses every candidate
-/// for the same reason: one line says so for all of them, and the request is not
-/// achieved (exit 1, the reason on stderr).
+/// Goals the scene cannot take as asked (the bowl is on the table already, with the
+/// potato in it) refuse every candidate written for them for the same reason: one line
+/// says so for each goal's run of candidates, and the request is not achieved (exit 1,
+/// the reason on stderr).
 #[cfg(feature = "lm")]
 #[test]
 fn candidates_refused_alike_share_one_line() {
@@ -884,20 +933,27 @@ fn candidates_refused_alike_share_one_line() {
         .arg(root.join("models/gpt2-graph"))
         .arg("--scene")
         .arg(root.join("domains/household/scenes/kitchen.json"))
-        .args(["--goal", "put two eggs in the fridge"])
+        .args(["--goal", "Put the bowl on the table."])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8_lossy(&out.stdout);
     let refusals: Vec<&str> = text.lines().filter(|l| l.contains(" failed: ")).collect();
-    assert_eq!(refusals.len(), 1, "{text}");
     let proposals = text.lines().filter(|l| l.starts_with("proposal ")).count();
-    assert!(proposals > 1, "{text}");
-    let all = format!(
-        "proposals 0-{} failed: goal refused: no instances of this scene satisfy",
-        proposals - 1
-    );
-    assert!(refusals[0].starts_with(&all), "{text}");
+    assert!(!refusals.is_empty() && refusals.len() < proposals, "{text}");
+    // The runs follow one another and cover every candidate.
+    let mut next = 0;
+    for line in &refusals {
+        let run = format!("proposals {next}-");
+        assert!(line.starts_with(&run), "{text}");
+        let (range, why) = line.split_once(" failed: ").unwrap();
+        assert!(
+            why.starts_with("goal refused: ") && why.contains("already holds at the start"),
+            "{text}"
+        );
+        next = range.rsplit('-').next().unwrap().parse::<usize>().unwrap() + 1;
+    }
+    assert_eq!(next, proposals, "{text}");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("not achieved: goal refused:"), "{err}");
 }

@@ -370,15 +370,12 @@ fn text(
     if let Some(reader) = reader {
         let _ = writeln!(out, "candidates re-ranked by goal reader {reader}");
     }
-    let _ = writeln!(
-        out,
-        "context ({mode}): {}",
-        if report.context.is_empty() {
-            "-"
-        } else {
-            &report.context
-        }
-    );
+    let context = match (&report.context_refusal, report.context.is_empty()) {
+        (Some(why), true) => format!("- ({why})"),
+        (None, true) => "-".to_string(),
+        (_, false) => report.context.clone(),
+    };
+    let _ = writeln!(out, "context ({mode}): {context}");
     for (k, p) in report.proposals.iter().enumerate() {
         let _ = writeln!(out, "proposal {k} (score {:.3}): {}", p.score, p.text);
     }
@@ -490,6 +487,7 @@ fn robot_json(report: &PlanReport, actions: Vec<serde_json::Value>) -> serde_jso
         "reason": report.failure_reason(),
         "path": report.path.describe(),
         "context": report.context,
+        "context_refusal": report.context_refusal,
         "subgoals": report.subgoals.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
         "cost": report.cost,
         "detour": report.detour,

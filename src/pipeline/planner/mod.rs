@@ -104,7 +104,14 @@ impl<P: SubgoalProposer + ?Sized, S: SymbolicSolver + ?Sized> Planner<P, S> {
             None => world.context(&request.sentence),
         };
         let context = match context {
-            Ok(c) => Some(c),
+            Ok(c) => {
+                // The main text refused, the goal context written: planned on, and said.
+                if let Some(reason) = &c.text_refused {
+                    info!("no context: {reason}; the goal is read from the goal context");
+                    report.context_refusal = Some(reason.clone());
+                }
+                Some(c)
+            }
             Err(refusal) if given => {
                 warn!("no context: {refusal}; proposing without one");
                 report.context_refusal = Some(refusal.reason);
