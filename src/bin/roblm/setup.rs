@@ -54,6 +54,9 @@ pub struct ChosenModels {
     /// The model that reads the goal for `--model` (`--goal-model`, by default the one
     /// `--model`'s `roblm.json` names), if any.
     pub goal_model: Option<ChosenFolder>,
+    /// The context the goal model was trained on (its `roblm.json`; none when it
+    /// records none), read once with it; `None` without a goal model.
+    pub goal_mode: Option<ContextMode>,
     /// The goal reader (`--goal-reader`, by default the one the goal model's
     /// `roblm.json` names when there is a goal model, else `--model`'s): it re-ranks the
     /// goal model's candidates, else `--model`'s.
@@ -67,7 +70,14 @@ pub fn chosen_models(model: &str, args: &GoalReaderArgs) -> Result<ChosenModels,
         Some(goal_model) => args.reader_for(&goal_model.dir.to_string_lossy())?,
         None => args.reader_for(model)?,
     };
-    Ok(ChosenModels { goal_model, reader })
+    let goal_mode = goal_model
+        .as_ref()
+        .map(|g| model_context(&g.dir.to_string_lossy()).unwrap_or_default());
+    Ok(ChosenModels {
+        goal_model,
+        goal_mode,
+        reader,
+    })
 }
 
 /// The proposer named by `--model`: `rules`, or a model folder (feature `lm`) decoding
@@ -107,9 +117,8 @@ pub fn planning_context(
     chosen: &ChosenModels,
 ) -> Result<ContextSource, Failure> {
     let source = context_source(model)?.with_mode(mode);
-    Ok(match &chosen.goal_model {
-        Some(goal_model) => source
-            .with_goal_mode(model_context(&goal_model.dir.to_string_lossy()).unwrap_or_default()),
+    Ok(match chosen.goal_mode {
+        Some(goal_mode) => source.with_goal_mode(goal_mode),
         None => source,
     })
 }
