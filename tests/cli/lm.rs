@@ -19,20 +19,32 @@ fn shipped_encoder() -> Option<std::path::PathBuf> {
     )
 }
 
+/// `roblm plan` with `model` in the hand-written kitchen for `goal`, with `extra`
+/// options.
+#[cfg(feature = "lm")]
+fn plan_in_the_kitchen(
+    model: &std::path::Path,
+    goal: &str,
+    extra: &[&str],
+) -> std::process::Output {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    roblm()
+        .args(["plan", "--model"])
+        .arg(model)
+        .arg("--scene")
+        .arg(root.join("domains/household/scenes/kitchen.json"))
+        .args(["--goal", goal])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
 /// `roblm plan --json` with `model` in the hand-written kitchen for "Put a washed apple
 /// on the table.", with `extra` options.
 #[cfg(feature = "lm")]
 fn plan_the_washed_apple(model: &std::path::Path, extra: &[&str]) -> std::process::Output {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    roblm()
-        .args(["plan", "--json", "--model"])
-        .arg(model)
-        .arg("--scene")
-        .arg(root.join("domains/household/scenes/kitchen.json"))
-        .args(["--goal", "Put a washed apple on the table."])
-        .args(extra)
-        .output()
-        .unwrap()
+    let args = [&["--json"][..], extra].concat();
+    plan_in_the_kitchen(model, "Put a washed apple on the table.", &args)
 }
 
 #[cfg(not(feature = "lm"))]
@@ -673,17 +685,8 @@ fn a_missing_object_leaves_the_goal_to_the_goal_model() {
         return;
     }
     let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/gpt2-graph");
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let plan = |goal: &str, extra: &[&str]| {
-        roblm()
-            .args(["plan", "--json", "--model"])
-            .arg(&model)
-            .arg("--scene")
-            .arg(root.join("domains/household/scenes/kitchen.json"))
-            .args(["--goal", goal])
-            .args(extra)
-            .output()
-            .unwrap()
+        plan_in_the_kitchen(&model, goal, &[&["--json"][..], extra].concat())
     };
     let out = plan("Put a washed vase on the table.", &[]);
     common::assert_success(&out);
@@ -724,14 +727,7 @@ fn a_model_cut_short_plans_with_a_warning() {
         serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     record["stopped_early"] = serde_json::Value::Bool(true);
     std::fs::write(&path, record.to_string()).unwrap();
-    let out = roblm()
-        .args(["plan", "--model"])
-        .arg(dir.path())
-        .arg("--scene")
-        .arg(root.join("domains/household/scenes/kitchen.json"))
-        .args(["--goal", "Put a washed apple on the table."])
-        .output()
-        .unwrap();
+    let out = plan_in_the_kitchen(dir.path(), "Put a washed apple on the table.", &[]);
     common::assert_success(&out);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -877,15 +873,7 @@ fn the_model_folder_names_its_goal_model() {
     // The proposals are the goal model's goals with the graph model's plans: their
     // scores are not the graph model's alone, and the text says who read the goals.
     let text = |extra: &[&str]| {
-        let out = roblm()
-            .args(["plan", "--model"])
-            .arg(&shipped)
-            .arg("--scene")
-            .arg(root.join("domains/household/scenes/kitchen.json"))
-            .args(["--goal", "Put a washed apple on the table."])
-            .args(extra)
-            .output()
-            .unwrap();
+        let out = plan_in_the_kitchen(&shipped, "Put a washed apple on the table.", extra);
         common::assert_success(&out);
         String::from_utf8_lossy(&out.stdout).into_owned()
     };
@@ -928,14 +916,11 @@ fn candidates_refused_alike_share_one_line() {
         return;
     }
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let out = roblm()
-        .args(["plan", "--model"])
-        .arg(root.join("models/gpt2-graph"))
-        .arg("--scene")
-        .arg(root.join("domains/household/scenes/kitchen.json"))
-        .args(["--goal", "Put the bowl on the table."])
-        .output()
-        .unwrap();
+    let out = plan_in_the_kitchen(
+        &root.join("models/gpt2-graph"),
+        "Put the bowl on the table.",
+        &[],
+    );
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8_lossy(&out.stdout);
     let refusals: Vec<&str> = text.lines().filter(|l| l.contains(" failed: ")).collect();
